@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(attention4d VERSION 0.1.0 DESCRIPTION "Spatio-temporal gaze mapping onto a changing 3D world" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# a4d lands at build/a4d, where the README says it is.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+option(A4D_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(A4D_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/EmbedShaders.cmake)
+
+find_package(Vulkan 1.3 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(CLI11 REQUIRED)
+find_library(A4D_STB_LIBRARY NAMES stb REQUIRED)
+find_path(A4D_STB_INCLUDE_DIR NAMES stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+add_subdirectory(shaders)
+add_subdirectory(engine)
+add_subdirectory(apps)
+
+if(A4D_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(A4D_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# Installable package: find_package(attention4d) → attention4d::engine.
+install(EXPORT attention4dTargets NAMESPACE attention4d:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/attention4d)
+configure_package_config_file(cmake/attention4dConfig.cmake.in ${PROJECT_BINARY_DIR}/attention4dConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/attention4d)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/attention4dConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/attention4dConfig.cmake ${PROJECT_BINARY_DIR}/attention4dConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/attention4d)

@@ -1,0 +1,9 @@
+add_executable(a4d
+  main.cpp
+  command_bench.cpp
+  command_demo.cpp
+  command_info.cpp
+  command_render.cpp
+)
+target_link_libraries(a4d PRIVATE attention4d::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS a4d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,1 @@
+int main_command_demo();

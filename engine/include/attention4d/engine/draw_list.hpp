@@ -1,0 +1,28 @@
+// What to draw in one ID pass: every object, static or dynamic, as an instance of a model with
+// its own world transform, instance id and category. The renderer groups instances of the same
+// model part into one instanced draw.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "attention4d/engine/gpu_scene.hpp"
+
+namespace a4d {
+
+// Values of the R8_UINT category target. 0 means nothing was drawn; labels above `human` are
+// free for users (any category name maps to one of them).
+enum class Category : std::uint8_t { none = 0, map = 1, object = 2, human = 3 };
+
+struct DrawInstance {
+    ModelHandle model = 0;
+    Eigen::Isometry3d world_from_model = Eigen::Isometry3d::Identity();
+    std::uint32_t object_id = 0;  // any 32-bit value except 0xFFFFFFFF (the "nothing" marker)
+    std::uint8_t category = static_cast<std::uint8_t>(Category::map);
+};
+
+using DrawList = std::vector<DrawInstance>;
+
+}  // namespace a4d

@@ -1,0 +1,69 @@
+// The ID render pass: one dynamic-rendering pass with multiple render targets that draws every
+// instance of a draw list (map, rigid objects, people) with per-instance transforms, ids and
+// categories. Parts whose bounds are outside the view are culled on the CPU first: on a CPU
+// driver the cost is per triangle submitted, so culling is the lever (docs/lavapipe.md).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <vulkan/vulkan_core.h>
+
+#include "attention4d/engine/buffer.hpp"
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/draw_list.hpp"
+#include "attention4d/engine/id_targets.hpp"
+
+namespace a4d {
+
+class Context;
+class GpuProfiler;
+class GpuScene;
+
+struct RenderView {
+    PinholeIntrinsics intrinsics;
+    Pose world_from_camera = Pose::Identity();
+    double near = 0.05;  // metres; nothing closer is drawn
+    bool colour = true;  // write the colour target (when the targets have one)
+    bool cull = true;    // CPU frustum culling of parts
+};
+
+struct RenderStats {
+    std::uint32_t draw_calls = 0;
+    std::uint32_t parts_drawn = 0;
+    std::uint32_t parts_culled = 0;
+    std::uint64_t triangles_drawn = 0;
+};
+
+class IdRenderer {
+public:
+    IdRenderer(Context& context, GpuScene& scene);
+    ~IdRenderer();
+    IdRenderer(const IdRenderer&) = delete;
+    IdRenderer& operator=(const IdRenderer&) = delete;
+
+    // Starts a new frame: per-frame draw data and descriptor sets are recycled. Call only when
+    // the previous frame's submission has completed.
+    void begin_frame();
+
+    // Records one pass into `cmd`. Several passes (views, targets) may be recorded per frame.
+    // The targets end in VK_IMAGE_LAYOUT_GENERAL, visible to copies and shader reads.
+    RenderStats record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
+                       GpuProfiler* profiler = nullptr);
+
+private:
+    void create_pipeline();
+    VkDescriptorSet allocate_draw_set(VkDeviceSize offset, VkDeviceSize range);
+
+    Context& context_;
+    GpuScene& scene_;
+    VkDescriptorSetLayout draw_layout_ = VK_NULL_HANDLE;
+    VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
+    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkDescriptorPool frame_pool_ = VK_NULL_HANDLE;
+    Buffer draw_data_;
+    std::vector<Buffer> retired_draw_data_;  // outgrown this frame, still used by recorded passes
+    VkDeviceSize draw_data_used_ = 0;
+};
+
+}  // namespace a4d

@@ -1,0 +1,24 @@
+// PNG pictures of the ID targets for a person to look at: colour as rendered, ids in false
+// colour (each id its own hue, nothing in black), categories in a fixed palette, depth as grey
+// (near white, far dark, nothing black).
+#pragma once
+
+#include <string>
+
+#include "attention4d/engine/id_readback.hpp"
+
+namespace a4d {
+
+enum class IdChannel { texel, object, primitive };
+
+// Each throws a4d::Error naming the file when it cannot be written.
+void write_colour_png(const IdPatch& patch, const std::string& path);
+void write_id_png(const IdPatch& patch, IdChannel channel, const std::string& path);
+void write_category_png(const IdPatch& patch, const std::string& path);
+void write_depth_png(const IdPatch& patch, const std::string& path);
+
+// Writes colour.png (when present), texel_id.png, object_id.png, primitive_id.png, category.png
+// and depth.png into `directory` (created when missing), each name prefixed with `prefix`.
+void write_id_pictures(const IdPatch& patch, const std::string& directory, const std::string& prefix = "");
+
+}  // namespace a4d

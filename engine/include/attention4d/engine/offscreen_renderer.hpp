@@ -1,0 +1,53 @@
+// The engine in one object, for applications that just want ID images: models in, a view and a
+// draw list per call, the pixels you ask for out, with GPU and wall timings. It owns a command
+// runner, the GPU scene, the ID renderer, the targets (resized on demand) and the readback.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "attention4d/engine/command_runner.hpp"
+#include "attention4d/engine/gpu_profiler.hpp"
+#include "attention4d/engine/gpu_scene.hpp"
+#include "attention4d/engine/id_readback.hpp"
+#include "attention4d/engine/id_renderer.hpp"
+#include "attention4d/engine/id_targets.hpp"
+
+namespace a4d {
+
+struct RenderResult {
+    std::vector<IdPatch> patches;  // one per requested rectangle
+    RenderStats stats;
+    double gpu_ms = -1;   // the ID pass on the GPU (timestamps); -1 when the device has none
+    double wall_ms = 0;   // record + submit + wait + decode, on the CPU clock
+};
+
+class OffscreenRenderer {
+public:
+    explicit OffscreenRenderer(Context& context);
+
+    ModelHandle add_model(std::shared_ptr<const SceneData> model) { return scene_.add_model(std::move(model)); }
+    GpuScene& scene() { return scene_; }
+
+    // Renders the draw list from the view and reads back the rectangles (none: only render).
+    RenderResult render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects = {},
+                        bool with_colour = false);
+    // Renders and reads back the whole image (for pictures and tests).
+    IdPatch render_full(const RenderView& view, const DrawList& draws, bool with_colour = true);
+
+    // The targets of the last render (for further GPU work such as DepthToZ).
+    IdTargets* targets() { return targets_.get(); }
+    CommandRunner& runner() { return runner_; }
+
+private:
+    Context& context_;
+    CommandRunner runner_;
+    GpuScene scene_;
+    IdRenderer renderer_;
+    IdReadback readback_;
+    GpuProfiler profiler_;
+    std::unique_ptr<IdTargets> targets_;
+};
+
+}  // namespace a4d

@@ -1,0 +1,93 @@
+// A model on the CPU: what a glTF file (or a procedural generator) describes, flattened into one
+// vertex and index array and a list of parts, each a glTF primitive placed by its node. The GPU
+// copy is built from it; the CPU copy stays for exact ray–triangle work and for naming hits.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace a4d {
+
+// Matches the vertex input of shaders/id_pass.vert.
+struct Vertex {
+    float position[3];
+    float uv[2];
+    std::uint32_t color;  // RGBA8, R in the low byte; white when the model has no vertex colours
+};
+static_assert(sizeof(Vertex) == 24);
+
+struct TextureImage {
+    std::string name;
+    std::uint32_t width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;  // width * height * 4
+};
+
+struct Material {
+    std::string name;
+    Eigen::Vector4f base_color_factor = Eigen::Vector4f::Ones();
+    int base_color_texture = -1;  // index into SceneData::textures
+};
+
+// One page of a model's ID texture. Texel ids of the page are base + v * width + u; a page of a
+// part without UVs numbers its triangles instead (width = triangle count, height = 1).
+struct TexelPage {
+    std::uint32_t base = 0;
+    std::uint32_t width = 0, height = 0;
+    int material = -1;
+    bool per_triangle = false;
+};
+
+struct Part {
+    std::uint32_t first_index = 0;   // into SceneData::indices
+    std::uint32_t index_count = 0;   // a multiple of 3 (triangle lists only)
+    std::int32_t vertex_offset = 0;  // added to every index of the part
+    std::uint32_t vertex_count = 0;
+    std::uint32_t triangle_offset = 0;  // primitive ids of this part start here (unique in the model)
+    int material = -1;
+    int node = -1;
+    std::uint32_t texel_page = 0;
+    bool has_uv = false;
+    Eigen::Matrix4d model_from_part = Eigen::Matrix4d::Identity();  // the node's world transform
+    Eigen::AlignedBox3d bounds;  // of the part's vertices, in part coordinates
+};
+
+struct Node {
+    std::string name;
+    int parent = -1;
+    Eigen::Matrix4d model_from_node = Eigen::Matrix4d::Identity();
+};
+
+struct SceneData {
+    std::string source;  // file it was loaded from, or the generator's name
+    std::vector<Vertex> vertices;
+    std::vector<std::uint32_t> indices;
+    std::vector<Part> parts;
+    std::vector<Material> materials;
+    std::vector<TextureImage> textures;
+    std::vector<Node> nodes;
+    std::vector<TexelPage> texel_pages;
+    std::uint32_t triangle_count = 0;
+    std::uint32_t texel_count = 0;  // total over all pages
+    std::vector<std::string> warnings;  // what the loader skipped (points, lines, unknown extensions)
+
+    // Bounds of the whole model in model coordinates.
+    Eigen::AlignedBox3d bounds() const;
+    // The three model-space vertices of a primitive id (triangle), and its part; false when out of range.
+    bool triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3], const Part** part = nullptr) const;
+};
+
+// Lays out the ID-texture pages of a model once its parts and materials are known: one page per
+// material used with UVs (sized as the material's base-colour texture, or `default_page_size`
+// when it has none, capped at `max_page_size`), and one per-triangle page for each part without
+// UVs. Sets Part::texel_page, SceneData::texel_pages and texel_count; throws a4d::Error when the
+// ids would not fit in 32 bits.
+void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size = 512, std::uint32_t max_page_size = 4096);
+
+// Fills Part::bounds and triangle offsets from the vertex/index data (after parts are listed).
+void finalize_parts(SceneData& scene);
+
+}  // namespace a4d

@@ -1,0 +1,366 @@
+#include "attention4d/engine/id_renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "attention4d/engine/barriers.hpp"
+#include "attention4d/engine/context.hpp"
+#include "attention4d/engine/error.hpp"
+#include "attention4d/engine/gpu_profiler.hpp"
+#include "attention4d/engine/gpu_scene.hpp"
+#include "attention4d/engine/shader_module.hpp"
+#include "id_pass.h"
+#include "id_pass_frag_spv.h"
+#include "id_pass_vert_spv.h"
+
+namespace a4d {
+
+static_assert(sizeof(gpu::DrawData) == 112, "DrawData must match its std430 layout in id_pass.h");
+static_assert(sizeof(gpu::IdPassPush) == 64);
+
+namespace {
+
+constexpr std::uint32_t kFrameDescriptorSets = 1024;
+
+gpu::mat4 to_gpu(const Eigen::Matrix4d& m) {
+    gpu::mat4 out{};
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) out.m[c * 4 + r] = static_cast<float>(m(r, c));
+    return out;
+}
+
+// True when the box, mapped by clip_from_part, lies entirely outside one clip plane (left,
+// right, top, bottom, near). Plane tests on homogeneous corners stay correct for corners
+// behind the camera, where a divide by w would not.
+bool outside_view(const Eigen::Matrix4d& clip_from_part, const Eigen::AlignedBox3d& box) {
+    std::array<Eigen::Vector4d, 8> corners;
+    for (int i = 0; i < 8; ++i) {
+        corners[static_cast<std::size_t>(i)] =
+            clip_from_part * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)).homogeneous();
+    }
+    auto all = [&](auto predicate) {
+        return std::all_of(corners.begin(), corners.end(), predicate);
+    };
+    return all([](const Eigen::Vector4d& c) { return c.x() < -c.w(); }) ||
+           all([](const Eigen::Vector4d& c) { return c.x() > c.w(); }) ||
+           all([](const Eigen::Vector4d& c) { return c.y() < -c.w(); }) ||
+           all([](const Eigen::Vector4d& c) { return c.y() > c.w(); }) ||
+           all([](const Eigen::Vector4d& c) { return c.z() > c.w(); });  // closer than the near plane
+}
+
+}  // namespace
+
+IdRenderer::IdRenderer(Context& context, GpuScene& scene) : context_(context), scene_(scene) {
+    const auto& vk = context.vk();
+    VkDescriptorSetLayoutBinding binding{};
+    binding.binding = 0;
+    binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    binding.descriptorCount = 1;
+    binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    VkDescriptorSetLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    layout_info.bindingCount = 1;
+    layout_info.pBindings = &binding;
+    vk_check(vk.vkCreateDescriptorSetLayout(context.device(), &layout_info, nullptr, &draw_layout_),
+             "vkCreateDescriptorSetLayout (draws)");
+
+    const VkDescriptorSetLayout sets[2] = {draw_layout_, scene.texture_set_layout()};
+    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(gpu::IdPassPush)};
+    VkPipelineLayoutCreateInfo pipeline_layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pipeline_layout_info.setLayoutCount = 2;
+    pipeline_layout_info.pSetLayouts = sets;
+    pipeline_layout_info.pushConstantRangeCount = 1;
+    pipeline_layout_info.pPushConstantRanges = &push;
+    vk_check(vk.vkCreatePipelineLayout(context.device(), &pipeline_layout_info, nullptr, &pipeline_layout_),
+             "vkCreatePipelineLayout (ID pass)");
+
+    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kFrameDescriptorSets};
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.maxSets = kFrameDescriptorSets;
+    pool_info.poolSizeCount = 1;
+    pool_info.pPoolSizes = &pool_size;
+    vk_check(vk.vkCreateDescriptorPool(context.device(), &pool_info, nullptr, &frame_pool_), "vkCreateDescriptorPool (draws)");
+    create_pipeline();
+}
+
+IdRenderer::~IdRenderer() {
+    const auto& vk = context_.vk();
+    vk.vkDestroyPipeline(context_.device(), pipeline_, nullptr);
+    vk.vkDestroyDescriptorPool(context_.device(), frame_pool_, nullptr);
+    vk.vkDestroyPipelineLayout(context_.device(), pipeline_layout_, nullptr);
+    vk.vkDestroyDescriptorSetLayout(context_.device(), draw_layout_, nullptr);
+}
+
+void IdRenderer::create_pipeline() {
+    ShaderModule vertex(context_, id_pass_vert_spv);
+    ShaderModule fragment(context_, id_pass_frag_spv);
+    VkPipelineShaderStageCreateInfo stages[2]{};
+    stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vertex.handle(), "main", nullptr};
+    stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fragment.handle(), "main", nullptr};
+
+    VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    VkVertexInputAttributeDescription attributes[3] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+        {1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+        {2, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(Vertex, color)},
+    };
+    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertex_input.vertexBindingDescriptionCount = 1;
+    vertex_input.pVertexBindingDescriptions = &binding;
+    vertex_input.vertexAttributeDescriptionCount = 3;
+    vertex_input.pVertexAttributeDescriptions = attributes;
+
+    VkPipelineInputAssemblyStateCreateInfo input_assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    input_assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    viewport.viewportCount = 1;
+    viewport.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    // No culling: a gaze ray that meets the back of a single-sided surface still hits it.
+    raster.cullMode = VK_CULL_MODE_NONE;
+    raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    raster.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    depth.depthTestEnable = VK_TRUE;
+    depth.depthWriteEnable = VK_TRUE;
+    depth.depthCompareOp = VK_COMPARE_OP_GREATER;  // reversed depth: larger is closer
+
+    std::array<VkPipelineColorBlendAttachmentState, 5> blend{};
+    for (auto& attachment : blend) {
+        attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                                    VK_COLOR_COMPONENT_A_BIT;
+    }
+    VkPipelineColorBlendStateCreateInfo blend_state{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    blend_state.attachmentCount = static_cast<std::uint32_t>(blend.size());
+    blend_state.pAttachments = blend.data();
+
+    const VkDynamicState dynamic_states[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dynamic.dynamicStateCount = 2;
+    dynamic.pDynamicStates = dynamic_states;
+
+    const VkFormat formats[5] = {IdTargets::kIdFormat, IdTargets::kIdFormat, IdTargets::kIdFormat,
+                                 IdTargets::kCategoryFormat, IdTargets::kColourFormat};
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = 5;
+    rendering.pColorAttachmentFormats = formats;
+    rendering.depthAttachmentFormat = IdTargets::kDepthFormat;
+
+    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    info.pNext = &rendering;
+    info.stageCount = 2;
+    info.pStages = stages;
+    info.pVertexInputState = &vertex_input;
+    info.pInputAssemblyState = &input_assembly;
+    info.pViewportState = &viewport;
+    info.pRasterizationState = &raster;
+    info.pMultisampleState = &multisample;
+    info.pDepthStencilState = &depth;
+    info.pColorBlendState = &blend_state;
+    info.pDynamicState = &dynamic;
+    info.layout = pipeline_layout_;
+    vk_check(context_.vk().vkCreateGraphicsPipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
+             "vkCreateGraphicsPipelines (ID pass)");
+}
+
+void IdRenderer::begin_frame() {
+    vk_check(context_.vk().vkResetDescriptorPool(context_.device(), frame_pool_, 0), "vkResetDescriptorPool");
+    retired_draw_data_.clear();
+    draw_data_used_ = 0;
+}
+
+VkDescriptorSet IdRenderer::allocate_draw_set(VkDeviceSize offset, VkDeviceSize range) {
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = frame_pool_;
+    alloc.descriptorSetCount = 1;
+    alloc.pSetLayouts = &draw_layout_;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    const VkResult result = context_.vk().vkAllocateDescriptorSets(context_.device(), &alloc, &set);
+    if (result == VK_ERROR_OUT_OF_POOL_MEMORY || result == VK_ERROR_FRAGMENTED_POOL) {
+        throw Error("IdRenderer: more than " + std::to_string(kFrameDescriptorSets) +
+                    " passes recorded in one frame; call begin_frame() after each submission");
+    }
+    vk_check(result, "vkAllocateDescriptorSets (draws)");
+    VkDescriptorBufferInfo buffer{draw_data_.handle(), offset, range};
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set;
+    write.dstBinding = 0;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &buffer;
+    context_.vk().vkUpdateDescriptorSets(context_.device(), 1, &write, 0, nullptr);
+    return set;
+}
+
+RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
+                               GpuProfiler* profiler) {
+    const auto& vk = context_.vk();
+    if (view.intrinsics.width != targets.width() || view.intrinsics.height != targets.height()) {
+        throw Error("IdRenderer: the view is " + std::to_string(view.intrinsics.width) + "x" +
+                    std::to_string(view.intrinsics.height) + " but the targets are " + std::to_string(targets.width()) +
+                    "x" + std::to_string(targets.height()));
+    }
+    GpuStage stage(profiler, cmd, "id_pass");
+    RenderStats stats;
+
+    const Eigen::Matrix4d clip_from_world =
+        clip_from_camera(view.intrinsics, view.near) * view.world_from_camera.inverse().matrix();
+
+    // Group visible (instance, part) pairs by part so each part is one instanced draw.
+    struct Batch {
+        ModelHandle model;
+        std::uint32_t part;
+        std::uint32_t first_draw;
+        std::uint32_t count;
+    };
+    std::vector<gpu::DrawData> draw_data;
+    std::vector<Batch> batches;
+    for (ModelHandle handle = 0; handle < scene_.model_count(); ++handle) {
+        const GpuModel& model = scene_.model(handle);
+        const SceneData& data = *model.data;
+        for (std::uint32_t p = 0; p < data.parts.size(); ++p) {
+            const Part& part = data.parts[p];
+            Batch batch{handle, p, static_cast<std::uint32_t>(draw_data.size()), 0};
+            for (const DrawInstance& instance : draws) {
+                if (instance.model != handle) continue;
+                const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
+                if (view.cull && outside_view(clip_from_world * world_from_part, part.bounds)) {
+                    ++stats.parts_culled;
+                    continue;
+                }
+                const Material* material = part.material >= 0 ? &data.materials[static_cast<std::size_t>(part.material)] : nullptr;
+                const TexelPage& page = data.texel_pages[part.texel_page];
+                gpu::DrawData d{};
+                d.world_from_model = to_gpu(world_from_part);
+                const Eigen::Vector4f factor = material ? material->base_color_factor : Eigen::Vector4f::Ones();
+                d.base_color_factor = {factor[0], factor[1], factor[2], factor[3]};
+                d.object_id = instance.object_id;
+                d.category = instance.category;
+                d.triangle_offset = part.triangle_offset;
+                d.texture_index = material && material->base_color_texture >= 0 && part.has_uv
+                                      ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
+                                      : gpu::kNoTexture;
+                d.texel_base = page.base;
+                d.texel_width = page.width;
+                d.texel_height = page.height;
+                d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
+                draw_data.push_back(d);
+                ++batch.count;
+                ++stats.parts_drawn;
+                stats.triangles_drawn += part.index_count / 3;
+            }
+            if (batch.count) batches.push_back(batch);
+        }
+    }
+
+    // Per-frame draw data: append to the upload buffer (grow it when full).
+    const VkDeviceSize alignment = std::max<VkDeviceSize>(16, context_.properties().limits.minStorageBufferOffsetAlignment);
+    const VkDeviceSize bytes = std::max<VkDeviceSize>(sizeof(gpu::DrawData), draw_data.size() * sizeof(gpu::DrawData));
+    VkDeviceSize offset = (draw_data_used_ + alignment - 1) / alignment * alignment;
+    if (!draw_data_.valid() || offset + bytes > draw_data_.size()) {
+        if (draw_data_.valid()) retired_draw_data_.push_back(std::move(draw_data_));
+        const VkDeviceSize capacity = std::max<VkDeviceSize>(64 * 1024, (offset + bytes) * 2);
+        draw_data_ = Buffer(context_, capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+        offset = 0;
+    }
+    if (!draw_data.empty()) {
+        std::memcpy(static_cast<char*>(draw_data_.mapped()) + offset, draw_data.data(), draw_data.size() * sizeof(gpu::DrawData));
+        draw_data_.flush();
+    }
+    draw_data_used_ = offset + bytes;
+    const VkDescriptorSet draw_set = allocate_draw_set(offset, bytes);
+
+    // Targets: discard old contents (UNDEFINED), wait for earlier reads of them to finish.
+    const VkPipelineStageFlags2 earlier_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
+                                                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    Image* colour_targets[5] = {&targets.texel, &targets.object, &targets.primitive, &targets.category,
+                                targets.has_colour() && view.colour ? &targets.colour : nullptr};
+    std::vector<VkImageMemoryBarrier2> to_attachment;
+    for (Image* image : colour_targets) {
+        if (!image) continue;
+        to_attachment.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT, earlier_reads, VK_ACCESS_2_NONE,
+                                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                                               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}));
+    }
+    to_attachment.push_back(image_barrier(
+        {targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, earlier_reads, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+         VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL}));
+    pipeline_barrier(context_, cmd, to_attachment.data(), static_cast<std::uint32_t>(to_attachment.size()));
+
+    std::array<VkRenderingAttachmentInfo, 5> colour{};
+    for (std::size_t i = 0; i < colour.size(); ++i) {
+        colour[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+        colour[i].imageView = colour_targets[i] ? colour_targets[i]->view() : VK_NULL_HANDLE;
+        colour[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        colour[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        colour[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        if (i < 3) colour[i].clearValue.color.uint32[0] = gpu::kNoId;
+    }
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = targets.depth.view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth.clearValue.depthStencil.depth = 0.0f;  // reversed depth: 0 is infinitely far
+
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, {targets.width(), targets.height()}};
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = static_cast<std::uint32_t>(colour.size());
+    rendering.pColorAttachments = colour.data();
+    rendering.pDepthAttachment = &depth;
+    vk.vkCmdBeginRendering(cmd, &rendering);
+
+    VkViewport viewport{0, 0, float(targets.width()), float(targets.height()), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, {targets.width(), targets.height()}};
+    vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
+    const VkDescriptorSet sets[2] = {draw_set, scene_.texture_set()};
+    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 2, sets, 0, nullptr);
+    gpu::IdPassPush push{to_gpu(clip_from_world)};
+    vk.vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+
+    ModelHandle bound = ~0u;
+    for (const Batch& batch : batches) {
+        const GpuModel& model = scene_.model(batch.model);
+        if (batch.model != bound) {
+            const VkBuffer vertex_buffer = model.vertices.handle();
+            const VkDeviceSize zero = 0;
+            vk.vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
+            vk.vkCmdBindIndexBuffer(cmd, model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+            bound = batch.model;
+        }
+        const Part& part = model.data->parts[batch.part];
+        vk.vkCmdDrawIndexed(cmd, part.index_count, batch.count, part.first_index, part.vertex_offset, batch.first_draw);
+        ++stats.draw_calls;
+    }
+    vk.vkCmdEndRendering(cmd);
+
+    // Everything to GENERAL: the one layout both copies (readback) and shaders (compute) accept.
+    const VkPipelineStageFlags2 later_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
+                                              VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    const VkAccessFlags2 later_access = VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    std::vector<VkImageMemoryBarrier2> to_general;
+    for (Image* image : colour_targets) {
+        if (!image) continue;
+        to_general.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                            later_reads, later_access, VK_IMAGE_LAYOUT_GENERAL}));
+    }
+    to_general.push_back(image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
+                                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                        later_reads, later_access, VK_IMAGE_LAYOUT_GENERAL}));
+    pipeline_barrier(context_, cmd, to_general.data(), static_cast<std::uint32_t>(to_general.size()));
+    return stats;
+}
+
+}  // namespace a4d

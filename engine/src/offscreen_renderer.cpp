@@ -1,0 +1,44 @@
+#include "attention4d/engine/offscreen_renderer.hpp"
+
+#include <chrono>
+
+#include "attention4d/engine/context.hpp"
+
+namespace a4d {
+
+OffscreenRenderer::OffscreenRenderer(Context& context)
+    : context_(context), runner_(context), scene_(context, runner_), renderer_(context, scene_), readback_(context),
+      profiler_(context, 8) {}
+
+RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects,
+                                       bool with_colour) {
+    const auto start = std::chrono::steady_clock::now();
+    const bool need_colour = with_colour || view.colour;
+    if (!targets_ || targets_->width() != view.intrinsics.width || targets_->height() != view.intrinsics.height ||
+        (need_colour && !targets_->has_colour())) {
+        targets_ = std::make_unique<IdTargets>(context_, view.intrinsics.width, view.intrinsics.height, need_colour);
+    }
+    RenderView effective = view;
+    effective.colour = need_colour;
+    RenderResult result;
+    renderer_.begin_frame();
+    VkCommandBuffer cmd = runner_.begin();
+    profiler_.reset(cmd);
+    result.stats = renderer_.record(cmd, *targets_, effective, draws, &profiler_);
+    if (!rects.empty()) readback_.record(cmd, *targets_, rects, with_colour);
+    runner_.submit_and_wait();
+    const auto times = profiler_.resolve();
+    if (!times.empty()) result.gpu_ms = times.front().duration_ms;
+    if (!rects.empty()) result.patches = readback_.results(view.near);
+    result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
+IdPatch OffscreenRenderer::render_full(const RenderView& view, const DrawList& draws, bool with_colour) {
+    const PixelRect all{0, 0, view.intrinsics.width, view.intrinsics.height};
+    RenderView v = view;
+    v.colour = with_colour;
+    return std::move(render(v, draws, {&all, 1}, with_colour).patches.front());
+}
+
+}  // namespace a4d

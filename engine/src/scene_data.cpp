@@ -1,0 +1,103 @@
+#include "attention4d/engine/scene_data.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+#include "attention4d/engine/error.hpp"
+
+namespace a4d {
+
+Eigen::AlignedBox3d SceneData::bounds() const {
+    Eigen::AlignedBox3d box;
+    for (const Part& part : parts) {
+        if (part.bounds.isEmpty()) continue;
+        for (int corner = 0; corner < 8; ++corner) {
+            const Eigen::Vector3d c = part.bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner));
+            box.extend((part.model_from_part * c.homogeneous()).head<3>());
+        }
+    }
+    return box;
+}
+
+bool SceneData::triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3], const Part** part_out) const {
+    // Parts are sorted by triangle_offset (finalize_parts assigns them in order).
+    auto it = std::upper_bound(parts.begin(), parts.end(), primitive_id,
+                               [](std::uint32_t id, const Part& p) { return id < p.triangle_offset; });
+    if (it == parts.begin()) return false;
+    const Part& part = *std::prev(it);
+    const std::uint32_t local = primitive_id - part.triangle_offset;
+    if (local >= part.index_count / 3) return false;
+    for (int k = 0; k < 3; ++k) {
+        const std::uint32_t index = indices[part.first_index + local * 3 + k] + static_cast<std::uint32_t>(part.vertex_offset);
+        const float* p = vertices[index].position;
+        corners[k] = (part.model_from_part * Eigen::Vector4d(p[0], p[1], p[2], 1.0)).head<3>();
+    }
+    if (part_out) *part_out = &part;
+    return true;
+}
+
+void finalize_parts(SceneData& scene) {
+    std::uint64_t triangles = 0;
+    for (Part& part : scene.parts) {
+        part.triangle_offset = static_cast<std::uint32_t>(triangles);
+        triangles += part.index_count / 3;
+        part.bounds.setEmpty();
+        for (std::uint32_t i = 0; i < part.index_count; ++i) {
+            const std::uint32_t index = scene.indices[part.first_index + i] + static_cast<std::uint32_t>(part.vertex_offset);
+            const float* p = scene.vertices[index].position;
+            part.bounds.extend(Eigen::Vector3d(p[0], p[1], p[2]));
+        }
+    }
+    if (triangles > std::numeric_limits<std::uint32_t>::max()) {
+        throw Error(scene.source + ": more than 2^32 triangles in one model");
+    }
+    scene.triangle_count = static_cast<std::uint32_t>(triangles);
+}
+
+void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size, std::uint32_t max_page_size) {
+    scene.texel_pages.clear();
+    std::uint64_t next = 0;
+    auto add_page = [&](TexelPage page) {
+        page.base = static_cast<std::uint32_t>(next);
+        next += std::uint64_t(page.width) * page.height;
+        if (next > std::numeric_limits<std::uint32_t>::max()) {
+            throw Error(scene.source + ": the model's ID texture needs more than 2^32 texels");
+        }
+        scene.texel_pages.push_back(page);
+        return static_cast<std::uint32_t>(scene.texel_pages.size() - 1);
+    };
+    std::map<int, std::uint32_t> page_of_material;
+    for (Part& part : scene.parts) {
+        if (!part.has_uv) {
+            TexelPage page;
+            page.width = std::max<std::uint32_t>(1, part.index_count / 3);
+            page.height = 1;
+            page.material = part.material;
+            page.per_triangle = true;
+            part.texel_page = add_page(page);
+            continue;
+        }
+        auto found = page_of_material.find(part.material);
+        if (found != page_of_material.end()) {
+            part.texel_page = found->second;
+            continue;
+        }
+        TexelPage page;
+        page.material = part.material;
+        page.width = page.height = default_page_size;
+        if (part.material >= 0) {
+            const int texture = scene.materials[static_cast<std::size_t>(part.material)].base_color_texture;
+            if (texture >= 0) {
+                const TextureImage& image = scene.textures[static_cast<std::size_t>(texture)];
+                page.width = std::min(image.width, max_page_size);
+                page.height = std::min(image.height, max_page_size);
+            }
+        }
+        part.texel_page = add_page(page);
+        page_of_material[part.material] = part.texel_page;
+    }
+    scene.texel_count = static_cast<std::uint32_t>(next);
+}
+
+}  // namespace a4d

@@ -1,0 +1,40 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_nonuniform_qualifier : require
+#include "id_pass.h"
+
+layout(location = 0) in vec2 in_uv;
+layout(location = 1) in vec4 in_color;
+layout(location = 2) flat in uint in_draw;
+
+layout(std430, set = 0, binding = 0) readonly buffer Draws { DrawData draws[]; };
+layout(set = 1, binding = 0) uniform sampler2D textures[];
+
+layout(location = 0) out uint out_texel;
+layout(location = 1) out uint out_object;
+layout(location = 2) out uint out_primitive;
+layout(location = 3) out uint out_category;
+layout(location = 4) out vec4 out_colour;
+
+void main() {
+    DrawData d = draws[in_draw];
+    uint triangle = uint(gl_PrimitiveID);
+    if ((d.flags & kDrawPerTriangleTexels) != 0u) {
+        out_texel = d.texel_base + triangle;
+    } else {
+        // The ID texture in the paper's sense: texel id = v * width + u of the page's grid.
+        // fract() follows the REPEAT wrap the glTF default sampler uses.
+        vec2 wrapped = fract(in_uv);
+        uvec2 texel = min(uvec2(wrapped * vec2(d.texel_width, d.texel_height)),
+                          uvec2(d.texel_width - 1u, d.texel_height - 1u));
+        out_texel = d.texel_base + texel.y * d.texel_width + texel.x;
+    }
+    out_object = d.object_id;
+    out_primitive = d.triangle_offset + triangle;
+    out_category = d.category;
+    vec4 colour = d.base_color_factor * in_color;
+    if (d.texture_index != kNoTexture) {
+        colour *= texture(textures[nonuniformEXT(d.texture_index)], in_uv);
+    }
+    out_colour = vec4(colour.rgb, 1.0);
+}

@@ -1,0 +1,44 @@
+// The contract of the ID render pass, shared by id_pass.vert/frag and engine/src/id_renderer.cpp.
+#ifndef A4D_ID_PASS_H
+#define A4D_ID_PASS_H
+
+#include "shared_types.h"
+
+A4D_GPU_NAMESPACE_BEGIN
+
+// Value of every uint target where nothing was drawn.
+A4D_CONST(uint, kNoId, 0xFFFFFFFFu)
+// DrawData.texture_index when the material has no base-colour texture.
+A4D_CONST(uint, kNoTexture, 0xFFFFFFFFu)
+// DrawData.flags
+A4D_CONST(uint, kDrawPerTriangleTexels, 1u)  // no UVs: texel id = page base + triangle index in the part
+A4D_CONST(uint, kDrawHasUv, 2u)
+
+// Colour attachment locations.
+A4D_CONST(uint, kTargetTexel, 0u)
+A4D_CONST(uint, kTargetObject, 1u)
+A4D_CONST(uint, kTargetPrimitive, 2u)
+A4D_CONST(uint, kTargetCategory, 3u)
+A4D_CONST(uint, kTargetColour, 4u)
+
+// One entry per (part, instance) drawn; the vertex shader finds it through gl_InstanceIndex.
+struct DrawData {
+    mat4 world_from_model;
+    vec4 base_color_factor;
+    uint object_id;          // 32-bit instance id written to the object target
+    uint category;           // written to the R8 category target
+    uint triangle_offset;    // primitive id = triangle_offset + gl_PrimitiveID
+    uint texture_index;      // into the bindless texture array, or kNoTexture
+    uint texel_base;         // first texel id of this part's ID-texture page
+    uint texel_width;        // page size in texels (for per-triangle pages: triangle count, 1)
+    uint texel_height;
+    uint flags;
+};
+
+struct IdPassPush {
+    mat4 clip_from_world;
+};
+
+A4D_GPU_NAMESPACE_END
+
+#endif

@@ -13,7 +13,6 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 option(A4D_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(A4D_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -31,14 +30,13 @@ add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 add_subdirectory(shaders)
 add_subdirectory(engine)
+add_subdirectory(tests/oracles)
+add_subdirectory(benchmarks)
 add_subdirectory(apps)
 
 if(A4D_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(A4D_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
 endif()
 
 # Installable package: find_package(attention4d) → attention4d::engine.

@@ -4,6 +4,7 @@ add_executable(a4d
   command_demo.cpp
   command_info.cpp
   command_render.cpp
+  scene_loading.cpp
 )
-target_link_libraries(a4d PRIVATE attention4d::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(a4d PRIVATE attention4d::engine a4d_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS a4d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

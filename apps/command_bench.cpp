@@ -1,1 +1,50 @@
-int main_command_bench();
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "attention4d/engine/context.hpp"
+#include "attention4d/engine/error.hpp"
+#include "bench_record.hpp"
+#include "commands.hpp"
+#include "render_stage.hpp"
+
+namespace a4d::app {
+
+namespace {
+struct BenchCommandOptions {
+    std::vector<std::string> stages;
+    bool json = false;
+    bench::BenchOptions bench;
+};
+const std::vector<std::string> kStages = {"render"};
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render)");
+    auto o = std::make_shared<BenchCommandOptions>();
+    command->add_option("stages", o->stages, "stages to run (default: all)");
+    command->add_flag("--json", o->json, "print one JSON array of {stage, case, metric, value, unit}");
+    command->add_option("--iterations", o->bench.iterations, "timed repetitions per case")->capture_default_str();
+    command->add_flag("--quick", o->bench.quick, "small cases only");
+    command->callback([o] {
+        std::vector<std::string> stages = o->stages.empty() ? kStages : o->stages;
+        for (const auto& stage : stages) {
+            if (std::find(kStages.begin(), kStages.end(), stage) == kStages.end()) {
+                throw Error("unknown bench stage '" + stage + "' (known: render)");
+            }
+        }
+        auto context = Context::create();
+        std::vector<bench::BenchRecord> records;
+        for (const auto& stage : stages) {
+            if (stage == "render") {
+                auto r = bench::run_render_stage(*context, o->bench);
+                records.insert(records.end(), r.begin(), r.end());
+            }
+        }
+        std::printf("%s\n", (o->json ? bench::to_json(records) : bench::to_table(records)).c_str());
+    });
+}
+
+}  // namespace a4d::app

@@ -1,1 +1,51 @@
-int main_command_render();
+#include <cstdio>
+#include <memory>
+
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/context.hpp"
+#include "attention4d/engine/image_export.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "commands.hpp"
+#include "scene_loading.hpp"
+
+namespace a4d::app {
+
+namespace {
+struct RenderOptions {
+    std::string map, pose, intrinsics, size = "640x480", out;
+    double near = 0.05;
+};
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+    auto* command = app.add_subcommand("render", "Render a map's colour, ID and depth images from one pose to PNG files");
+    auto o = std::make_shared<RenderOptions>();
+    command->add_option("--map", o->map, "glTF map (.glb or .gltf), or 'demo' for the bundled room")->required();
+    command->add_option("--pose", o->pose, "camera-to-world pose \"tx ty tz qx qy qz qw\" (OpenCV camera: x right, y down, z forward)")->required();
+    command->add_option("--intrinsics", o->intrinsics, "pinhole \"fx fy cx cy\" in pixels")->required();
+    command->add_option("--size", o->size, "image size WxH")->capture_default_str();
+    command->add_option("--near", o->near, "near plane in metres")->capture_default_str();
+    command->add_option("--out", o->out, "output folder")->required();
+    command->callback([o] {
+        std::uint32_t width = 0, height = 0;
+        parse_size(o->size, width, height);
+        RenderView view;
+        view.intrinsics = parse_intrinsics(o->intrinsics, width, height);
+        view.world_from_camera = parse_pose(o->pose);
+        view.near = o->near;
+        auto map = load_map(o->map);
+        auto context = Context::create();
+        OffscreenRenderer renderer(*context);
+        DrawInstance instance;
+        instance.model = renderer.add_model(map);
+        instance.object_id = 0;
+        const IdPatch image = renderer.render_full(view, {instance}, true);
+        write_id_pictures(image, o->out);
+        std::size_t covered = 0;
+        for (auto id : image.object) covered += id != 0xFFFFFFFFu;
+        std::printf("wrote %s/{colour,texel_id,object_id,primitive_id,category,depth}.png (%ux%u, %.1f%% of pixels hit the map)\n",
+                    o->out.c_str(), width, height, 100.0 * covered / image.object.size());
+    });
+}
+
+}  // namespace a4d::app

@@ -1,6 +1,5 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-#extension GL_EXT_nonuniform_qualifier : require
 #include "id_pass.h"
 
 layout(location = 0) in vec2 in_uv;
@@ -8,7 +7,8 @@ layout(location = 1) in vec4 in_color;
 layout(location = 2) flat in uint in_draw;
 
 layout(std430, set = 0, binding = 0) readonly buffer Draws { DrawData draws[]; };
-layout(set = 1, binding = 0) uniform sampler2D textures[];
+layout(set = 1, binding = 0) uniform sampler2D base_colour;  // bound per draw call
+layout(push_constant) uniform Push { IdPassPush pc; };
 
 layout(location = 0) out uint out_texel;
 layout(location = 1) out uint out_object;
@@ -33,8 +33,8 @@ void main() {
     out_primitive = d.triangle_offset + triangle;
     out_category = d.category;
     vec4 colour = d.base_color_factor * in_color;
-    if (d.texture_index != kNoTexture) {
-        colour *= texture(textures[nonuniformEXT(d.texture_index)], in_uv);
+    if (pc.texture_index != kNoTexture) {
+        colour *= texture(base_colour, in_uv);
     }
     out_colour = vec4(colour.rgb, 1.0);
 }

@@ -89,10 +89,6 @@ DeviceFeatures features_from_chain(const VkPhysicalDeviceFeatures2& features2) {
         switch (node->sType) {
         case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES: {
             auto* v12 = reinterpret_cast<const VkPhysicalDeviceVulkan12Features*>(node);
-            f.runtime_descriptor_array |= v12->runtimeDescriptorArray;
-            f.sampled_image_array_non_uniform_indexing |= v12->shaderSampledImageArrayNonUniformIndexing;
-            f.descriptor_binding_partially_bound |= v12->descriptorBindingPartiallyBound;
-            f.descriptor_binding_variable_descriptor_count |= v12->descriptorBindingVariableDescriptorCount;
             f.host_query_reset |= v12->hostQueryReset;
             break;
         }
@@ -101,14 +97,6 @@ DeviceFeatures features_from_chain(const VkPhysicalDeviceFeatures2& features2) {
             f.dynamic_rendering |= v13->dynamicRendering;
             f.synchronization2 |= v13->synchronization2;
             f.maintenance4 |= v13->maintenance4;
-            break;
-        }
-        case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DESCRIPTOR_INDEXING_FEATURES: {
-            auto* di = reinterpret_cast<const VkPhysicalDeviceDescriptorIndexingFeatures*>(node);
-            f.runtime_descriptor_array |= di->runtimeDescriptorArray;
-            f.sampled_image_array_non_uniform_indexing |= di->shaderSampledImageArrayNonUniformIndexing;
-            f.descriptor_binding_partially_bound |= di->descriptorBindingPartiallyBound;
-            f.descriptor_binding_variable_descriptor_count |= di->descriptorBindingVariableDescriptorCount;
             break;
         }
         case VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES:
@@ -174,10 +162,6 @@ std::vector<std::string> DeviceFeatures::missing_required() const {
     if (!synchronization2) missing.emplace_back("synchronization2");
     if (!maintenance4) missing.emplace_back("maintenance4");
     if (!geometry_shader) missing.emplace_back("geometryShader");
-    if (!runtime_descriptor_array) missing.emplace_back("runtimeDescriptorArray");
-    if (!sampled_image_array_non_uniform_indexing) missing.emplace_back("shaderSampledImageArrayNonUniformIndexing");
-    if (!descriptor_binding_partially_bound) missing.emplace_back("descriptorBindingPartiallyBound");
-    if (!descriptor_binding_variable_descriptor_count) missing.emplace_back("descriptorBindingVariableDescriptorCount");
     return missing;
 }
 
@@ -315,10 +299,6 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
     FeatureChain enable(atomic_float);
     enable.features2.features.geometryShader = VK_TRUE;
     enable.features2.features.samplerAnisotropy = supported.sampler_anisotropy;
-    enable.v12.runtimeDescriptorArray = VK_TRUE;
-    enable.v12.shaderSampledImageArrayNonUniformIndexing = VK_TRUE;
-    enable.v12.descriptorBindingPartiallyBound = VK_TRUE;
-    enable.v12.descriptorBindingVariableDescriptorCount = VK_TRUE;
     enable.v12.hostQueryReset = supported.host_query_reset;
     enable.v13.dynamicRendering = VK_TRUE;
     enable.v13.synchronization2 = VK_TRUE;

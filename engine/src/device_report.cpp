@@ -85,7 +85,8 @@ std::string to_json(const DeviceReport& report) { return as_json(report).dump(2)
 
 std::string to_text(const DeviceReport& report) {
     std::ostringstream out;
-    for (const auto& [key, value] : as_json(report).items()) {
+    const nlohmann::json fields = as_json(report);
+    for (const auto& [key, value] : fields.items()) {
         out << key << ": " << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
     }
     return out.str();

@@ -17,7 +17,7 @@
 namespace a4d {
 
 static_assert(sizeof(gpu::DrawData) == 112, "DrawData must match its std430 layout in id_pass.h");
-static_assert(sizeof(gpu::IdPassPush) == 64);
+static_assert(sizeof(gpu::IdPassPush) == 80);
 
 namespace {
 
@@ -65,7 +65,7 @@ IdRenderer::IdRenderer(Context& context, GpuScene& scene) : context_(context), s
              "vkCreateDescriptorSetLayout (draws)");
 
     const VkDescriptorSetLayout sets[2] = {draw_layout_, scene.texture_set_layout()};
-    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(gpu::IdPassPush)};
+    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::IdPassPush)};
     VkPipelineLayoutCreateInfo pipeline_layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     pipeline_layout_info.setLayoutCount = 2;
     pipeline_layout_info.pSetLayouts = sets;
@@ -215,6 +215,7 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
         std::uint32_t part;
         std::uint32_t first_draw;
         std::uint32_t count;
+        std::uint32_t texture_index;
     };
     std::vector<gpu::DrawData> draw_data;
     std::vector<Batch> batches;
@@ -223,7 +224,11 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
         const SceneData& data = *model.data;
         for (std::uint32_t p = 0; p < data.parts.size(); ++p) {
             const Part& part = data.parts[p];
-            Batch batch{handle, p, static_cast<std::uint32_t>(draw_data.size()), 0};
+            const Material* material = part.material >= 0 ? &data.materials[static_cast<std::size_t>(part.material)] : nullptr;
+            const std::uint32_t texture_index = material && material->base_color_texture >= 0 && part.has_uv
+                                                    ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
+                                                    : gpu::kNoTexture;
+            Batch batch{handle, p, static_cast<std::uint32_t>(draw_data.size()), 0, texture_index};
             for (const DrawInstance& instance : draws) {
                 if (instance.model != handle) continue;
                 const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
@@ -231,7 +236,6 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
                     ++stats.parts_culled;
                     continue;
                 }
-                const Material* material = part.material >= 0 ? &data.materials[static_cast<std::size_t>(part.material)] : nullptr;
                 const TexelPage& page = data.texel_pages[part.texel_page];
                 gpu::DrawData d{};
                 d.world_from_model = to_gpu(world_from_part);
@@ -240,9 +244,7 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
                 d.object_id = instance.object_id;
                 d.category = instance.category;
                 d.triangle_offset = part.triangle_offset;
-                d.texture_index = material && material->base_color_texture >= 0 && part.has_uv
-                                      ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
-                                      : gpu::kNoTexture;
+                d.part_index = p;
                 d.texel_base = page.base;
                 d.texel_width = page.width;
                 d.texel_height = page.height;
@@ -322,10 +324,11 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
     vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-    const VkDescriptorSet sets[2] = {draw_set, scene_.texture_set()};
+    const VkDescriptorSet sets[2] = {draw_set, scene_.texture_set(gpu::kNoTexture)};
     vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 2, sets, 0, nullptr);
-    gpu::IdPassPush push{to_gpu(clip_from_world)};
-    vk.vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+    gpu::IdPassPush push{to_gpu(clip_from_world), gpu::kNoTexture, 0, 0, 0};
+    constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, 0, sizeof(push), &push);
 
     ModelHandle bound = ~0u;
     for (const Batch& batch : batches) {
@@ -336,6 +339,13 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
             vk.vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
             vk.vkCmdBindIndexBuffer(cmd, model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             bound = batch.model;
+        }
+        if (batch.texture_index != push.texture_index) {
+            push.texture_index = batch.texture_index;
+            vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, offsetof(gpu::IdPassPush, texture_index),
+                                  sizeof(std::uint32_t), &push.texture_index);
+            const VkDescriptorSet texture = scene_.texture_set(batch.texture_index);
+            vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 1, 1, &texture, 0, nullptr);
         }
         const Part& part = model.data->parts[batch.part];
         vk.vkCmdDrawIndexed(cmd, part.index_count, batch.count, part.first_index, part.vertex_offset, batch.first_draw);

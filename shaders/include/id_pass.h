@@ -8,7 +8,7 @@ A4D_GPU_NAMESPACE_BEGIN
 
 // Value of every uint target where nothing was drawn.
 A4D_CONST(uint, kNoId, 0xFFFFFFFFu)
-// DrawData.texture_index when the material has no base-colour texture.
+// IdPassPush.texture_index when the material has no base-colour texture.
 A4D_CONST(uint, kNoTexture, 0xFFFFFFFFu)
 // DrawData.flags
 A4D_CONST(uint, kDrawPerTriangleTexels, 1u)  // no UVs: texel id = page base + triangle index in the part
@@ -28,7 +28,7 @@ struct DrawData {
     uint object_id;          // 32-bit instance id written to the object target
     uint category;           // written to the R8 category target
     uint triangle_offset;    // primitive id = triangle_offset + gl_PrimitiveID
-    uint texture_index;      // into the bindless texture array, or kNoTexture
+    uint part_index;         // the part of the model (a glTF primitive placed by a node)
     uint texel_base;         // first texel id of this part's ID-texture page
     uint texel_width;        // page size in texels (for per-triangle pages: triangle count, 1)
     uint texel_height;
@@ -37,6 +37,12 @@ struct DrawData {
 
 struct IdPassPush {
     mat4 clip_from_world;
+    // Per draw call (every instance of one draw shares the part and so the material); the
+    // texture itself is bound as set 1 for the draw.
+    uint texture_index;      // scene-wide texture index, or kNoTexture (then the texture is not sampled)
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
 
 A4D_GPU_NAMESPACE_END

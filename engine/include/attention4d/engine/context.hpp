@@ -42,10 +42,6 @@ struct DeviceFeatures {
     bool synchronization2 = false;
     bool maintenance4 = false;  // SPIR-V from glslang for Vulkan 1.3 uses LocalSizeId
     bool geometry_shader = false;  // gl_PrimitiveID in the fragment shader needs it
-    bool runtime_descriptor_array = false;
-    bool sampled_image_array_non_uniform_indexing = false;
-    bool descriptor_binding_partially_bound = false;
-    bool descriptor_binding_variable_descriptor_count = false;
     // Optional.
     bool host_query_reset = false;
     bool sampler_anisotropy = false;

@@ -1,5 +1,7 @@
-// Models on the GPU: vertex and index buffers per model, and one bindless array of every model's
-// textures, so a single draw list can mix any models without rebinding textures.
+// Models on the GPU: vertex and index buffers per model, and one small descriptor set per
+// texture, bound per draw call. (Lavapipe in Mesa 22.3 has neither descriptor indexing nor
+// dynamic indexing of sampler arrays, so a texture array indexed in the shader is not portable;
+// one set per texture is, and the renderer sorts nothing: it binds only when the texture changes.)
 #pragma once
 
 #include <cstdint>
@@ -23,38 +25,40 @@ struct GpuModel {
     std::shared_ptr<const SceneData> data;
     Buffer vertices;
     Buffer indices;
-    std::uint32_t first_texture = 0;  // index of the model's texture 0 in the bindless array
+    std::uint32_t first_texture = 0;  // scene-wide index of the model's texture 0
 };
 
 class GpuScene {
 public:
-    GpuScene(Context& context, CommandRunner& runner);
+    GpuScene(Context& context, CommandRunner& runner, std::uint32_t max_textures = 4096);
     ~GpuScene();
     GpuScene(const GpuScene&) = delete;
     GpuScene& operator=(const GpuScene&) = delete;
 
-    // Uploads a model (buffers, textures with mipmaps). Not while a submission that uses this
-    // scene is in flight: the texture descriptor set is rebuilt.
+    // Uploads a model (buffers, textures with mipmaps).
     ModelHandle add_model(std::shared_ptr<const SceneData> model);
     const GpuModel& model(ModelHandle handle) const { return *models_.at(handle); }
     std::size_t model_count() const { return models_.size(); }
 
     VkDescriptorSetLayout texture_set_layout() const { return texture_layout_; }
-    VkDescriptorSet texture_set() const { return texture_set_; }
+    // The set of a scene-wide texture index; the white placeholder's set for kNoTexture.
+    VkDescriptorSet texture_set(std::uint32_t texture_index) const;
     std::uint32_t texture_count() const { return static_cast<std::uint32_t>(textures_.size()); }
 
 private:
-    void rebuild_texture_set();
+    VkDescriptorSet make_set(const Image& image);
 
     Context& context_;
     CommandRunner& runner_;
+    std::uint32_t max_textures_;
     std::vector<std::unique_ptr<GpuModel>> models_;
     std::vector<Image> textures_;
+    std::vector<VkDescriptorSet> texture_sets_;
+    Image placeholder_;
+    VkDescriptorSet placeholder_set_ = VK_NULL_HANDLE;
     VkSampler sampler_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout texture_layout_ = VK_NULL_HANDLE;
     VkDescriptorPool texture_pool_ = VK_NULL_HANDLE;
-    VkDescriptorSet texture_set_ = VK_NULL_HANDLE;
-    std::uint32_t max_textures_ = 0;
 };
 
 }  // namespace a4d

@@ -1,0 +1,13 @@
+// The subcommands of a4d. Each registers its options on the CLI11 app and runs when chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace a4d::app {
+
+void add_info_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+
+}  // namespace a4d::app

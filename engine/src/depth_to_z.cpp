@@ -30,11 +30,22 @@ void DepthToZ::record(VkCommandBuffer cmd, const IdTargets& targets, double near
     if (out.size() < needed) throw Error("DepthToZ: the output buffer holds fewer than width × height floats");
     const VkDescriptorSet set = arena.allocate(pipeline_.set_layout());
     DescriptorWriter(set)
-        .sampled_image(0, sampler_, targets.depth.view(), VK_IMAGE_LAYOUT_GENERAL)
+        .sampled_image(0, sampler_, targets.depth.view(), VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)
         .buffer(1, out.handle(), 0, needed)
         .update(context_);
+    auto to_read = image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
+                                  VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                                  VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                  VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL});
+    pipeline_barrier(context_, cmd, &to_read, 1);
     const gpu::DepthToZPush push{targets.width(), targets.height(), static_cast<float>(near), 0};
     pipeline_.dispatch(cmd, set, &push, group_count(targets.width(), group_size_), group_count(targets.height(), group_size_));
+    auto back = image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                               VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL,
+                               VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL});
+    pipeline_barrier(context_, cmd, &back, 1);
     memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
                    VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);

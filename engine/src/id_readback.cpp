@@ -63,7 +63,7 @@ void IdReadback::record(VkCommandBuffer cmd, const IdTargets& targets, std::span
             copies.push_back(copy);
         }
         if (copies.empty()) continue;
-        vk.vkCmdCopyImageToBuffer(cmd, images[t]->handle(), VK_IMAGE_LAYOUT_GENERAL, staging_.handle(),
+        vk.vkCmdCopyImageToBuffer(cmd, images[t]->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging_.handle(),
                                   static_cast<std::uint32_t>(copies.size()), copies.data());
     }
     memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,

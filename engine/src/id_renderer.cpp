@@ -353,7 +353,8 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     }
     vk.vkCmdEndRendering(cmd);
 
-    // Everything to GENERAL: the one layout both copies (readback) and shaders (compute) accept.
+    // Everything to TRANSFER_SRC_OPTIMAL, the layout readback wants; GPU stages that sample a
+    // target (DepthToZ) move it to a read-only layout and back.
     const VkPipelineStageFlags2 later_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
                                               VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
     const VkAccessFlags2 later_access = VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
@@ -363,12 +364,12 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
         to_general.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                                             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                                             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                            later_reads, later_access, VK_IMAGE_LAYOUT_GENERAL}));
+                                            later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
     }
     to_general.push_back(image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
                                         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                        later_reads, later_access, VK_IMAGE_LAYOUT_GENERAL}));
+                                        later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
     pipeline_barrier(context_, cmd, to_general.data(), static_cast<std::uint32_t>(to_general.size()));
     return stats;
 }

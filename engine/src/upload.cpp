@@ -51,7 +51,7 @@ Image create_texture_rgba8(CommandRunner& runner, const std::uint8_t* rgba, std:
     const auto& vk = context.vk();
     runner.run([&](VkCommandBuffer cmd) {
         auto to_dst = image_barrier({image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                     VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                     VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
                                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL});
         pipeline_barrier(context, cmd, &to_dst, 1);
         VkBufferImageCopy copy{};

@@ -1,1 +1,18 @@
+find_package(GTest REQUIRED)
 
+add_library(a4d_test_support STATIC test_support.cpp)
+target_link_libraries(a4d_test_support PUBLIC attention4d::engine GTest::gtest)
+target_include_directories(a4d_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(a4d_test_support PUBLIC A4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One executable per test file; ctest runs each test case separately (gtest_discover_tests),
+# so a failure names its test and the suite runs in parallel on CI's two cores.
+function(a4d_engine_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE a4d_test_support a4d_oracles GTest::gtest_main ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+include(GoogleTest)
+a4d_engine_test(analytic_render_test)

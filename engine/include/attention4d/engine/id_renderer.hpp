@@ -47,7 +47,8 @@ public:
     void begin_frame();
 
     // Records one pass into `cmd`. Several passes (views, targets) may be recorded per frame.
-    // The targets end in VK_IMAGE_LAYOUT_GENERAL, visible to copies and shader reads.
+    // The targets end in VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, their writes visible to copies and
+    // shader reads.
     RenderStats record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
                        GpuProfiler* profiler = nullptr);
 

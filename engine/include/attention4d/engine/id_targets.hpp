@@ -5,7 +5,8 @@
 //   category  R8_UINT    map / object / human / ..., 0 = nothing
 //   depth     D32_SFLOAT reversed infinite depth near / z, 0 = nothing
 //   colour    R8G8B8A8_UNORM albedo (optional: key frames need it, gaze lookups do not)
-// After a render pass every target is in VK_IMAGE_LAYOUT_GENERAL, ready to copy or sample.
+// Between engine operations every target is in VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL (ready to be
+// copied); an operation that samples one moves it to a read-only layout and back.
 #pragma once
 
 #include <cstdint>

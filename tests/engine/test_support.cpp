@@ -1,0 +1,42 @@
+#include "test_support.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace a4d::test {
+
+void ValidatedTest::SetUp() {
+    ContextOptions options;
+    options.validation = true;
+    options.synchronization_validation = true;
+    options.validation_log = log_;
+    context_ = Context::create(options);
+}
+
+void ValidatedTest::TearDown() {
+    context_.reset();
+    expect_no_validation_errors(*log_);
+}
+
+void expect_no_validation_errors(const ValidationLog& log) {
+    std::printf("[validation] %u errors, %u warnings\n", log.error_count(), log.warning_count());
+    for (const auto& message : log.messages()) std::printf("[validation] %s\n", message.c_str());
+    EXPECT_EQ(log.error_count(), 0u) << "the Khronos validation layer reported errors (above)";
+}
+
+std::optional<std::string> data_dir() {
+    if (const char* env = std::getenv("A4D_DATA_DIR")) return std::string(env);
+    const std::filesystem::path beside = std::filesystem::path(A4D_SOURCE_DIR).parent_path() / "shared" / "data";
+    if (std::filesystem::exists(beside)) return beside.string();
+    return std::nullopt;
+}
+
+std::string temporary_folder(const std::string& name) {
+    const auto path = std::filesystem::temp_directory_path() / ("a4d_test_" + name + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+    return path.string();
+}
+
+}  // namespace a4d::test

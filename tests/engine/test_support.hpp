@@ -1,0 +1,48 @@
+// Shared by the engine tests: a Vulkan context with the Khronos validation layer (and its
+// synchronization validation) on, whose messages fail the test, and the location of the real
+// data in ../shared/data.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "attention4d/engine/context.hpp"
+#include "attention4d/engine/validation_log.hpp"
+
+namespace a4d::test {
+
+// A fixture whose context is created with validation on; TearDown destroys the context first
+// (the layer reports leaks while the device is destroyed) and then fails on any validation error.
+class ValidatedTest : public ::testing::Test {
+protected:
+    void SetUp() override;
+    void TearDown() override;
+    Context& context() { return *context_; }
+    // Destroys the context now (for tests that check what happens at teardown).
+    void destroy_context() { context_.reset(); }
+
+    std::shared_ptr<ValidationLog> log_ = std::make_shared<ValidationLog>();
+    std::unique_ptr<Context> context_;
+};
+
+// Checks a validation log: prints its counts, fails on any error.
+void expect_no_validation_errors(const ValidationLog& log);
+
+// The real data folder (A4D_DATA_DIR, else ../shared/data beside the source tree), or nullopt.
+std::optional<std::string> data_dir();
+// Skips the test with a message naming the missing path when the data is absent.
+#define A4D_REQUIRE_DATA(relative_path, out_path)                                                           \
+    auto out_path##_dir = ::a4d::test::data_dir();                                                          \
+    if (!out_path##_dir || !std::filesystem::exists(*out_path##_dir + "/" + (relative_path))) {             \
+        GTEST_SKIP() << "real data not found: ../shared/data/" << (relative_path)                          \
+                     << " (set A4D_DATA_DIR to the data folder to run this test)";                         \
+    }                                                                                                       \
+    const std::string out_path = *out_path##_dir + "/" + (relative_path)
+
+// A fresh, empty temporary folder for one test.
+std::string temporary_folder(const std::string& name);
+
+}  // namespace a4d::test

@@ -16,3 +16,4 @@ endfunction()
 
 include(GoogleTest)
 a4d_engine_test(analytic_render_test)
+a4d_engine_test(external_device_test)

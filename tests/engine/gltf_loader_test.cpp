@@ -1,0 +1,233 @@
+// glTF loading: the real sample models load and render, a written .glb round-trips, and damaged
+// or foreign files end in a SceneLoadError that names the file and the problem.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/error.hpp"
+#include "attention4d/engine/gltf_loader.hpp"
+#include "attention4d/engine/gltf_writer.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "embree_scene.hpp"
+#include "id_pass.h"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+void write_file(const std::string& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary);
+    out << bytes;
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Expects load_gltf to throw a SceneLoadError whose message names the file and contains `problem`.
+void expect_load_error(const std::string& path, const std::string& problem) {
+    try {
+        (void)load_gltf(path);
+        ADD_FAILURE() << path << " loaded, but should have been refused";
+    } catch (const SceneLoadError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(path), std::string::npos) << "the message does not name the file: " << message;
+        EXPECT_NE(message.find(problem), std::string::npos) << "expected '" << problem << "' in: " << message;
+        EXPECT_EQ(e.path(), path);
+    }
+}
+
+// A one-triangle .gltf with its buffer in a .bin beside it; `edit` may damage the JSON.
+std::string write_triangle_gltf(const std::string& folder, const std::string& name,
+                                const std::function<void(nlohmann::json&)>& edit) {
+    const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::uint16_t indices[3] = {0, 1, 2};
+    std::string bin(reinterpret_cast<const char*>(positions), sizeof positions);
+    bin.append(reinterpret_cast<const char*>(indices), sizeof indices);
+    write_file(folder + "/" + name + ".bin", bin);
+    nlohmann::json gltf = {
+        {"asset", {{"version", "2.0"}}},
+        {"buffers", {{{"uri", name + ".bin"}, {"byteLength", bin.size()}}}},
+        {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}, {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 6}}}},
+        {"accessors",
+         {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}},
+          {{"bufferView", 1}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}}},
+        {"meshes", {{{"name", "triangle"}, {"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
+        {"nodes", {{{"name", "the_triangle"}, {"mesh", 0}}}},
+        {"scenes", {{{"nodes", {0}}}}},
+        {"scene", 0}};
+    edit(gltf);
+    const std::string path = folder + "/" + name + ".gltf";
+    write_file(path, gltf.dump(1));
+    return path;
+}
+
+TEST(GltfLoader, ValidTriangleLoadsWithNodeNames) {
+    const std::string folder = test::temporary_folder("gltf_valid");
+    const SceneData scene = load_gltf(write_triangle_gltf(folder, "ok", [](nlohmann::json&) {}));
+    EXPECT_EQ(scene.triangle_count, 1u);
+    ASSERT_EQ(scene.nodes.size(), 1u);
+    EXPECT_EQ(scene.nodes[0].name, "the_triangle");
+    ASSERT_EQ(scene.parts.size(), 1u);
+    EXPECT_FALSE(scene.parts[0].has_uv);
+    EXPECT_TRUE(scene.texel_pages[0].per_triangle);
+}
+
+TEST(GltfLoader, TruncatedGlbIsRefused) {
+    const std::string folder = test::temporary_folder("gltf_truncated");
+    const std::string whole = folder + "/room.glb";
+    write_glb(make_demo_room(), whole);
+    const std::string bytes = read_file(whole);
+    const std::string cut = folder + "/truncated.glb";
+    write_file(cut, bytes.substr(0, bytes.size() / 2));
+    try {
+        (void)load_gltf(cut);
+        FAIL() << "a truncated .glb loaded";
+    } catch (const SceneLoadError& e) {
+        EXPECT_NE(std::string(e.what()).find(cut), std::string::npos) << e.what();
+    }
+}
+
+TEST(GltfLoader, MissingTextureFileIsNamed) {
+    const std::string folder = test::temporary_folder("gltf_missing_texture");
+    const std::string path = write_triangle_gltf(folder, "textured", [](nlohmann::json& g) {
+        g["images"] = {{{"uri", "does_not_exist.png"}}};
+        g["textures"] = {{{"source", 0}}};
+        g["materials"] = {{{"name", "m"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+        g["meshes"][0]["primitives"][0]["material"] = 0;
+    });
+    expect_load_error(path, "does_not_exist.png");
+}
+
+TEST(GltfLoader, AccessorOutOfRangeIsRefused) {
+    const std::string folder = test::temporary_folder("gltf_accessor");
+    const std::string path = write_triangle_gltf(folder, "overrun", [](nlohmann::json& g) { g["accessors"][0]["count"] = 100; });
+    expect_load_error(path, "out of range");
+}
+
+TEST(GltfLoader, IndexBeyondTheVerticesIsRefused) {
+    const std::string folder = test::temporary_folder("gltf_index");
+    const std::string path = write_triangle_gltf(folder, "bad_index", [&](nlohmann::json&) {});
+    // Rewrite the index data in the .bin so one index points past the three vertices.
+    std::string bin = read_file(folder + "/bad_index.bin");
+    const std::uint16_t bad = 7;
+    std::memcpy(&bin[38], &bad, 2);
+    write_file(folder + "/bad_index.bin", bin);
+    expect_load_error(path, "index 7");
+}
+
+TEST(GltfLoader, BufferViewPastItsBufferIsRefused) {
+    const std::string folder = test::temporary_folder("gltf_view");
+    const std::string path = write_triangle_gltf(folder, "view", [](nlohmann::json& g) { g["bufferViews"][1]["byteOffset"] = 40; });
+    try {
+        (void)load_gltf(path);
+        FAIL() << "a buffer view past its buffer loaded";
+    } catch (const SceneLoadError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+}
+
+TEST(GltfLoader, NonGltfFilesAreRefused) {
+    const std::string folder = test::temporary_folder("gltf_foreign");
+    const std::string text = folder + "/notes.glb";
+    write_file(text, "these are not the triangles you are looking for\n");
+    expect_load_error(text, "is not a glTF file");
+    const std::string json = folder + "/other.gltf";
+    write_file(json, "{\"hello\": 1}");
+    try {
+        (void)load_gltf(json);
+        FAIL() << "a JSON file without a glTF asset loaded";
+    } catch (const SceneLoadError& e) {
+        EXPECT_NE(std::string(e.what()).find(json), std::string::npos) << e.what();
+    }
+    expect_load_error(folder + "/absent.glb", "cannot be opened");
+}
+
+TEST(GltfLoader, WrittenGlbRoundTrips) {
+    const SceneData room = make_demo_room();
+    const std::string path = test::temporary_folder("gltf_roundtrip") + "/room.glb";
+    write_glb(room, path);
+    const SceneData loaded = load_gltf(path);
+    EXPECT_EQ(loaded.triangle_count, room.triangle_count);
+    EXPECT_EQ(loaded.textures.size(), room.textures.size());
+    EXPECT_EQ(loaded.texel_count, room.texel_count);
+    ASSERT_EQ(loaded.parts.size(), room.parts.size());
+    std::set<std::string> names;
+    for (const auto& node : loaded.nodes) names.insert(node.name);
+    EXPECT_TRUE(names.count("table") && names.count("poster") && names.count("floor"));
+    EXPECT_EQ(loaded.textures[0].rgba, room.textures[0].rgba);
+    for (std::size_t i = 0; i < room.vertices.size(); ++i) {
+        ASSERT_EQ(std::memcmp(loaded.vertices[i].position, room.vertices[i].position, 12), 0) << "vertex " << i;
+    }
+}
+
+// Real sample models: they load, render non-empty ID and colour images, and the primitive ids
+// agree with Embree rays through the same pixel centres (except at silhouettes).
+class RealModels : public test::ValidatedTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(RealModels, LoadAndRenderLikeEmbreeSeesThem) {
+    A4D_REQUIRE_DATA(std::string("models/") + GetParam(), path);
+    auto model = std::make_shared<SceneData>(load_gltf(path));
+    ASSERT_GT(model->triangle_count, 0u);
+    const Eigen::AlignedBox3d box = model->bounds();
+    const Eigen::Vector3d centre = box.center();
+    const double radius = 0.5 * box.diagonal().norm();
+    const PinholeIntrinsics k{300, 300, 159.5, 119.5, 0, 320, 240};
+    // Far enough that the bounding sphere fits the vertical field of view.
+    const Pose camera = look_at(centre + Eigen::Vector3d(0.35, 0.25, 1.0).normalized() * radius * 2.6, centre, {0, -1, 0});
+
+    OffscreenRenderer renderer(context());
+    DrawInstance instance;
+    instance.model = renderer.add_model(model);
+    instance.object_id = 3;
+    RenderView view;
+    view.intrinsics = k;
+    view.world_from_camera = camera;
+    view.near = radius * 0.01;
+    const IdPatch image = renderer.render_full(view, {instance}, true);
+
+    oracle::EmbreeScene embree;
+    embree.add(*model, Eigen::Isometry3d::Identity());
+    embree.commit();
+    std::size_t covered = 0, agree = 0, both = 0;
+    std::set<std::uint32_t> colours;
+    for (std::uint32_t row = 0; row < k.height; ++row) {
+        for (std::uint32_t column = 0; column < k.width; ++column) {
+            const std::size_t i = image.index(column, row);
+            if (image.object[i] == gpu::kNoId) continue;
+            ++covered;
+            EXPECT_LT(image.primitive[i], model->triangle_count);
+            EXPECT_LT(image.texel[i], model->texel_count);
+            colours.insert(image.colour[i] & 0xF0F0F0u);
+            const auto ray = embree.cast_pixel(k, camera, column, row);
+            if (!ray.hit) continue;
+            ++both;
+            agree += ray.primitive == image.primitive[i];
+        }
+    }
+    const double coverage = double(covered) / (k.width * k.height);
+    std::printf("%s: %u triangles, coverage %.1f%%, primitive ids agree with Embree on %.2f%% of %zu pixels, %zu colours\n",
+                GetParam(), model->triangle_count, 100 * coverage, 100.0 * agree / std::max<std::size_t>(both, 1), both,
+                colours.size());
+    EXPECT_GT(coverage, 0.05) << "the model covers almost nothing of the image";
+    EXPECT_GT(colours.size(), 8u) << "the colour image is flat";
+    EXPECT_GT(double(agree), 0.97 * double(both)) << "primitive ids disagree with Embree";
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, RealModels,
+                         ::testing::Values("FlightHelmet/FlightHelmet.gltf", "CesiumMan.glb", "Fox.glb",
+                                           "DepthOfFieldExample.glb"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                             std::string name = std::filesystem::path(info.param).stem().string();
+                             return name;
+                         });
+
+}  // namespace
+}  // namespace a4d

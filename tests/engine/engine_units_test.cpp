@@ -1,0 +1,232 @@
+// The engine's smaller pieces: camera conventions, parsing, the allocator, sub-rectangle
+// readback, the depth-to-z compute kernel, GPU timestamps with the Chrome trace, device report.
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "attention4d/engine/buffer.hpp"
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/chrome_trace.hpp"
+#include "attention4d/engine/compute_pipeline.hpp"
+#include "attention4d/engine/depth_to_z.hpp"
+#include "attention4d/engine/device_report.hpp"
+#include "attention4d/engine/error.hpp"
+#include "attention4d/engine/memory_allocator.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "id_pass.h"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+TEST(Camera, ProjectionMatchesPixelConvention) {
+    const PinholeIntrinsics k{520.5, 515.25, 318.7, 242.1, 0.8, 640, 480};
+    const Eigen::Matrix4d clip = clip_from_camera(k, 0.1);
+    for (const Eigen::Vector3d p : {Eigen::Vector3d(0.3, -0.2, 2.0), Eigen::Vector3d(-1.0, 0.7, 5.5), Eigen::Vector3d(0, 0, 0.1)}) {
+        const Eigen::Vector4d c = clip * p.homogeneous();
+        // Vulkan framebuffer coordinate of the point; OpenCV pixel = framebuffer - 0.5.
+        const double fx = (c.x() / c.w() + 1) * 0.5 * k.width - 0.5;
+        const double fy = (c.y() / c.w() + 1) * 0.5 * k.height - 0.5;
+        const Eigen::Vector2d pixel = project(k, p);
+        EXPECT_NEAR(fx, pixel.x(), 1e-9);
+        EXPECT_NEAR(fy, pixel.y(), 1e-9);
+        EXPECT_NEAR(depth_to_z(static_cast<float>(c.z() / c.w()), 0.1), p.z(), 1e-6 * p.z());
+        const Eigen::Vector3d back = pixel_direction(k, pixel.x(), pixel.y()) * p.z();
+        EXPECT_NEAR((back - p).norm(), 0.0, 1e-9);
+    }
+    EXPECT_FALSE(std::isfinite(depth_to_z(0.0f, 0.1)));
+}
+
+TEST(Camera, LookAtPointsTheOpticalAxisAtTheTarget) {
+    const Pose pose = look_at({1, 2, 3}, {4, 2, 7}, {0, -1, 0});
+    EXPECT_NEAR((pose.linear().col(2) - Eigen::Vector3d(3, 0, 4) / 5).norm(), 0, 1e-12);
+    EXPECT_NEAR(pose.linear().determinant(), 1.0, 1e-12);
+    EXPECT_GT(pose.linear().col(1).dot(Eigen::Vector3d(0, -1, 0)), 0.99);  // image down is world down
+}
+
+TEST(Camera, ParsingRejectsBadInputWithTheText) {
+    const Pose pose = parse_pose("1 2 3 0 0 0 2");
+    EXPECT_NEAR((pose.translation() - Eigen::Vector3d(1, 2, 3)).norm(), 0, 1e-12);
+    EXPECT_TRUE(pose.linear().isIdentity(1e-12));
+    EXPECT_THROW(parse_pose("1 2 3"), Error);
+    EXPECT_THROW(parse_pose("1 2 3 0 0 0 0"), Error);
+    EXPECT_THROW(parse_pose("1 2 3 0 0 x 1"), Error);
+    EXPECT_THROW(parse_intrinsics("500 500 320", 640, 480), Error);
+    EXPECT_THROW(parse_intrinsics("-5 500 320 240", 640, 480), Error);
+    std::uint32_t w = 0, h = 0;
+    parse_size("640x480", w, h);
+    EXPECT_EQ(w, 640u);
+    EXPECT_EQ(h, 480u);
+    EXPECT_THROW(parse_size("640*480", w, h), Error);
+    EXPECT_THROW(parse_size("0x480", w, h), Error);
+    try {
+        parse_pose("nonsense");
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("nonsense"), std::string::npos);
+    }
+}
+
+class EngineUnits : public test::ValidatedTest {};
+
+TEST_F(EngineUnits, AllocatorSubAllocatesAndCoalesces) {
+    MemoryAllocator& allocator = context().allocator();
+    const MemoryStatistics before = allocator.statistics();
+    {
+        std::vector<Buffer> buffers;
+        for (int i = 0; i < 64; ++i) {
+            buffers.emplace_back(context(), 4096 + 256 * i, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+            ASSERT_NE(buffers.back().mapped(), nullptr);
+            std::memset(buffers.back().mapped(), i, buffers.back().size());
+        }
+        // Every buffer kept its own bytes: no two sub-allocations overlap.
+        for (int i = 0; i < 64; ++i) {
+            const auto* bytes = static_cast<const std::uint8_t*>(buffers[static_cast<std::size_t>(i)].mapped());
+            for (VkDeviceSize b = 0; b < buffers[static_cast<std::size_t>(i)].size(); b += 97) ASSERT_EQ(bytes[b], i);
+        }
+        const MemoryStatistics during = allocator.statistics();
+        EXPECT_EQ(during.live_allocations - before.live_allocations, 64u);
+        EXPECT_LE(during.block_count - before.block_count, 2u) << "small buffers should share blocks";
+        // Free every other one, then allocate bigger ones that need the merged holes.
+        for (std::size_t i = 0; i < buffers.size(); i += 2) buffers[i] = Buffer();
+        for (int i = 0; i < 16; ++i) buffers.emplace_back(context(), 8192, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+    }
+    const MemoryStatistics after = allocator.statistics();
+    EXPECT_EQ(after.live_allocations, before.live_allocations);
+    // A large buffer gets a dedicated allocation.
+    Buffer large(context(), 64ull << 20, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::device_local);
+    EXPECT_EQ(allocator.statistics().dedicated_count, after.dedicated_count + 1);
+}
+
+// Renders a quad that covers only part of the image and reads rectangles inside, across the
+// border, and entirely outside it.
+TEST_F(EngineUnits, ReadbackOfSubRectanglesClipsToTheImage) {
+    OffscreenRenderer renderer(context());
+    DrawInstance quad;
+    quad.model = renderer.add_model(std::make_shared<SceneData>(make_textured_quad(10.0, 8)));  // fills the view
+    quad.object_id = 11;
+    quad.world_from_model.translation() = Eigen::Vector3d(0, 0, 2);
+    RenderView view;
+    view.intrinsics = {100, 100, 49.5, 39.5, 0, 100, 80};
+    const PixelRect rects[3] = {{10, 20, 5, 4}, {95, 75, 10, 10}, {200, 200, 3, 3}};
+    const RenderResult result = renderer.render(view, {quad}, rects);
+    ASSERT_EQ(result.patches.size(), 3u);
+    const IdPatch& inside = result.patches[0];
+    ASSERT_EQ(inside.object.size(), 20u);
+    for (std::size_t i = 0; i < 20; ++i) {
+        EXPECT_EQ(inside.object[i], 11u);
+        EXPECT_NEAR(inside.depth_z[i], 2.0, 2e-5);
+    }
+    const IdPatch& border = result.patches[1];
+    ASSERT_EQ(border.object.size(), 100u);
+    for (std::uint32_t row = 0; row < 10; ++row) {
+        for (std::uint32_t column = 0; column < 10; ++column) {
+            const bool in_image = 95 + column < 100 && 75 + row < 80;
+            EXPECT_EQ(border.object[border.index(column, row)], in_image ? 11u : gpu::kNoId) << column << "," << row;
+        }
+    }
+    for (auto id : result.patches[2].object) EXPECT_EQ(id, gpu::kNoId);
+    EXPECT_GE(result.wall_ms, 0.0);
+}
+
+TEST_F(EngineUnits, DepthToZKernelMatchesTheReadback) {
+    OffscreenRenderer renderer(context());
+    DrawInstance cube;
+    cube.model = renderer.add_model(std::make_shared<SceneData>(make_cube(0.5, true)));
+    cube.world_from_model.linear() = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    cube.world_from_model.translation() = Eigen::Vector3d(0, 0, 2.5);
+    RenderView view;
+    view.intrinsics = {120, 120, 63.5, 47.5, 0, 128, 96};
+    view.near = 0.2;
+    const IdPatch image = renderer.render_full(view, {cube}, false);
+
+    DepthToZ kernel(context(), 8);
+    DescriptorArena arena(context());
+    Buffer z(context(), 128 * 96 * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::readback);
+    renderer.runner().run([&](VkCommandBuffer cmd) { kernel.record(cmd, *renderer.targets(), view.near, z, arena); });
+    z.invalidate();
+    const auto* values = static_cast<const float*>(z.mapped());
+    int finite = 0;
+    for (std::size_t i = 0; i < image.depth_z.size(); ++i) {
+        if (std::isfinite(image.depth_z[i])) {
+            ++finite;
+            EXPECT_NEAR(values[i], image.depth_z[i], 1e-6 * image.depth_z[i]) << "pixel " << i;
+        } else {
+            EXPECT_TRUE(std::isinf(values[i])) << "pixel " << i;
+        }
+    }
+    EXPECT_GT(finite, 1000);
+}
+
+TEST_F(EngineUnits, TimestampsFeedAChromeTrace) {
+    if (!context().timestamps_supported()) GTEST_SKIP() << "the device has no timestamps";
+    CommandRunner runner(context());
+    GpuProfiler profiler(context(), 4);
+    Buffer buffer(context(), 1 << 20, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::device_local);
+    ChromeTrace trace;
+    const double submit_us = trace.now_us();
+    {
+        TraceScope cpu(&trace, "submit_and_wait");
+        VkCommandBuffer cmd = runner.begin();
+        profiler.reset(cmd);
+        {
+            GpuStage outer(&profiler, cmd, "outer");
+            GpuStage fill(&profiler, cmd, "fill");
+            context().vk().vkCmdFillBuffer(cmd, buffer.handle(), 0, VK_WHOLE_SIZE, 0x12345678u);
+        }
+        runner.submit_and_wait();
+    }
+    const auto stages = profiler.resolve();
+    ASSERT_EQ(stages.size(), 2u);
+    EXPECT_EQ(stages[0].name, "outer");
+    EXPECT_EQ(stages[1].name, "fill");
+    for (const auto& s : stages) EXPECT_GE(s.duration_ms, 0.0);
+    EXPECT_GE(stages[0].duration_ms + 1e-9, stages[1].duration_ms) << "the outer stage encloses the inner one";
+    trace.add_gpu(stages, submit_us);
+
+    const std::string path = test::temporary_folder("trace") + "/trace.json";
+    trace.write(path);
+    std::ifstream in(path);
+    const nlohmann::json parsed = nlohmann::json::parse(in);
+    ASSERT_TRUE(parsed.contains("traceEvents"));
+    int complete = 0;
+    for (const auto& event : parsed["traceEvents"]) {
+        ASSERT_TRUE(event.contains("name") && event.contains("ph") && event.contains("pid") && event.contains("tid"));
+        if (event["ph"] == "X") {
+            ++complete;
+            EXPECT_TRUE(event["ts"].is_number());
+            EXPECT_GE(event["dur"].get<double>(), 0.0);
+        }
+    }
+    EXPECT_EQ(complete, 3);  // one CPU scope and two GPU stages
+}
+
+TEST_F(EngineUnits, DeviceReportHasTheDocumentedKeys) {
+    const nlohmann::json report = nlohmann::json::parse(to_json(make_device_report(context())));
+    for (const char* key : {"deviceName", "driverName", "apiVersion", "deviceType", "subgroupSize",
+                            "maxComputeSharedMemorySize", "timestampPeriodNs", "shaderBufferFloat32AtomicAdd"}) {
+        EXPECT_TRUE(report.contains(key)) << key;
+    }
+    EXPECT_FALSE(report["deviceName"].get<std::string>().empty());
+    EXPECT_EQ(report["apiVersion"].get<std::string>().rfind("1.", 0), 0u);
+    EXPECT_TRUE(report["validation"].get<bool>());
+}
+
+TEST(DeviceSelection, UnknownSelectorListsTheDevices) {
+    ContextOptions options;
+    options.device_selector = "no-such-gpu-anywhere";
+    try {
+        auto context = Context::create(options);
+        FAIL() << "a device was chosen for a selector that names none";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("no-such-gpu-anywhere"), std::string::npos) << e.what();
+    }
+    options.device_selector = "0";
+    EXPECT_NO_THROW(Context::create(options));
+}
+
+}  // namespace
+}  // namespace a4d

@@ -1,1 +1,7 @@
 add_subdirectory(engine)
+
+# The installed CMake package works for an application outside this tree.
+add_test(NAME InstalledPackage.FindPackageAndRender
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DSCRATCH_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.cmake)
+set_tests_properties(InstalledPackage.FindPackageAndRender PROPERTIES TIMEOUT 600)

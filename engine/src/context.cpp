@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -172,7 +173,13 @@ DeviceFeatures query_supported_features(const VulkanFunctions& vk, VkPhysicalDev
     return features_from_chain(chain.features2);
 }
 
-std::unique_ptr<Context> Context::create(const ContextOptions& options) {
+std::unique_ptr<Context> Context::create(const ContextOptions& requested) {
+    // A4D_VALIDATION=1 turns validation on for any program (the CLI's tests use it).
+    ContextOptions options = requested;
+    if (const char* env = std::getenv("A4D_VALIDATION"); env && std::string(env) == "1") {
+        options.validation = true;
+        options.synchronization_validation = true;
+    }
     std::unique_ptr<Context> context(new Context());
     Context& c = *context;
     c.vk_.load_global(::vkGetInstanceProcAddr);
@@ -393,6 +400,10 @@ Context::~Context() {
     if (owns_device_ && device_) vk_.vkDestroyDevice(device_, nullptr);
     if (messenger_) vk_.vkDestroyDebugUtilsMessengerEXT(instance_, messenger_, nullptr);
     if (owns_instance_ && instance_) vk_.vkDestroyInstance(instance_, nullptr);
+    if (validation_log_ && owns_instance_) {
+        std::fprintf(stderr, "[validation] %u errors, %u warnings\n", validation_log_->error_count(),
+                     validation_log_->warning_count());
+    }
 }
 
 }  // namespace a4d

@@ -72,7 +72,8 @@ struct ExternalDevice {
 
 class Context {
 public:
-    // Creates an instance and a device of our own. Throws a4d::Error when no usable device exists
+    // Creates an instance and a device of our own. A4D_VALIDATION=1 in the environment turns on
+    // validation (with synchronization validation) whatever the options say. Throws a4d::Error when no usable device exists
     // (the message lists every device seen and why it was passed over).
     static std::unique_ptr<Context> create(const ContextOptions& options = {});
     // Runs on a device the host application created; throws a4d::Error naming the missing

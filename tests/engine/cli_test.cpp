@@ -1,0 +1,104 @@
+// The a4d command line as a user runs it, with the validation layer on (A4D_VALIDATION=1):
+// info, render, bench, and bad input that must end in a clear error, never a crash.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+struct CliRun {
+    int exit_code = -1;
+    std::string output;  // stdout and stderr together
+};
+
+CliRun run_a4d(const std::string& arguments) {
+    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' " + arguments + " 2>&1";
+    CliRun result;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 4096> buffer{};
+    while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+    const int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+// Every program run with A4D_VALIDATION=1 ends with "[validation] N errors, M warnings".
+void expect_validation_clean(const CliRun& r) {
+    EXPECT_NE(r.output.find("[validation] 0 errors"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("[vulkan validation]"), std::string::npos) << r.output;
+}
+
+// The JSON part of an output: from the first line that opens a JSON value to the last that closes it.
+nlohmann::json json_of(const std::string& output, char open, char close) {
+    const auto begin = output.find(std::string("\n") + open) == std::string::npos ? output.find(open)
+                                                                                 : output.find(std::string("\n") + open) + 1;
+    const auto end = output.rfind(close);
+    return nlohmann::json::parse(output.substr(begin, end - begin + 1));
+}
+
+TEST(Cli, InfoJsonNamesTheDevice) {
+    const CliRun r = run_a4d("info --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json info = json_of(r.output, '{', '}');
+    for (const char* key : {"deviceName", "driverName", "apiVersion", "deviceType"}) EXPECT_TRUE(info.contains(key)) << key;
+    EXPECT_FALSE(info["deviceName"].get<std::string>().empty());
+    expect_validation_clean(r);
+}
+
+TEST(Cli, RenderWritesEveryPicture) {
+    const std::string out = test::temporary_folder("cli_render");
+    const CliRun r = run_a4d("render --map demo --pose \"0.6 1.6 0.6 0 0 0 1\" --intrinsics \"400 400 159.5 119.5\" --size 320x240 --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* name : {"colour.png", "texel_id.png", "object_id.png", "primitive_id.png", "category.png", "depth.png"}) {
+        EXPECT_GT(std::filesystem::file_size(out + "/" + name), 100u) << name;
+    }
+    expect_validation_clean(r);
+}
+
+TEST(Cli, BadInputEndsInAClearError) {
+    const std::string out = test::temporary_folder("cli_bad");
+    CliRun r = run_a4d("render --map /nonexistent/map.glb --pose \"0 0 0 0 0 0 1\" --intrinsics \"400 400 160 120\" --out " + out);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("/nonexistent/map.glb"), std::string::npos) << r.output;
+    r = run_a4d("render --map demo --pose \"0 0 0\" --intrinsics \"400 400 160 120\" --out " + out);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("tx ty tz qx qy qz qw"), std::string::npos) << r.output;
+    r = run_a4d("render --map demo --pose \"0 0 0 0 0 0 1\" --intrinsics \"400 400 160 120\" --size big --out " + out);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("640x480"), std::string::npos) << r.output;
+    r = run_a4d("bench no_such_stage");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("no_such_stage"), std::string::npos) << r.output;
+}
+
+// The harness itself, on small cases (timing is never asserted: machines here are noisy).
+TEST(Cli, BenchRenderReportsItsRecords) {
+    const CliRun r = run_a4d("bench render --json --quick --iterations 1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json records = json_of(r.output, '[', ']');
+    ASSERT_TRUE(records.is_array());
+    std::set<std::string> seen;
+    for (const auto& record : records) {
+        for (const char* key : {"stage", "case", "metric", "value", "unit"}) ASSERT_TRUE(record.contains(key)) << record.dump();
+        EXPECT_EQ(record["stage"], "render");
+        EXPECT_GT(record["value"].get<double>(), 0.0) << record.dump();
+        seen.insert(record["case"].get<std::string>() + "/" + record["metric"].get<std::string>());
+    }
+    for (const char* expected : {"bundled_640x480/gpu_ms", "bundled_640x480/wall_ms", "bundled_640x480/speedup_vs_embree",
+                                 "tri_10k_640x480/wall_ms"}) {
+        EXPECT_TRUE(seen.count(expected)) << expected;
+    }
+    expect_validation_clean(r);
+}
+
+}  // namespace
+}  // namespace a4d

@@ -1,0 +1,24 @@
+# ctest -P script: installs the built project into a scratch prefix, then configures, builds and
+# runs tests/install/consumer against it with find_package(attention4d).
+# Inputs: BUILD_DIR, SOURCE_DIR, SCRATCH_DIR.
+file(REMOVE_RECURSE ${SCRATCH_DIR})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${SCRATCH_DIR}/prefix
+                RESULT_VARIABLE result OUTPUT_QUIET)
+if(result)
+  message(FATAL_ERROR "cmake --install failed: ${result}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${SCRATCH_DIR}/build -G Ninja
+                        -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${SCRATCH_DIR}/prefix
+                RESULT_VARIABLE result)
+if(result)
+  message(FATAL_ERROR "configuring the consumer against the installed package failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${SCRATCH_DIR}/build RESULT_VARIABLE result)
+if(result)
+  message(FATAL_ERROR "building the consumer failed")
+endif()
+execute_process(COMMAND ${SCRATCH_DIR}/build/consumer RESULT_VARIABLE result OUTPUT_VARIABLE output)
+message(STATUS "${output}")
+if(result)
+  message(FATAL_ERROR "the consumer did not see its object: ${output}")
+endif()

@@ -12,7 +12,7 @@ namespace a4d::app {
 
 namespace {
 struct RenderOptions {
-    std::string map, pose, intrinsics, size = "640x480", out;
+    std::string map, pose, intrinsics, size = "640x480", out, trace;
     double near = 0.05;
 };
 }  // namespace
@@ -26,6 +26,7 @@ void add_render_command(CLI::App& app) {
     command->add_option("--size", o->size, "image size WxH")->capture_default_str();
     command->add_option("--near", o->near, "near plane in metres")->capture_default_str();
     command->add_option("--out", o->out, "output folder")->required();
+    command->add_option("--trace", o->trace, "also write a Chrome trace (JSON) of the CPU and GPU stages");
     command->callback([o] {
         std::uint32_t width = 0, height = 0;
         parse_size(o->size, width, height);
@@ -33,14 +34,27 @@ void add_render_command(CLI::App& app) {
         view.intrinsics = parse_intrinsics(o->intrinsics, width, height);
         view.world_from_camera = parse_pose(o->pose);
         view.near = o->near;
-        auto map = load_map(o->map);
+        ChromeTrace trace;
+        std::shared_ptr<const SceneData> map;
+        {
+            TraceScope load(&trace, "load map");
+            map = load_map(o->map);
+        }
         auto context = Context::create();
         OffscreenRenderer renderer(*context);
+        renderer.set_trace(&trace);
         DrawInstance instance;
-        instance.model = renderer.add_model(map);
+        {
+            TraceScope upload(&trace, "upload map");
+            instance.model = renderer.add_model(map);
+        }
         instance.object_id = 0;
         const IdPatch image = renderer.render_full(view, {instance}, true);
-        write_id_pictures(image, o->out);
+        {
+            TraceScope pictures(&trace, "write PNGs");
+            write_id_pictures(image, o->out);
+        }
+        if (!o->trace.empty()) trace.write(o->trace);
         std::size_t covered = 0;
         for (auto id : image.object) covered += id != 0xFFFFFFFFu;
         std::printf("wrote %s/{colour,texel_id,object_id,primitive_id,category,depth}.png (%ux%u, %.1f%% of pixels hit the map)\n",

@@ -32,12 +32,18 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
     const PixelRect patch{316, 236, 9, 9};
     const PixelRect whole{0, 0, k.width, k.height};
 
-    std::vector<double> gpu, wall, wall_full;
+    RenderView tile_view = view;
+    tile_view.intrinsics = crop(k, 304, 224, 32, 32);
+    const PixelRect tile{0, 0, 32, 32};
+
+    std::vector<double> gpu, wall, wall_full, wall_tile;
     RenderStats stats;
     for (int i = 0; i < options.warmup + options.iterations; ++i) {
         const RenderResult r = renderer.render(view, draws, {&patch, 1});
         const RenderResult full = renderer.render(view, draws, {&whole, 1});
+        const RenderResult windowed = renderer.render(tile_view, draws, {&tile, 1});
         if (i < options.warmup) continue;
+        wall_tile.push_back(windowed.wall_ms);
         if (r.gpu_ms >= 0) gpu.push_back(r.gpu_ms);
         wall.push_back(r.wall_ms);
         wall_full.push_back(full.wall_ms);
@@ -64,6 +70,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
     if (!gpu.empty()) add("gpu_ms", median(gpu), "ms");
     add("wall_ms", median(wall), "ms");
     add("wall_full_readback_ms", median(wall_full), "ms");
+    add("tile32_wall_ms", median(wall_tile), "ms");
     add("embree_ms", median(embree_ms), "ms");
     add("speedup_vs_embree", median(embree_ms) / median(wall_full), "x");
     add("triangles_drawn", double(stats.triangles_drawn), "triangles");

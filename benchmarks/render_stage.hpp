@@ -3,6 +3,8 @@
 //   gpu_ms              the pass on the GPU (timestamps)
 //   wall_ms             render + readback of a 9×9 gaze patch, submit to results on the CPU
 //   wall_full_readback_ms  render + readback of every target, whole image
+//   tile32_wall_ms      render + readback of only a 32×32 window around the centre (cropped
+//                       intrinsics): what one gaze lookup costs when it renders just its tile
 //   embree_ms           baseline: Embree casting one ray per pixel (1 thread), same view
 //   speedup_vs_embree   embree_ms / wall_full_readback_ms (both give a whole primitive-id image)
 #pragma once

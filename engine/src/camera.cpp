@@ -26,6 +26,15 @@ Eigen::Matrix4d clip_from_camera(const PinholeIntrinsics& k, double near) {
     return m;
 }
 
+PinholeIntrinsics crop(const PinholeIntrinsics& k, std::int32_t x, std::int32_t y, std::uint32_t width, std::uint32_t height) {
+    PinholeIntrinsics out = k;
+    out.cx = k.cx - x;
+    out.cy = k.cy - y;
+    out.width = width;
+    out.height = height;
+    return out;
+}
+
 double depth_to_z(float stored_depth, double near) {
     if (stored_depth <= 0.0f) return INFINITY;
     return near / static_cast<double>(stored_depth);

@@ -13,6 +13,8 @@ OffscreenRenderer::OffscreenRenderer(Context& context)
 RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects,
                                        bool with_colour) {
     const auto start = std::chrono::steady_clock::now();
+    TraceScope span(trace_, "render " + std::to_string(view.intrinsics.width) + "x" + std::to_string(view.intrinsics.height));
+    const double submit_us = trace_ ? trace_->now_us() : 0.0;
     const bool need_colour = with_colour || view.colour;
     if (!targets_ || targets_->width() != view.intrinsics.width || targets_->height() != view.intrinsics.height ||
         (need_colour && !targets_->has_colour())) {
@@ -28,6 +30,7 @@ RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& d
     if (!rects.empty()) readback_.record(cmd, *targets_, rects, with_colour);
     runner_.submit_and_wait();
     const auto times = profiler_.resolve();
+    if (trace_) trace_->add_gpu(times, submit_us);
     if (!times.empty()) result.gpu_ms = times.front().duration_ms;
     if (!rects.empty()) result.patches = readback_.results(view.near);
     result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

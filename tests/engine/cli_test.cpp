@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
@@ -56,11 +57,17 @@ TEST(Cli, InfoJsonNamesTheDevice) {
 
 TEST(Cli, RenderWritesEveryPicture) {
     const std::string out = test::temporary_folder("cli_render");
-    const CliRun r = run_a4d("render --map demo --pose \"0.6 1.6 0.6 0 0 0 1\" --intrinsics \"400 400 159.5 119.5\" --size 320x240 --out " + out);
+    const CliRun r = run_a4d("render --map demo --pose \"0.6 1.6 0.6 0 0 0 1\" --intrinsics \"400 400 159.5 119.5\" --size 320x240 --out " + out +
+                             " --trace " + out + "/trace.json");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* name : {"colour.png", "texel_id.png", "object_id.png", "primitive_id.png", "category.png", "depth.png"}) {
         EXPECT_GT(std::filesystem::file_size(out + "/" + name), 100u) << name;
     }
+    std::ifstream trace_file(out + "/trace.json");
+    const nlohmann::json trace = nlohmann::json::parse(trace_file);
+    std::set<std::string> names;
+    for (const auto& event : trace["traceEvents"]) names.insert(event["name"].get<std::string>());
+    EXPECT_TRUE(names.count("id_pass") && names.count("load map") && names.count("write PNGs")) << trace.dump();
     expect_validation_clean(r);
 }
 

@@ -132,6 +132,33 @@ TEST_F(EngineUnits, ReadbackOfSubRectanglesClipsToTheImage) {
     EXPECT_GE(result.wall_ms, 0.0);
 }
 
+// A window rendered with cropped intrinsics is the same pixels as that window of the full frame.
+TEST_F(EngineUnits, CroppedViewMatchesTheFullFrame) {
+    OffscreenRenderer renderer(context());
+    DrawInstance room;
+    room.model = renderer.add_model(std::make_shared<SceneData>(make_demo_room()));
+    RenderView full;
+    full.intrinsics = {200, 200, 159.5, 119.5, 0, 320, 240};
+    full.world_from_camera = look_at({0.6, 1.6, 0.6}, {2.0, 0.8, 3.0}, {0, -1, 0});
+    const IdPatch frame = renderer.render_full(full, {room}, false);
+    const PixelRect window{141, 97, 33, 21};
+    RenderView cropped = full;
+    cropped.intrinsics = crop(full.intrinsics, window.x, window.y, window.width, window.height);
+    const IdPatch tile = renderer.render_full(cropped, {room}, false);
+    std::size_t same = 0;
+    for (std::uint32_t row = 0; row < window.height; ++row) {
+        for (std::uint32_t column = 0; column < window.width; ++column) {
+            const std::size_t a = tile.index(column, row);
+            const std::size_t b = frame.index(window.x + column, window.y + row);
+            if (tile.primitive[a] != frame.primitive[b] || tile.texel[a] != frame.texel[b]) continue;
+            ++same;
+            EXPECT_NEAR(tile.depth_z[a], frame.depth_z[b], 1e-5 * frame.depth_z[b]);
+        }
+    }
+    // Rasterization is exact up to how the two viewports round at triangle edges.
+    EXPECT_GE(same, tile.primitive.size() * 995 / 1000) << same << " of " << tile.primitive.size();
+}
+
 TEST_F(EngineUnits, DepthToZKernelMatchesTheReadback) {
     OffscreenRenderer renderer(context());
     DrawInstance cube;

@@ -24,6 +24,12 @@ using Pose = Eigen::Isometry3d;  // world_from_camera
 // Vulkan clip space from the camera frame (reversed infinite depth, near plane `near`).
 Eigen::Matrix4d clip_from_camera(const PinholeIntrinsics& intrinsics, double near);
 
+// The intrinsics of a window of the image: pixel (i, j) of the window is pixel (x + i, y + j) of
+// the full image. Rendering a small window around a gaze point costs a fraction of the full frame
+// (the cost of a CPU driver is per pixel filled and per triangle in view, both of which shrink).
+PinholeIntrinsics crop(const PinholeIntrinsics& intrinsics, std::int32_t x, std::int32_t y, std::uint32_t width,
+                       std::uint32_t height);
+
 // Camera-frame depth z of a stored depth value (0 → +infinity: nothing was drawn).
 double depth_to_z(float stored_depth, double near);
 

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "attention4d/engine/chrome_trace.hpp"
 #include "attention4d/engine/command_runner.hpp"
 #include "attention4d/engine/gpu_profiler.hpp"
 #include "attention4d/engine/gpu_scene.hpp"
@@ -36,6 +37,9 @@ public:
     // Renders and reads back the whole image (for pictures and tests).
     IdPatch render_full(const RenderView& view, const DrawList& draws, bool with_colour = true);
 
+    // Each render adds its CPU span and its GPU stages to the trace (null: no tracing).
+    void set_trace(ChromeTrace* trace) { trace_ = trace; }
+
     // The targets of the last render (for further GPU work such as DepthToZ).
     IdTargets* targets() { return targets_.get(); }
     CommandRunner& runner() { return runner_; }
@@ -48,6 +52,7 @@ private:
     IdReadback readback_;
     GpuProfiler profiler_;
     std::unique_ptr<IdTargets> targets_;
+    ChromeTrace* trace_ = nullptr;
 };
 
 }  // namespace a4d

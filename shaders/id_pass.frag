@@ -18,7 +18,7 @@ layout(location = 4) out vec4 out_colour;
 
 void main() {
     DrawData d = draws[in_draw];
-    uint triangle = uint(gl_PrimitiveID);
+    uint triangle = pc.first_triangle + uint(gl_PrimitiveID);  // within the part
     if ((d.flags & kDrawPerTriangleTexels) != 0u) {
         out_texel = d.texel_base + triangle;
     } else {

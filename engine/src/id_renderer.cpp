@@ -209,16 +209,19 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     const Eigen::Matrix4d clip_from_world =
         clip_from_camera(view.intrinsics, view.near) * view.world_from_camera.inverse().matrix();
 
-    // Group visible (instance, part) pairs by part so each part is one instanced draw.
+    // One draw per visible cluster of each part, instanced over the part's visible instances: a
+    // cluster is drawn when it is in view for any of them (conservative for instancing).
     struct Batch {
         ModelHandle model;
         std::uint32_t part;
+        std::uint32_t cluster;
         std::uint32_t first_draw;
-        std::uint32_t count;
+        std::uint32_t instance_count;
         std::uint32_t texture_index;
     };
     std::vector<gpu::DrawData> draw_data;
     std::vector<Batch> batches;
+    std::vector<Eigen::Matrix4d> clip_from_visible;  // per visible instance of the current part
     for (ModelHandle handle = 0; handle < scene_.model_count(); ++handle) {
         const GpuModel& model = scene_.model(handle);
         const SceneData& data = *model.data;
@@ -228,11 +231,13 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
             const std::uint32_t texture_index = material && material->base_color_texture >= 0 && part.has_uv
                                                     ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
                                                     : gpu::kNoTexture;
-            Batch batch{handle, p, static_cast<std::uint32_t>(draw_data.size()), 0, texture_index};
+            const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
+            clip_from_visible.clear();
             for (const DrawInstance& instance : draws) {
                 if (instance.model != handle) continue;
                 const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
-                if (view.cull && outside_view(clip_from_world * world_from_part, part.bounds)) {
+                const Eigen::Matrix4d clip_from_part = clip_from_world * world_from_part;
+                if (view.cull && outside_view(clip_from_part, part.bounds)) {
                     ++stats.parts_culled;
                     continue;
                 }
@@ -250,11 +255,24 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
                 d.texel_height = page.height;
                 d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
                 draw_data.push_back(d);
-                ++batch.count;
+                clip_from_visible.push_back(clip_from_part);
                 ++stats.parts_drawn;
-                stats.triangles_drawn += part.index_count / 3;
             }
-            if (batch.count) batches.push_back(batch);
+            if (clip_from_visible.empty()) continue;
+            const auto instance_count = static_cast<std::uint32_t>(clip_from_visible.size());
+            for (std::uint32_t c = 0; c < part.clusters.size(); ++c) {
+                const Cluster& cluster = part.clusters[c];
+                // A part of one cluster was already tested through the part's bounds.
+                const bool visible = !view.cull || part.clusters.size() == 1 ||
+                                     std::any_of(clip_from_visible.begin(), clip_from_visible.end(),
+                                                 [&](const Eigen::Matrix4d& m) { return !outside_view(m, cluster.bounds); });
+                if (!visible) {
+                    ++stats.clusters_culled;
+                    continue;
+                }
+                batches.push_back({handle, p, c, first_draw, instance_count, texture_index});
+                stats.triangles_drawn += std::uint64_t(cluster.triangle_count) * instance_count;
+            }
         }
     }
 
@@ -327,6 +345,7 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     const VkDescriptorSet sets[2] = {draw_set, scene_.texture_set(gpu::kNoTexture)};
     vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 2, sets, 0, nullptr);
     gpu::IdPassPush push{to_gpu(clip_from_world), gpu::kNoTexture, 0, 0, 0};
+    constexpr std::uint32_t kFirstTriangleOffset = offsetof(gpu::IdPassPush, first_triangle);
     constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, 0, sizeof(push), &push);
 
@@ -348,7 +367,14 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
             vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 1, 1, &texture, 0, nullptr);
         }
         const Part& part = model.data->parts[batch.part];
-        vk.vkCmdDrawIndexed(cmd, part.index_count, batch.count, part.first_index, part.vertex_offset, batch.first_draw);
+        const Cluster& cluster = part.clusters[batch.cluster];
+        if (cluster.first_triangle != push.first_triangle) {
+            push.first_triangle = cluster.first_triangle;
+            vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, kFirstTriangleOffset, sizeof(std::uint32_t),
+                                  &push.first_triangle);
+        }
+        vk.vkCmdDrawIndexed(cmd, cluster.triangle_count * 3, batch.instance_count, part.first_index + cluster.first_triangle * 3,
+                            part.vertex_offset, batch.first_draw);
         ++stats.draw_calls;
     }
     vk.vkCmdEndRendering(cmd);

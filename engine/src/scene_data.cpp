@@ -37,16 +37,26 @@ bool SceneData::triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3],
     return true;
 }
 
-void finalize_parts(SceneData& scene) {
+void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles) {
+    cluster_triangles = std::max<std::uint32_t>(1, cluster_triangles);
     std::uint64_t triangles = 0;
     for (Part& part : scene.parts) {
         part.triangle_offset = static_cast<std::uint32_t>(triangles);
-        triangles += part.index_count / 3;
+        const std::uint32_t part_triangles = part.index_count / 3;
+        triangles += part_triangles;
         part.bounds.setEmpty();
-        for (std::uint32_t i = 0; i < part.index_count; ++i) {
-            const std::uint32_t index = scene.indices[part.first_index + i] + static_cast<std::uint32_t>(part.vertex_offset);
-            const float* p = scene.vertices[index].position;
-            part.bounds.extend(Eigen::Vector3d(p[0], p[1], p[2]));
+        part.clusters.clear();
+        for (std::uint32_t first = 0; first < part_triangles; first += cluster_triangles) {
+            Cluster cluster;
+            cluster.first_triangle = first;
+            cluster.triangle_count = std::min(cluster_triangles, part_triangles - first);
+            for (std::uint32_t i = first * 3; i < (first + cluster.triangle_count) * 3; ++i) {
+                const std::uint32_t index = scene.indices[part.first_index + i] + static_cast<std::uint32_t>(part.vertex_offset);
+                const float* p = scene.vertices[index].position;
+                cluster.bounds.extend(Eigen::Vector3d(p[0], p[1], p[2]));
+            }
+            part.bounds.extend(cluster.bounds);
+            part.clusters.push_back(cluster);
         }
     }
     if (triangles > std::numeric_limits<std::uint32_t>::max()) {

@@ -27,7 +27,7 @@ struct DrawData {
     vec4 base_color_factor;
     uint object_id;          // 32-bit instance id written to the object target
     uint category;           // written to the R8 category target
-    uint triangle_offset;    // primitive id = triangle_offset + gl_PrimitiveID
+    uint triangle_offset;    // primitive id = triangle_offset + IdPassPush.first_triangle + gl_PrimitiveID
     uint part_index;         // the part of the model (a glTF primitive placed by a node)
     uint texel_base;         // first texel id of this part's ID-texture page
     uint texel_width;        // page size in texels (for per-triangle pages: triangle count, 1)
@@ -40,7 +40,9 @@ struct IdPassPush {
     // Per draw call (every instance of one draw shares the part and so the material); the
     // texture itself is bound as set 1 for the draw.
     uint texture_index;      // scene-wide texture index, or kNoTexture (then the texture is not sampled)
-    uint pad0;
+    // The draw covers one cluster of a part; gl_PrimitiveID restarts at each draw, so this is the
+    // index of the cluster's first triangle within the part.
+    uint first_triangle;
     uint pad1;
     uint pad2;
 };

@@ -172,6 +172,42 @@ TEST_F(AnalyticRender, InstancesOfOneModelKeepTheirOwnIds) {
     EXPECT_EQ(c.mismatched_depth, 0);
 }
 
+// A mesh of several clusters: each draw restarts gl_PrimitiveID, so the ids must still count
+// across the whole part; the full frame and a cropped window (which culls clusters) both agree.
+TEST_F(AnalyticRender, ClusteredMeshKeepsModelWideTriangleIds) {
+    auto sphere = std::make_shared<SceneData>(make_sphere_mesh(6000, 1.0));
+    ASSERT_GT(sphere->parts[0].clusters.size(), 4u);
+    Placed placed{sphere, {}};
+    placed.instance.object_id = 77;
+    placed.instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 3.0);
+    const PinholeIntrinsics k{260, 260, 159.5, 119.5, 0, 320, 240};
+    const Comparison c = compare({placed}, k, Pose::Identity(), 4);
+    EXPECT_GT(c.checked, 1500);
+    EXPECT_EQ(c.mismatched_ids, 0);
+    EXPECT_EQ(c.mismatched_depth, 0);
+    const Comparison window = compare({placed}, crop(k, 190, 60, 48, 40), Pose::Identity(), 1);
+    EXPECT_GT(window.checked, 800);
+    EXPECT_EQ(window.mismatched_ids, 0);
+    EXPECT_EQ(window.mismatched_depth, 0);
+}
+
+TEST_F(AnalyticRender, CroppedWindowCullsClustersOutsideIt) {
+    auto sphere = std::make_shared<SceneData>(make_sphere_mesh(20000, 1.0));
+    OffscreenRenderer renderer(context());
+    DrawInstance instance;
+    instance.model = renderer.add_model(sphere);
+    instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 3.0);
+    RenderView full;
+    full.intrinsics = {260, 260, 159.5, 119.5, 0, 320, 240};
+    const RenderResult whole = renderer.render(full, {instance});
+    RenderView window = full;
+    window.intrinsics = crop(full.intrinsics, 200, 100, 16, 16);
+    const RenderResult tile = renderer.render(window, {instance});
+    EXPECT_EQ(whole.stats.clusters_culled, 0u);
+    EXPECT_GT(tile.stats.clusters_culled, sphere->parts[0].clusters.size() / 2);
+    EXPECT_LT(tile.stats.triangles_drawn, whole.stats.triangles_drawn / 2);
+}
+
 TEST_F(AnalyticRender, ColourTargetSamplesTheBaseColourTexture) {
     auto quad = std::make_shared<SceneData>(make_textured_quad(1.0, 64));
     OffscreenRenderer renderer(context());

@@ -1,7 +1,8 @@
 // The ID render pass: one dynamic-rendering pass with multiple render targets that draws every
 // instance of a draw list (map, rigid objects, people) with per-instance transforms, ids and
-// categories. Parts whose bounds are outside the view are culled on the CPU first: on a CPU
-// driver the cost is per triangle submitted, so culling is the lever (docs/lavapipe.md).
+// categories. Parts, and clusters of large parts, whose bounds are outside the view are culled on
+// the CPU first: on a CPU driver the cost is per triangle submitted and per pixel filled, so
+// culling (and small views, see crop()) is the lever (docs/lavapipe.md).
 #pragma once
 
 #include <cstdint>
@@ -31,7 +32,8 @@ struct RenderView {
 struct RenderStats {
     std::uint32_t draw_calls = 0;
     std::uint32_t parts_drawn = 0;
-    std::uint32_t parts_culled = 0;
+    std::uint32_t parts_culled = 0;     // (instance, part) pairs outside the view
+    std::uint32_t clusters_culled = 0;  // clusters of drawn parts outside the view
     std::uint64_t triangles_drawn = 0;
 };
 

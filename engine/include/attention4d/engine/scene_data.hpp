@@ -41,6 +41,14 @@ struct TexelPage {
     bool per_triangle = false;
 };
 
+// A run of a part's triangles with its own bounds, so the renderer can cull pieces of a large
+// mesh (a 1M-triangle map seen through a 32×32 gaze window draws only the clusters in view).
+struct Cluster {
+    std::uint32_t first_triangle = 0;  // within the part
+    std::uint32_t triangle_count = 0;
+    Eigen::AlignedBox3d bounds;        // in part coordinates
+};
+
 struct Part {
     std::uint32_t first_index = 0;   // into SceneData::indices
     std::uint32_t index_count = 0;   // a multiple of 3 (triangle lists only)
@@ -53,6 +61,7 @@ struct Part {
     bool has_uv = false;
     Eigen::Matrix4d model_from_part = Eigen::Matrix4d::Identity();  // the node's world transform
     Eigen::AlignedBox3d bounds;  // of the part's vertices, in part coordinates
+    std::vector<Cluster> clusters;  // consecutive runs of triangles covering the part
 };
 
 struct Node {
@@ -87,7 +96,9 @@ struct SceneData {
 // ids would not fit in 32 bits.
 void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size = 512, std::uint32_t max_page_size = 4096);
 
-// Fills Part::bounds and triangle offsets from the vertex/index data (after parts are listed).
-void finalize_parts(SceneData& scene);
+// Fills Part::bounds, clusters and triangle offsets from the vertex/index data (after parts are
+// listed). Clusters are runs of `cluster_triangles` consecutive triangles: index order in real
+// meshes is spatially coherent enough for that to cull well.
+void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles = 1024);
 
 }  // namespace a4d

@@ -7,6 +7,7 @@ add_library(attention4d_engine STATIC
   src/compute_pipeline.cpp
   src/context.cpp
   src/depth_to_z.cpp
+  src/descriptors.cpp
   src/device_report.cpp
   src/error.cpp
   src/gltf_loader.cpp

@@ -27,24 +27,12 @@ GpuScene::GpuScene(Context& context, CommandRunner& runner, std::uint32_t max_te
     }
     vk_check(vk.vkCreateSampler(context.device(), &sampler_info, nullptr, &sampler_), "vkCreateSampler");
 
-    VkDescriptorSetLayoutBinding binding{};
-    binding.binding = 0;
-    binding.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    binding.descriptorCount = 1;
-    binding.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
-    VkDescriptorSetLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    layout_info.bindingCount = 1;
-    layout_info.pBindings = &binding;
-    vk_check(vk.vkCreateDescriptorSetLayout(context.device(), &layout_info, nullptr, &texture_layout_),
-             "vkCreateDescriptorSetLayout (textures)");
+    const DescriptorBinding binding{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+    texture_layout_ = create_descriptor_set_layout(context, {&binding, 1},
+                                                   VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT, "textures");
 
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, max_textures_ + 1};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = max_textures_ + 1;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &size;
-    vk_check(vk.vkCreateDescriptorPool(context.device(), &pool_info, nullptr, &texture_pool_), "vkCreateDescriptorPool");
-
+    // Never reset: the sets live as long as their textures.
+    texture_sets_arena_ = std::make_unique<DescriptorArena>(context, max_textures_ + 1);
     const std::uint8_t white[4] = {255, 255, 255, 255};
     placeholder_ = create_texture_rgba8(runner_, white, 1, 1, false);
     placeholder_set_ = make_set(placeholder_);
@@ -52,26 +40,13 @@ GpuScene::GpuScene(Context& context, CommandRunner& runner, std::uint32_t max_te
 
 GpuScene::~GpuScene() {
     const auto& vk = context_.vk();
-    vk.vkDestroyDescriptorPool(context_.device(), texture_pool_, nullptr);
     vk.vkDestroyDescriptorSetLayout(context_.device(), texture_layout_, nullptr);
     vk.vkDestroySampler(context_.device(), sampler_, nullptr);
 }
 
 VkDescriptorSet GpuScene::make_set(const Image& image) {
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = texture_pool_;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &texture_layout_;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    vk_check(context_.vk().vkAllocateDescriptorSets(context_.device(), &alloc, &set), "vkAllocateDescriptorSets (texture)");
-    const VkDescriptorImageInfo info{sampler_, image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set;
-    write.dstBinding = 0;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    write.pImageInfo = &info;
-    context_.vk().vkUpdateDescriptorSets(context_.device(), 1, &write, 0, nullptr);
+    const VkDescriptorSet set = texture_sets_arena_->allocate(texture_layout_);
+    DescriptorWriter(set).sampled_image(0, sampler_, image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL).update(context_);
     return set;
 }
 

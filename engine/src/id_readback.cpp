@@ -21,7 +21,9 @@ constexpr std::uint32_t kTexelSize[6] = {4, 4, 4, 1, 4, 4};
 IdReadback::IdReadback(Context& context) : context_(context) {}
 
 void IdReadback::record(VkCommandBuffer cmd, const IdTargets& targets, std::span<const PixelRect> rects, bool with_colour) {
-    if (with_colour && !targets.has_colour()) throw Error("IdReadback: colour requested but the targets have none");
+    if (with_colour && !targets.colour_written) {
+        throw Error("IdReadback: colour requested but the last pass did not write it (RenderView::colour was off)");
+    }
     with_colour_ = with_colour;
     regions_.clear();
     VkDeviceSize total = 0;

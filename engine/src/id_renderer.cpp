@@ -51,18 +51,12 @@ bool outside_view(const Eigen::Matrix4d& clip_from_part, const Eigen::AlignedBox
 
 }  // namespace
 
-IdRenderer::IdRenderer(Context& context, GpuScene& scene) : context_(context), scene_(scene) {
+IdRenderer::IdRenderer(Context& context, GpuScene& scene)
+    : context_(context), scene_(scene), frame_sets_(context, kFrameDescriptorSets) {
     const auto& vk = context.vk();
-    VkDescriptorSetLayoutBinding binding{};
-    binding.binding = 0;
-    binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    binding.descriptorCount = 1;
-    binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    VkDescriptorSetLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    layout_info.bindingCount = 1;
-    layout_info.pBindings = &binding;
-    vk_check(vk.vkCreateDescriptorSetLayout(context.device(), &layout_info, nullptr, &draw_layout_),
-             "vkCreateDescriptorSetLayout (draws)");
+    const DescriptorBinding binding{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    draw_layout_ = create_descriptor_set_layout(context, {&binding, 1}, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                                                "draws");
 
     const VkDescriptorSetLayout sets[2] = {draw_layout_, scene.texture_set_layout()};
     VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::IdPassPush)};
@@ -73,20 +67,12 @@ IdRenderer::IdRenderer(Context& context, GpuScene& scene) : context_(context), s
     pipeline_layout_info.pPushConstantRanges = &push;
     vk_check(vk.vkCreatePipelineLayout(context.device(), &pipeline_layout_info, nullptr, &pipeline_layout_),
              "vkCreatePipelineLayout (ID pass)");
-
-    VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kFrameDescriptorSets};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = kFrameDescriptorSets;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &pool_size;
-    vk_check(vk.vkCreateDescriptorPool(context.device(), &pool_info, nullptr, &frame_pool_), "vkCreateDescriptorPool (draws)");
     create_pipeline();
 }
 
 IdRenderer::~IdRenderer() {
     const auto& vk = context_.vk();
     vk.vkDestroyPipeline(context_.device(), pipeline_, nullptr);
-    vk.vkDestroyDescriptorPool(context_.device(), frame_pool_, nullptr);
     vk.vkDestroyPipelineLayout(context_.device(), pipeline_layout_, nullptr);
     vk.vkDestroyDescriptorSetLayout(context_.device(), draw_layout_, nullptr);
 }
@@ -167,31 +153,15 @@ void IdRenderer::create_pipeline() {
 }
 
 void IdRenderer::begin_frame() {
-    vk_check(context_.vk().vkResetDescriptorPool(context_.device(), frame_pool_, 0), "vkResetDescriptorPool");
+    frame_sets_.reset();
     retired_draw_data_.clear();
     draw_data_used_ = 0;
 }
 
 VkDescriptorSet IdRenderer::allocate_draw_set(VkDeviceSize offset, VkDeviceSize range) {
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = frame_pool_;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &draw_layout_;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    const VkResult result = context_.vk().vkAllocateDescriptorSets(context_.device(), &alloc, &set);
-    if (result == VK_ERROR_OUT_OF_POOL_MEMORY || result == VK_ERROR_FRAGMENTED_POOL) {
-        throw Error("IdRenderer: more than " + std::to_string(kFrameDescriptorSets) +
-                    " passes recorded in one frame; call begin_frame() after each submission");
-    }
-    vk_check(result, "vkAllocateDescriptorSets (draws)");
-    VkDescriptorBufferInfo buffer{draw_data_.handle(), offset, range};
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set;
-    write.dstBinding = 0;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = &buffer;
-    context_.vk().vkUpdateDescriptorSets(context_.device(), 1, &write, 0, nullptr);
+    // The arena's error says when a frame records more passes than it has sets (begin_frame resets it).
+    const VkDescriptorSet set = frame_sets_.allocate(draw_layout_);
+    DescriptorWriter(set).buffer(0, draw_data_.handle(), offset, range).update(context_);
     return set;
 }
 
@@ -397,6 +367,7 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
                                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                         later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
     pipeline_barrier(context_, cmd, to_general.data(), static_cast<std::uint32_t>(to_general.size()));
+    targets.colour_written = colour_targets[4] != nullptr;
     return stats;
 }
 

@@ -173,22 +173,26 @@ void MemoryAllocator::free(const Allocation& allocation) {
     // Blocks are kept when empty: the next frame usually needs the same memory again.
 }
 
-void MemoryAllocator::invalidate(const Allocation& allocation) const {
-    if (allocation.coherent || !allocation.mapped) return;
+namespace {
+// Whole-memory ranges avoid rounding each end to nonCoherentAtomSize inside a shared block.
+VkMappedMemoryRange whole_memory(const Allocation& allocation) {
     VkMappedMemoryRange range{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE};
     range.memory = allocation.memory;
-    // Whole-memory ranges avoid nonCoherentAtomSize rounding errors at the ends of the block.
     range.offset = 0;
     range.size = VK_WHOLE_SIZE;
+    return range;
+}
+}  // namespace
+
+void MemoryAllocator::invalidate(const Allocation& allocation) const {
+    if (allocation.coherent || !allocation.mapped) return;
+    const VkMappedMemoryRange range = whole_memory(allocation);
     vk_check(context_.vk().vkInvalidateMappedMemoryRanges(context_.device(), 1, &range), "vkInvalidateMappedMemoryRanges");
 }
 
 void MemoryAllocator::flush(const Allocation& allocation) const {
     if (allocation.coherent || !allocation.mapped) return;
-    VkMappedMemoryRange range{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE};
-    range.memory = allocation.memory;
-    range.offset = 0;
-    range.size = VK_WHOLE_SIZE;
+    const VkMappedMemoryRange range = whole_memory(allocation);
     vk_check(context_.vk().vkFlushMappedMemoryRanges(context_.device(), 1, &range), "vkFlushMappedMemoryRanges");
 }
 

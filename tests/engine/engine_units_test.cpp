@@ -26,7 +26,7 @@ namespace {
 TEST(Camera, ProjectionMatchesPixelConvention) {
     const PinholeIntrinsics k{520.5, 515.25, 318.7, 242.1, 0.8, 640, 480};
     const Eigen::Matrix4d clip = clip_from_camera(k, 0.1);
-    for (const Eigen::Vector3d p : {Eigen::Vector3d(0.3, -0.2, 2.0), Eigen::Vector3d(-1.0, 0.7, 5.5), Eigen::Vector3d(0, 0, 0.1)}) {
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, -0.2, 2.0), Eigen::Vector3d(-1.0, 0.7, 5.5), Eigen::Vector3d(0, 0, 0.1)}) {
         const Eigen::Vector4d c = clip * p.homogeneous();
         // Vulkan framebuffer coordinate of the point; OpenCV pixel = framebuffer - 0.5.
         const double fx = (c.x() / c.w() + 1) * 0.5 * k.width - 0.5;

@@ -1,6 +1,6 @@
 // Compute pipelines: a descriptor-set layout made from a binding list, push constants,
 // specialization constants (workgroup size, bin counts, ...), and a dispatch helper. Descriptor
-// sets come from a DescriptorArena that is reset per frame.
+// sets come from a DescriptorArena (descriptors.hpp) that is reset per frame.
 #pragma once
 
 #include <cstdint>
@@ -9,15 +9,11 @@
 
 #include <vulkan/vulkan_core.h>
 
+#include "attention4d/engine/descriptors.hpp"
+
 namespace a4d {
 
 class Context;
-
-struct DescriptorBinding {
-    std::uint32_t binding = 0;
-    VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    std::uint32_t count = 1;
-};
 
 struct SpecializationConstant {
     std::uint32_t id = 0;
@@ -52,44 +48,6 @@ private:
     VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
-};
-
-// A descriptor pool that hands out sets for one frame and is reset for the next.
-class DescriptorArena {
-public:
-    explicit DescriptorArena(Context& context, std::uint32_t max_sets = 256);
-    ~DescriptorArena();
-    DescriptorArena(const DescriptorArena&) = delete;
-    DescriptorArena& operator=(const DescriptorArena&) = delete;
-
-    VkDescriptorSet allocate(VkDescriptorSetLayout layout);
-    // Only when no submission using the sets is in flight.
-    void reset();
-
-private:
-    Context& context_;
-    VkDescriptorPool pool_ = VK_NULL_HANDLE;
-};
-
-// Collects descriptor writes for one set and applies them in one vkUpdateDescriptorSets.
-class DescriptorWriter {
-public:
-    explicit DescriptorWriter(VkDescriptorSet set) : set_(set) {}
-    DescriptorWriter& buffer(std::uint32_t binding, VkBuffer buffer, VkDeviceSize offset = 0,
-                             VkDeviceSize range = VK_WHOLE_SIZE, VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    DescriptorWriter& sampled_image(std::uint32_t binding, VkSampler sampler, VkImageView view, VkImageLayout layout);
-    DescriptorWriter& storage_image(std::uint32_t binding, VkImageView view);
-    void update(const Context& context);
-
-private:
-    struct Entry {
-        std::uint32_t binding;
-        VkDescriptorType type;
-        VkDescriptorBufferInfo buffer;
-        VkDescriptorImageInfo image;
-    };
-    VkDescriptorSet set_;
-    std::vector<Entry> entries_;
 };
 
 // Workgroups needed to cover `items` with groups of `group_size`.

@@ -11,6 +11,7 @@
 #include <vulkan/vulkan_core.h>
 
 #include "attention4d/engine/buffer.hpp"
+#include "attention4d/engine/descriptors.hpp"
 #include "attention4d/engine/image.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
@@ -58,7 +59,7 @@ private:
     VkDescriptorSet placeholder_set_ = VK_NULL_HANDLE;
     VkSampler sampler_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout texture_layout_ = VK_NULL_HANDLE;
-    VkDescriptorPool texture_pool_ = VK_NULL_HANDLE;
+    std::unique_ptr<DescriptorArena> texture_sets_arena_;
 };
 
 }  // namespace a4d

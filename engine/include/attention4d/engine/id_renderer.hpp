@@ -12,6 +12,7 @@
 
 #include "attention4d/engine/buffer.hpp"
 #include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/descriptors.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/engine/id_targets.hpp"
 
@@ -63,7 +64,7 @@ private:
     VkDescriptorSetLayout draw_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
-    VkDescriptorPool frame_pool_ = VK_NULL_HANDLE;
+    DescriptorArena frame_sets_;  // draw-data sets of the current frame
     Buffer draw_data_;
     std::vector<Buffer> retired_draw_data_;  // outgrown this frame, still used by recorded passes
     VkDeviceSize draw_data_used_ = 0;

@@ -31,6 +31,8 @@ public:
     bool has_colour() const { return colour.valid(); }
 
     Image texel, object, primitive, category, depth, colour;
+    // Whether the last pass wrote the colour target (a pass may skip it: gaze lookups do).
+    bool colour_written = false;
 
 private:
     std::uint32_t width_, height_;

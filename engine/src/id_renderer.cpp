@@ -49,6 +49,86 @@ bool outside_view(const Eigen::Matrix4d& clip_from_part, const Eigen::AlignedBox
            all([](const Eigen::Vector4d& c) { return c.z() > c.w(); });  // closer than the near plane
 }
 
+struct Batch {
+    ModelHandle model;
+    std::uint32_t part;
+    std::uint32_t cluster;
+    std::uint32_t first_draw;
+    std::uint32_t instance_count;
+    std::uint32_t texture_index;
+};
+
+struct FrameDraws {
+    std::vector<gpu::DrawData> draw_data;
+    std::vector<Batch> batches;
+    RenderStats stats;
+};
+
+FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world,
+                         const DrawList& draws) {
+    // One draw per visible cluster of each part, instanced over the part's visible instances: a
+    // cluster is drawn when it is in view for any of them (conservative for instancing).
+    FrameDraws frame;
+    std::vector<gpu::DrawData>& draw_data = frame.draw_data;
+    RenderStats& stats = frame.stats;
+    std::vector<Eigen::Matrix4d> clip_from_visible;  // per visible instance of the current part
+    for (ModelHandle handle = 0; handle < scene.model_count(); ++handle) {
+        const GpuModel& model = scene.model(handle);
+        const SceneData& data = *model.data;
+        for (std::uint32_t p = 0; p < data.parts.size(); ++p) {
+            const Part& part = data.parts[p];
+            const Material* material = part.material >= 0 ? &data.materials[static_cast<std::size_t>(part.material)] : nullptr;
+            const std::uint32_t texture_index = material && material->base_color_texture >= 0 && part.has_uv
+                                                    ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
+                                                    : gpu::kNoTexture;
+            const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
+            clip_from_visible.clear();
+            for (const DrawInstance& instance : draws) {
+                if (instance.model != handle) continue;
+                const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
+                const Eigen::Matrix4d clip_from_part = clip_from_world * world_from_part;
+                if (view.cull && outside_view(clip_from_part, part.bounds)) {
+                    ++stats.parts_culled;
+                    continue;
+                }
+                const TexelPage& page = data.texel_pages[part.texel_page];
+                gpu::DrawData d{};
+                d.world_from_model = to_gpu(world_from_part);
+                const Eigen::Vector4f factor = material ? material->base_color_factor : Eigen::Vector4f::Ones();
+                d.base_color_factor = {factor[0], factor[1], factor[2], factor[3]};
+                d.object_id = instance.object_id;
+                d.category = instance.category;
+                d.triangle_offset = part.triangle_offset;
+                d.part_index = p;
+                d.texel_base = page.base;
+                d.texel_width = page.width;
+                d.texel_height = page.height;
+                d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
+                draw_data.push_back(d);
+                clip_from_visible.push_back(clip_from_part);
+                ++stats.parts_drawn;
+            }
+            if (clip_from_visible.empty()) continue;
+            const auto instance_count = static_cast<std::uint32_t>(clip_from_visible.size());
+            for (std::uint32_t c = 0; c < part.clusters.size(); ++c) {
+                const Cluster& cluster = part.clusters[c];
+                // A part of one cluster was already tested through the part's bounds.
+                const bool visible = !view.cull || part.clusters.size() == 1 ||
+                                     std::any_of(clip_from_visible.begin(), clip_from_visible.end(),
+                                                 [&](const Eigen::Matrix4d& m) { return !outside_view(m, cluster.bounds); });
+                if (!visible) {
+                    ++stats.clusters_culled;
+                    continue;
+                }
+                frame.batches.push_back({handle, p, c, first_draw, instance_count, texture_index});
+                stats.triangles_drawn += std::uint64_t(cluster.triangle_count) * instance_count;
+            }
+        }
+    }
+
+    return frame;
+}
+
 }  // namespace
 
 IdRenderer::IdRenderer(Context& context, GpuScene& scene)
@@ -174,77 +254,14 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
                     "x" + std::to_string(targets.height()));
     }
     GpuStage stage(profiler, cmd, "id_pass");
-    RenderStats stats;
 
     const Eigen::Matrix4d clip_from_world =
         clip_from_camera(view.intrinsics, view.near) * view.world_from_camera.inverse().matrix();
 
-    // One draw per visible cluster of each part, instanced over the part's visible instances: a
-    // cluster is drawn when it is in view for any of them (conservative for instancing).
-    struct Batch {
-        ModelHandle model;
-        std::uint32_t part;
-        std::uint32_t cluster;
-        std::uint32_t first_draw;
-        std::uint32_t instance_count;
-        std::uint32_t texture_index;
-    };
-    std::vector<gpu::DrawData> draw_data;
-    std::vector<Batch> batches;
-    std::vector<Eigen::Matrix4d> clip_from_visible;  // per visible instance of the current part
-    for (ModelHandle handle = 0; handle < scene_.model_count(); ++handle) {
-        const GpuModel& model = scene_.model(handle);
-        const SceneData& data = *model.data;
-        for (std::uint32_t p = 0; p < data.parts.size(); ++p) {
-            const Part& part = data.parts[p];
-            const Material* material = part.material >= 0 ? &data.materials[static_cast<std::size_t>(part.material)] : nullptr;
-            const std::uint32_t texture_index = material && material->base_color_texture >= 0 && part.has_uv
-                                                    ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
-                                                    : gpu::kNoTexture;
-            const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
-            clip_from_visible.clear();
-            for (const DrawInstance& instance : draws) {
-                if (instance.model != handle) continue;
-                const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
-                const Eigen::Matrix4d clip_from_part = clip_from_world * world_from_part;
-                if (view.cull && outside_view(clip_from_part, part.bounds)) {
-                    ++stats.parts_culled;
-                    continue;
-                }
-                const TexelPage& page = data.texel_pages[part.texel_page];
-                gpu::DrawData d{};
-                d.world_from_model = to_gpu(world_from_part);
-                const Eigen::Vector4f factor = material ? material->base_color_factor : Eigen::Vector4f::Ones();
-                d.base_color_factor = {factor[0], factor[1], factor[2], factor[3]};
-                d.object_id = instance.object_id;
-                d.category = instance.category;
-                d.triangle_offset = part.triangle_offset;
-                d.part_index = p;
-                d.texel_base = page.base;
-                d.texel_width = page.width;
-                d.texel_height = page.height;
-                d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
-                draw_data.push_back(d);
-                clip_from_visible.push_back(clip_from_part);
-                ++stats.parts_drawn;
-            }
-            if (clip_from_visible.empty()) continue;
-            const auto instance_count = static_cast<std::uint32_t>(clip_from_visible.size());
-            for (std::uint32_t c = 0; c < part.clusters.size(); ++c) {
-                const Cluster& cluster = part.clusters[c];
-                // A part of one cluster was already tested through the part's bounds.
-                const bool visible = !view.cull || part.clusters.size() == 1 ||
-                                     std::any_of(clip_from_visible.begin(), clip_from_visible.end(),
-                                                 [&](const Eigen::Matrix4d& m) { return !outside_view(m, cluster.bounds); });
-                if (!visible) {
-                    ++stats.clusters_culled;
-                    continue;
-                }
-                batches.push_back({handle, p, c, first_draw, instance_count, texture_index});
-                stats.triangles_drawn += std::uint64_t(cluster.triangle_count) * instance_count;
-            }
-        }
-    }
+    const FrameDraws frame = collect_draws(scene_, view, clip_from_world, draws);
+    const std::vector<gpu::DrawData>& draw_data = frame.draw_data;
+    const std::vector<Batch>& batches = frame.batches;
+    RenderStats stats = frame.stats;
 
     // Per-frame draw data: append to the upload buffer (grow it when full).
     const VkDeviceSize alignment = std::max<VkDeviceSize>(16, context_.properties().limits.minStorageBufferOffsetAlignment);
@@ -354,19 +371,19 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     const VkPipelineStageFlags2 later_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
                                               VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
     const VkAccessFlags2 later_access = VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-    std::vector<VkImageMemoryBarrier2> to_general;
+    std::vector<VkImageMemoryBarrier2> to_transfer_source;
     for (Image* image : colour_targets) {
         if (!image) continue;
-        to_general.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+        to_transfer_source.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                                             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                                             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                                             later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
     }
-    to_general.push_back(image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
+    to_transfer_source.push_back(image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
                                         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                         later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
-    pipeline_barrier(context_, cmd, to_general.data(), static_cast<std::uint32_t>(to_general.size()));
+    pipeline_barrier(context_, cmd, to_transfer_source.data(), static_cast<std::uint32_t>(to_transfer_source.size()));
     targets.colour_written = colour_targets[4] != nullptr;
     return stats;
 }

@@ -4,6 +4,9 @@
 // it adopts the objects of a host application that already has a device. In the second case the
 // engine never destroys what it did not create: tearing the context down releases the engine's
 // own resources and leaves the host's instance, device and queue alive.
+//
+// Every engine object (buffers, images, renderers, pipelines) refers to its Context: destroy them
+// all before the Context.
 #pragma once
 
 #include <cstdint>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 
 #include "attention4d/engine/barriers.hpp"
@@ -252,6 +253,12 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
         throw Error("IdRenderer: the view is " + std::to_string(view.intrinsics.width) + "x" +
                     std::to_string(view.intrinsics.height) + " but the targets are " + std::to_string(targets.width()) +
                     "x" + std::to_string(targets.height()));
+    }
+    if (!(view.near > 0.0) || !std::isfinite(view.near)) {
+        throw Error("IdRenderer: the near plane must be a positive distance, got " + std::to_string(view.near));
+    }
+    if (!(view.intrinsics.fx > 0.0) || !(view.intrinsics.fy > 0.0)) {
+        throw Error("IdRenderer: focal lengths must be positive");
     }
     GpuStage stage(profiler, cmd, "id_pass");
 

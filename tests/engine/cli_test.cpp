@@ -82,6 +82,9 @@ TEST(Cli, BadInputEndsInAClearError) {
     r = run_a4d("render --map demo --pose \"0 0 0 0 0 0 1\" --intrinsics \"400 400 160 120\" --size big --out " + out);
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("640x480"), std::string::npos) << r.output;
+    r = run_a4d("render --map demo --pose \"0 0 0 0 0 0 1\" --intrinsics \"400 400 160 120\" --near 0 --out " + out);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("near plane"), std::string::npos) << r.output;
     r = run_a4d("bench no_such_stage");
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("no_such_stage"), std::string::npos) << r.output;

@@ -29,6 +29,13 @@ struct Comparison {
     int background_checked = 0;
 };
 
+// Every clear pixel matched: ids exactly, depth to 1e-5 relative; and enough pixels were clear.
+void expect_exact(const Comparison& c, int minimum_checked) {
+    EXPECT_GT(c.checked, minimum_checked);
+    EXPECT_EQ(c.mismatched_ids, 0);
+    EXPECT_EQ(c.mismatched_depth, 0);
+}
+
 class AnalyticRender : public test::ValidatedTest {
 protected:
     // Renders the placed models and compares every `step`-th pixel with the exact ray cast.
@@ -104,10 +111,8 @@ TEST_F(AnalyticRender, TexturedQuadFacingTheCamera) {
     quad.instance.world_from_model.translation() = Eigen::Vector3d(0.1, -0.05, 2.0);
     const PinholeIntrinsics k{300, 300, 159.5, 119.5, 0, 320, 240};
     const Comparison c = compare({quad}, k, Pose::Identity(), 3);
-    EXPECT_GT(c.checked, 2000);
+    expect_exact(c, 2000);
     EXPECT_GT(c.background_checked, 100);
-    EXPECT_EQ(c.mismatched_ids, 0);
-    EXPECT_EQ(c.mismatched_depth, 0);
 }
 
 TEST_F(AnalyticRender, TiltedQuadAtAGeneralPose) {
@@ -120,9 +125,7 @@ TEST_F(AnalyticRender, TiltedQuadAtAGeneralPose) {
     const Pose camera = look_at({1.3, 1.6, 1.2}, {1.0, 2.0, 3.0}, {0, -1, 0});
     const PinholeIntrinsics k{280, 260, 150.2, 122.7, 0, 320, 240};
     const Comparison c = compare({quad}, k, camera, 3);
-    EXPECT_GT(c.checked, 1000);
-    EXPECT_EQ(c.mismatched_ids, 0);
-    EXPECT_EQ(c.mismatched_depth, 0);
+    expect_exact(c, 1000);
 }
 
 TEST_F(AnalyticRender, CubeInFrontOfQuadOccludesIt) {
@@ -136,9 +139,7 @@ TEST_F(AnalyticRender, CubeInFrontOfQuadOccludesIt) {
     cube.instance.world_from_model.translation() = Eigen::Vector3d(0.2, 0.1, 2.5);
     const PinholeIntrinsics k{320, 320, 159.5, 119.5, 0, 320, 240};
     const Comparison c = compare({quad, cube}, k, Pose::Identity(), 2);
-    EXPECT_GT(c.checked, 3000);
-    EXPECT_EQ(c.mismatched_ids, 0);
-    EXPECT_EQ(c.mismatched_depth, 0);
+    expect_exact(c, 3000);
 }
 
 TEST_F(AnalyticRender, CubeWithoutUvsGetsPerTriangleTexels) {
@@ -150,9 +151,7 @@ TEST_F(AnalyticRender, CubeWithoutUvsGetsPerTriangleTexels) {
     cube.instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 2.2);
     const PinholeIntrinsics k{300, 300, 159.5, 119.5, 0, 320, 240};
     const Comparison c = compare({cube}, k, Pose::Identity(), 2);
-    EXPECT_GT(c.checked, 2000);
-    EXPECT_EQ(c.mismatched_ids, 0);
-    EXPECT_EQ(c.mismatched_depth, 0);
+    expect_exact(c, 2000);
 }
 
 TEST_F(AnalyticRender, InstancesOfOneModelKeepTheirOwnIds) {
@@ -167,9 +166,7 @@ TEST_F(AnalyticRender, InstancesOfOneModelKeepTheirOwnIds) {
     }
     const PinholeIntrinsics k{300, 300, 159.5, 119.5, 0, 320, 240};
     const Comparison c = compare(placed, k, Pose::Identity(), 2);
-    EXPECT_GT(c.checked, 1000);
-    EXPECT_EQ(c.mismatched_ids, 0);
-    EXPECT_EQ(c.mismatched_depth, 0);
+    expect_exact(c, 1000);
 }
 
 // A mesh of several clusters: each draw restarts gl_PrimitiveID, so the ids must still count
@@ -182,13 +179,9 @@ TEST_F(AnalyticRender, ClusteredMeshKeepsModelWideTriangleIds) {
     placed.instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 3.0);
     const PinholeIntrinsics k{260, 260, 159.5, 119.5, 0, 320, 240};
     const Comparison c = compare({placed}, k, Pose::Identity(), 4);
-    EXPECT_GT(c.checked, 1500);
-    EXPECT_EQ(c.mismatched_ids, 0);
-    EXPECT_EQ(c.mismatched_depth, 0);
+    expect_exact(c, 1500);
     const Comparison window = compare({placed}, crop(k, 190, 60, 48, 40), Pose::Identity(), 1);
-    EXPECT_GT(window.checked, 800);
-    EXPECT_EQ(window.mismatched_ids, 0);
-    EXPECT_EQ(window.mismatched_depth, 0);
+    expect_exact(window, 800);
 }
 
 TEST_F(AnalyticRender, CroppedWindowCullsClustersOutsideIt) {

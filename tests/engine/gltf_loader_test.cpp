@@ -87,12 +87,7 @@ TEST(GltfLoader, TruncatedGlbIsRefused) {
     const std::string bytes = read_file(whole);
     const std::string cut = folder + "/truncated.glb";
     write_file(cut, bytes.substr(0, bytes.size() / 2));
-    try {
-        (void)load_gltf(cut);
-        FAIL() << "a truncated .glb loaded";
-    } catch (const SceneLoadError& e) {
-        EXPECT_NE(std::string(e.what()).find(cut), std::string::npos) << e.what();
-    }
+    expect_load_error(cut, "glTF binary");  // tinygltf's words for a .glb whose chunks do not add up
 }
 
 TEST(GltfLoader, MissingTextureFileIsNamed) {
@@ -126,12 +121,7 @@ TEST(GltfLoader, IndexBeyondTheVerticesIsRefused) {
 TEST(GltfLoader, BufferViewPastItsBufferIsRefused) {
     const std::string folder = test::temporary_folder("gltf_view");
     const std::string path = write_triangle_gltf(folder, "view", [](nlohmann::json& g) { g["bufferViews"][1]["byteOffset"] = 40; });
-    try {
-        (void)load_gltf(path);
-        FAIL() << "a buffer view past its buffer loaded";
-    } catch (const SceneLoadError& e) {
-        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    }
+    expect_load_error(path, "runs past the end of its buffer");
 }
 
 TEST(GltfLoader, NonGltfFilesAreRefused) {
@@ -141,12 +131,7 @@ TEST(GltfLoader, NonGltfFilesAreRefused) {
     expect_load_error(text, "is not a glTF file");
     const std::string json = folder + "/other.gltf";
     write_file(json, "{\"hello\": 1}");
-    try {
-        (void)load_gltf(json);
-        FAIL() << "a JSON file without a glTF asset loaded";
-    } catch (const SceneLoadError& e) {
-        EXPECT_NE(std::string(e.what()).find(json), std::string::npos) << e.what();
-    }
+    expect_load_error(json, "asset");
     expect_load_error(folder + "/absent.glb", "cannot be opened");
 }
 

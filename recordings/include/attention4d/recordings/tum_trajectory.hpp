@@ -1,0 +1,27 @@
+// Trajectories in the TUM format: "timestamp tx ty tz qx qy qz qw" per line, '#' comments.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace a4d {
+
+struct StampedPose {
+    double time = 0;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+using Trajectory = std::vector<StampedPose>;
+
+// The pose at time t, linear in position and spherical-linear in rotation between the two
+// poses around t; false when t is outside the trajectory (which must be sorted by time).
+bool interpolate_pose(const Trajectory& trajectory, double t, Eigen::Isometry3d& pose);
+
+// Throws a4d::Error naming the file and line on a malformed line.
+Trajectory read_tum(const std::string& path);
+// Throws a4d::Error naming the file when it cannot be written.
+void write_tum(const Trajectory& trajectory, const std::string& path);
+
+}  // namespace a4d

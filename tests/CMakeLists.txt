@@ -1,4 +1,6 @@
 add_subdirectory(engine)
+add_subdirectory(localization)
+add_subdirectory(recordings)
 
 # The installed CMake package works for an application outside this tree.
 add_test(NAME InstalledPackage.FindPackageAndRender

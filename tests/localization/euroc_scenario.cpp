@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <deque>
+#include <map>
 #include <random>
 #include <set>
 
@@ -55,6 +56,8 @@ EurocResult run_euroc(const EurocOptions& o) {
     ErrorStateFilter filter(o.config);
     EurocResult result;
     result.outliers = outlier_times.size();
+    std::map<double, MeasurementOutcome> decisions;  // the final decision on each pose
+    filter.on_measurement([&](double t, MeasurementOutcome outcome, double) { decisions[t] = outcome; });
     double sum_t2 = 0, sum_r2 = 0;
     const double cut_from = first_time + o.cut_start, cut_to = cut_from + o.cut_length;
     for (const ImuSample& sample : imu) {
@@ -77,6 +80,12 @@ EurocResult run_euroc(const EurocOptions& o) {
         ++result.compared;
         result.max_translation_error = std::max(result.max_translation_error, et);
         if (t >= cut_from && t < cut_to + 0.05) result.max_translation_error_in_cut = std::max(result.max_translation_error_in_cut, et);
+    }
+    for (const auto& [t, outcome] : decisions) {
+        const bool rejected = outcome == MeasurementOutcome::rejected_by_gating;
+        const bool outlier = outlier_times.count(t - o.config.camera_time_offset) > 0;
+        result.outliers_rejected += outlier && rejected;
+        result.inliers_rejected += !outlier && rejected;
     }
     result.translation_rmse = std::sqrt(sum_t2 / std::max<std::size_t>(1, result.compared));
     result.rotation_rmse_deg = std::sqrt(sum_r2 / std::max<std::size_t>(1, result.compared)) / kDegreesToRadians;

@@ -35,7 +35,7 @@ struct EurocResult {
     double translation_rmse = 0, rotation_rmse_deg = 0;
     double max_translation_error = 0;
     double max_translation_error_in_cut = 0;
-    std::size_t outliers = 0;
+    std::size_t outliers = 0, outliers_rejected = 0, inliers_rejected = 0;
     FilterStatistics statistics;
 };
 

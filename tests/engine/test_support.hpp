@@ -3,6 +3,7 @@
 // data in ../shared/data.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>

@@ -17,7 +17,10 @@ namespace a4d {
 struct StillCriteria {
     double window = 0.4;       // seconds
     double accel_std = 0.3;    // m/s², spread of the accelerometer magnitude
-    double gyro_std = 0.03;    // rad/s, spread of each gyro axis (not its mean: that is the bias)
+    double gyro_std = 0.03;    // rad/s, spread of each gyro axis
+    // Mean rate: a slow steady turn has a small spread too. Generous, because a gyroscope at
+    // rest reads its bias, which can be a few °/s (EuRoC's ADIS16448: 0.08 rad/s).
+    double gyro_mean = 0.1;    // rad/s
 };
 
 struct StillInterval {
@@ -26,6 +29,10 @@ struct StillInterval {
     Eigen::Vector3d mean_gyro = Eigen::Vector3d::Zero();
     double accel_magnitude = 0;  // mean |a|
 };
+
+// Every stretch of the recording in which the IMU was at rest, in time order: consecutive still
+// windows merged, each with its means over the whole stretch.
+std::vector<StillInterval> find_still_intervals(const std::vector<ImuSample>& samples, const StillCriteria& criteria);
 
 // The latest still window that ends at or before `until`, searching backwards over `samples`
 // (sorted by time); nullopt when there is none.

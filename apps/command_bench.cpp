@@ -8,6 +8,7 @@
 #include "attention4d/engine/error.hpp"
 #include "bench_record.hpp"
 #include "commands.hpp"
+#include "imu_stage.hpp"
 #include "render_stage.hpp"
 
 namespace a4d::app {
@@ -18,11 +19,11 @@ struct BenchCommandOptions {
     bool json = false;
     bench::BenchOptions bench;
 };
-const std::vector<std::string> kStages = {"render"};
+const std::vector<std::string> kStages = {"render", "imu"};
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
-    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render)");
+    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu)");
     auto o = std::make_shared<BenchCommandOptions>();
     command->add_option("stages", o->stages, "stages to run (default: all)");
     command->add_flag("--json", o->json, "print one JSON array of {stage, case, metric, value, unit}");
@@ -32,16 +33,20 @@ void add_bench_command(CLI::App& app) {
         std::vector<std::string> stages = o->stages.empty() ? kStages : o->stages;
         for (const auto& stage : stages) {
             if (std::find(kStages.begin(), kStages.end(), stage) == kStages.end()) {
-                throw Error("unknown bench stage '" + stage + "' (known: render)");
+                throw Error("unknown bench stage '" + stage + "' (known: render, imu)");
             }
         }
-        auto context = Context::create();
         std::vector<bench::BenchRecord> records;
+        std::unique_ptr<Context> context;  // only the GPU stages need one
         for (const auto& stage : stages) {
+            std::vector<bench::BenchRecord> r;
             if (stage == "render") {
-                auto r = bench::run_render_stage(*context, o->bench);
-                records.insert(records.end(), r.begin(), r.end());
+                if (!context) context = Context::create();
+                r = bench::run_render_stage(*context, o->bench);
+            } else if (stage == "imu") {
+                r = bench::run_imu_stage(o->bench);
             }
+            records.insert(records.end(), r.begin(), r.end());
         }
         std::printf("%s\n", (o->json ? bench::to_json(records) : bench::to_table(records)).c_str());
     });

@@ -110,5 +110,21 @@ TEST(Cli, BenchRenderReportsItsRecords) {
     expect_validation_clean(r);
 }
 
+TEST(Cli, BenchImuReportsItsRecords) {
+    const CliRun r = run_a4d("bench imu --json --quick --iterations 1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json records = json_of(r.output, '[', ']');
+    std::set<std::string> metrics;
+    for (const auto& record : records) {
+        EXPECT_EQ(record["stage"], "imu");
+        EXPECT_EQ(record["case"], "default");
+        EXPECT_GT(record["value"].get<double>(), 0.0) << record.dump();
+        metrics.insert(record["metric"].get<std::string>());
+    }
+    for (const char* metric : {"propagations_per_s", "updates_per_s", "dense_propagations_per_s", "speedup_vs_dense"}) {
+        EXPECT_TRUE(metrics.count(metric)) << metric;
+    }
+}
+
 }  // namespace
 }  // namespace a4d

@@ -5,6 +5,7 @@
 #include <attention4d/engine/context.hpp>
 #include <attention4d/engine/offscreen_renderer.hpp>
 #include <attention4d/engine/procedural_scenes.hpp>
+#include <attention4d/localization/error_state_filter.hpp>
 
 int main() {
     auto context = a4d::Context::create();
@@ -18,5 +19,8 @@ int main() {
     const a4d::PixelRect centre{50, 50, 1, 1};
     const auto result = renderer.render(view, {cube}, {&centre, 1});
     std::printf("object id at the centre: %u\n", result.patches.at(0).object.at(0));
+    // The localization library links too: a filter that has seen nothing has no pose.
+    a4d::ErrorStateFilter filter;
+    if (filter.pose_at(0.0).source != a4d::PoseSource::not_initialized) return 1;
     return result.patches.at(0).object.at(0) == 4242 ? 0 : 1;
 }

@@ -121,7 +121,7 @@ MeasurementOutcome ErrorStateFilter::add_visual(const VisualMeasurement& input) 
         pending_.insert(std::upper_bound(pending_.begin(), pending_.end(), m, by_time), m);
         return MeasurementOutcome::pending;
     }
-    if (m.time < checkpoints_.front().state.time) {
+    if (m.time <= checkpoints_.front().state.time) {
         count(MeasurementOutcome::too_old, 1);
         if (callback_) callback_(m.time, MeasurementOutcome::too_old, 0.0);
         return MeasurementOutcome::too_old;
@@ -139,9 +139,10 @@ MeasurementOutcome ErrorStateFilter::add_visual(const VisualMeasurement& input) 
 }
 
 void ErrorStateFilter::replay_from(double t) {
-    // The last checkpoint at or before t is kept; later ones are recomputed from their samples.
+    // The last checkpoint strictly before t is kept; later ones are recomputed from their samples.
+    // (A pose exactly at a sample's time belongs to the interval that ends there, as in order.)
     std::size_t keep = 0;
-    while (keep + 1 < checkpoints_.size() && checkpoints_[keep + 1].state.time <= t) ++keep;
+    while (keep + 1 < checkpoints_.size() && checkpoints_[keep + 1].state.time < t) ++keep;
     std::vector<ImuSample> samples;
     for (std::size_t i = keep + 1; i < checkpoints_.size(); ++i) samples.push_back(checkpoints_[i].imu);
     checkpoints_.erase(checkpoints_.begin() + static_cast<std::ptrdiff_t>(keep + 1), checkpoints_.end());

@@ -137,6 +137,35 @@ TEST(ErrorStateFilter, LateMeasurementsGiveTheSameResultAsInOrderOnes) {
     }
 }
 
+// Poses stamped exactly at IMU sample times, delivered late, land where in-order ones do.
+TEST(ErrorStateFilter, LatePosesAtSampleTimesMatchInOrderOnes) {
+    const test::SyntheticMotion motion;
+    const auto imu = test::simulate_imu(motion, 0.0, 5.0, 200.0, {});
+    FilterConfig config = synthetic_config();
+    config.gravity_world = motion.gravity;
+    ErrorStateFilter in_order(config), late(config);
+    std::vector<VisualMeasurement> queue;
+    for (std::size_t i = 0; i < imu.size(); ++i) {
+        if (i >= 100 && i % 20 == 0) {
+            const auto m = VisualMeasurement::with_sigmas(imu[i].time, motion.pose(imu[i].time), 0.002, 0.002);
+            in_order.add_visual(m);
+            queue.push_back(m);
+        }
+        in_order.add_imu(imu[i]);
+        late.add_imu(imu[i]);
+        // Delivered 7 samples after their time.
+        while (!queue.empty() && queue.front().time + 7 * 0.005 <= imu[i].time + 1e-12) {
+            late.add_visual(queue.front());
+            queue.erase(queue.begin());
+        }
+    }
+    for (const auto& m : queue) late.add_visual(m);  // the last ones, still in flight at the end
+    EXPECT_GT(late.statistics().late_measurements, 30u);
+    EXPECT_EQ(late.statistics().accepted, in_order.statistics().accepted);
+    EXPECT_LT((late.state().position - in_order.state().position).norm(), 1e-9);
+    EXPECT_LT((late.covariance() - in_order.covariance()).norm(), 1e-12);
+}
+
 TEST(ErrorStateFilter, GatingRejectsAnOutlierAndKeepsTheState) {
     const test::SyntheticMotion motion;
     const auto imu = test::simulate_imu(motion, 0.0, 6.0, 200.0, {});

@@ -17,6 +17,7 @@ option(A4D_BUILD_TESTS "Build the GoogleTest suite" ON)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(cmake/EmbedShaders.cmake)
+include(cmake/Module.cmake)
 
 find_package(Vulkan 1.3 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

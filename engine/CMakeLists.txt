@@ -1,47 +1,37 @@
-add_library(attention4d_engine STATIC
-  src/barriers.cpp
-  src/buffer.cpp
-  src/camera.cpp
-  src/chrome_trace.cpp
-  src/command_runner.cpp
-  src/compute_pipeline.cpp
-  src/context.cpp
-  src/depth_to_z.cpp
-  src/descriptors.cpp
-  src/device_report.cpp
-  src/error.cpp
-  src/gltf_loader.cpp
-  src/gltf_writer.cpp
-  src/gpu_profiler.cpp
-  src/gpu_scene.cpp
-  src/id_readback.cpp
-  src/id_renderer.cpp
-  src/id_targets.cpp
-  src/image.cpp
-  src/image_export.cpp
-  src/memory_allocator.cpp
-  src/offscreen_renderer.cpp
-  src/procedural_scenes.cpp
-  src/scene_data.cpp
-  src/shader_module.cpp
-  src/upload.cpp
-  src/validation_log.cpp
-  src/vulkan_functions.cpp
-)
-add_library(attention4d::engine ALIAS attention4d_engine)
-set_target_properties(attention4d_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME attention4d_engine)
-target_include_directories(attention4d_engine PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(attention4d_engine
+a4d_module(engine
+  SOURCES
+    src/barriers.cpp
+    src/buffer.cpp
+    src/camera.cpp
+    src/chrome_trace.cpp
+    src/command_runner.cpp
+    src/compute_pipeline.cpp
+    src/context.cpp
+    src/depth_to_z.cpp
+    src/descriptors.cpp
+    src/device_report.cpp
+    src/error.cpp
+    src/gltf_loader.cpp
+    src/gltf_writer.cpp
+    src/gpu_profiler.cpp
+    src/gpu_scene.cpp
+    src/id_readback.cpp
+    src/id_renderer.cpp
+    src/id_targets.cpp
+    src/image.cpp
+    src/image_export.cpp
+    src/memory_allocator.cpp
+    src/offscreen_renderer.cpp
+    src/procedural_scenes.cpp
+    src/scene_data.cpp
+    src/shader_module.cpp
+    src/upload.cpp
+    src/validation_log.cpp
+    src/vulkan_functions.cpp
   PUBLIC Vulkan::Vulkan Eigen3::Eigen
   PRIVATE TinyGLTF::TinyGLTF ${A4D_STB_LIBRARY} $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(attention4d_engine PRIVATE ${A4D_STB_INCLUDE_DIR})
-target_compile_features(attention4d_engine PUBLIC cxx_std_20)
 a4d_embed_shaders(attention4d_engine
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.vert
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.frag
   ${PROJECT_SOURCE_DIR}/shaders/depth_to_z.comp)
-
-install(TARGETS attention4d_engine EXPORT attention4dTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

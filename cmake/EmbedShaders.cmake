@@ -25,6 +25,7 @@ function(a4d_embed_shaders target)
     list(APPEND headers ${header})
   endforeach()
   add_custom_target(${target}_shaders DEPENDS ${headers})
+  # Headers of several libraries share one folder; each library waits for its own.
   add_dependencies(${target} ${target}_shaders)
   target_include_directories(${target} PRIVATE $<BUILD_INTERFACE:${out_dir}> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/shaders/include>)
 endfunction()

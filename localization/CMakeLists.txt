@@ -2,6 +2,11 @@
 a4d_module(localization
   SOURCES
     src/error_state_filter.cpp
+    src/key_frame.cpp
+    src/nid.cpp
+    src/nid_gpu.cpp
     src/still_interval.cpp
     src/visual_measurement.cpp
-  PUBLIC Eigen3::Eigen)
+  PUBLIC attention4d::engine Eigen3::Eigen
+  PRIVATE Threads::Threads)
+a4d_embed_shaders(attention4d_localization ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp)

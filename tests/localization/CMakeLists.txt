@@ -13,3 +13,4 @@ endfunction()
 
 a4d_localization_test(error_state_filter_test)
 a4d_localization_test(euroc_test)
+a4d_localization_test(nid_test)

@@ -1,0 +1,116 @@
+#include "attention4d/localization/nid_gpu.hpp"
+
+#include <chrono>
+#include <cstring>
+
+#include "attention4d/engine/barriers.hpp"
+#include "attention4d/engine/context.hpp"
+#include "attention4d/engine/error.hpp"
+#include "attention4d/engine/upload.hpp"
+#include "nid.h"
+#include "nid_histogram_comp_spv.h"
+
+namespace a4d {
+
+namespace {
+
+ComputePipelineDesc nid_pipeline(Context& context, int bins, std::uint32_t workgroup) {
+    if (!context.features().shader_buffer_float32_atomic_add || !context.features().shader_shared_float32_atomic_add) {
+        throw Error("the NID kernel needs float atomic add on buffers and shared memory (VK_EXT_shader_atomic_float); " +
+                    std::string(context.properties().deviceName) + " does not offer it");
+    }
+    if (bins < 8 || bins > 32) throw Error("NID bins must be in 8..32, got " + std::to_string(bins));
+    const std::size_t shared_bytes = (7 * std::size_t(bins) * bins + 1) * sizeof(float);
+    if (shared_bytes > context.properties().limits.maxComputeSharedMemorySize) {
+        throw Error("NID with " + std::to_string(bins) + " bins needs " + std::to_string(shared_bytes) +
+                    " bytes of shared memory; the device has " + std::to_string(context.properties().limits.maxComputeSharedMemorySize));
+    }
+    return {nid_histogram_comp_spv,
+            {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
+            sizeof(gpu::NidPush),
+            {{0, workgroup}, {1, static_cast<std::uint32_t>(bins)}}};
+}
+
+}  // namespace
+
+static_assert(sizeof(gpu::NidPush) == 80);
+
+NidGpu::NidGpu(Context& context, int bins, std::uint32_t workgroup_size)
+    : context_(context),
+      bins_(bins),
+      workgroup_size_(workgroup_size),
+      runner_(context),
+      pipeline_(context, nid_pipeline(context, bins, workgroup_size)),
+      arena_(context, 4),
+      profiler_(context, 2),
+      histograms_(context, (7 * std::size_t(bins) * bins + 1) * sizeof(float),
+                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback) {}
+
+void NidGpu::set_key_frame(const KeyFramePoints& key) {
+    if (key.points.size() != key.intensities.size()) throw Error("NidGpu: key frame points and intensities differ in count");
+    std::vector<gpu::NidKeyPoint> packed(key.points.size());
+    for (std::size_t i = 0; i < packed.size(); ++i) {
+        packed[i].point_and_intensity = {key.points[i].x(), key.points[i].y(), key.points[i].z(), key.intensities[i]};
+    }
+    key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    key_count_ = packed.size();
+}
+
+void NidGpu::set_live_image(const GreyImage& image) {
+    const std::size_t bytes = image.pixels.size() * sizeof(float);
+    if (image.pixels.size() != std::size_t(image.width) * image.height || bytes == 0) throw Error("NidGpu: the live image is empty or malformed");
+    if (!live_.valid() || live_.size() < bytes) live_ = Buffer(context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+    std::memcpy(live_.mapped(), image.pixels.data(), bytes);
+    live_.flush();
+    live_width_ = image.width;
+    live_height_ = image.height;
+}
+
+NidHistograms NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, NidGpuTiming* timing) {
+    if (!key_.valid() || !live_.valid()) throw Error("NidGpu::evaluate needs a key frame and a live image first");
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::Matrix3d r = t.linear();
+    const Eigen::Vector3d p = t.translation();
+    gpu::NidPush push{};
+    push.rotation_row0 = {float(r(0, 0)), float(r(0, 1)), float(r(0, 2)), float(p.x())};
+    push.rotation_row1 = {float(r(1, 0)), float(r(1, 1)), float(r(1, 2)), float(p.y())};
+    push.rotation_row2 = {float(r(2, 0)), float(r(2, 1)), float(r(2, 2)), float(p.z())};
+    push.intrinsics = {float(k.fx), float(k.fy), float(k.cx), float(k.cy)};
+    push.skew = float(k.skew);
+    push.width = live_width_;
+    push.height = live_height_;
+    push.point_count = static_cast<std::uint32_t>(key_count_);
+
+    arena_.reset();
+    const VkDescriptorSet set = arena_.allocate(pipeline_.set_layout());
+    DescriptorWriter(set).buffer(0, key_.handle()).buffer(1, live_.handle()).buffer(2, histograms_.handle()).update(context_);
+    const auto& vk = context_.vk();
+    VkCommandBuffer cmd = runner_.begin();
+    profiler_.reset(cmd);
+    vk.vkCmdFillBuffer(cmd, histograms_.handle(), 0, VK_WHOLE_SIZE, 0);
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    {
+        GpuStage stage(&profiler_, cmd, "nid_histograms");
+        pipeline_.dispatch(cmd, set, &push, group_count(static_cast<std::uint32_t>(key_count_), workgroup_size_));
+    }
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    runner_.submit_and_wait();
+
+    histograms_.invalidate();
+    const auto* values = static_cast<const float*>(histograms_.mapped());
+    NidHistograms h(bins_);
+    const std::size_t b2 = std::size_t(bins_) * bins_;
+    for (std::size_t i = 0; i < b2; ++i) h.joint[i] = values[i];
+    for (std::size_t i = 0; i < 6 * b2; ++i) h.derivative[i] = values[b2 + i];
+    h.count = values[7 * b2];
+    if (timing) {
+        const auto stages = profiler_.resolve();
+        timing->gpu_ms = stages.empty() ? -1 : stages.front().duration_ms;
+        timing->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
+    return h;
+}
+
+}  // namespace a4d

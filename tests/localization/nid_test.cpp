@@ -1,0 +1,168 @@
+// NID and its analytic gradient: the CPU reference against finite differences, the GPU kernel
+// against the CPU reference, and the properties that make NID the right cost for a map that
+// never looks like the camera image: minimal at the true pose, blind to monotone intensity maps.
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/localization/key_frame.hpp"
+#include "attention4d/localization/nid.hpp"
+#include "attention4d/localization/nid_gpu.hpp"
+#include "attention4d/localization/so3.hpp"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+Eigen::Isometry3d exp_left(const Vector6d& xi, const Eigen::Isometry3d& t) {
+    Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
+    increment.linear() = so3::exp(xi.tail<3>()).toRotationMatrix();
+    increment.translation() = xi.head<3>();
+    return increment * t;
+}
+
+class Nid : public test::ValidatedTest {
+protected:
+    void SetUp() override {
+        test::ValidatedTest::SetUp();
+        renderer_ = std::make_unique<OffscreenRenderer>(context());
+        room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
+        view_.intrinsics = {250, 250, 159.5, 119.5, 0, 320, 240};
+        view_.world_from_camera = look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0});
+        KeyFrameOptions options;
+        options.border = 16;  // small motions keep every point inside the live image
+        key_ = render_key_frame(*renderer_, view_, {room_}, options);
+    }
+    void TearDown() override {
+        renderer_.reset();
+        test::ValidatedTest::TearDown();
+    }
+    // The live frame rendered at world_from_key · key_from_live.
+    GreyImage live_at(const Eigen::Isometry3d& live_from_key) {
+        RenderView live = view_;
+        live.world_from_camera = view_.world_from_camera * live_from_key.inverse();
+        return render_grey(*renderer_, live, {room_});
+    }
+
+    std::unique_ptr<OffscreenRenderer> renderer_;
+    DrawInstance room_;
+    RenderView view_;
+    KeyFrame key_;
+};
+
+TEST_F(Nid, AnalyticGradientMatchesFiniteDifferences) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(0.04, -0.02, 0.03);
+    truth.linear() = so3::exp(Eigen::Vector3d(0.01, 0.03, -0.02)).toRotationMatrix();
+    const GreyImage live = live_at(truth);
+    // Evaluated away from the minimum, where the gradient is not small.
+    Vector6d offset;
+    offset << 0.02, 0.01, -0.015, 0.008, -0.01, 0.012;
+    const Eigen::Isometry3d at = exp_left(offset, truth);
+    const NidValue value = nid_from_histograms(nid_histograms_cpu(key_.points, live, key_.intrinsics, at, 16));
+    ASSERT_GT(value.count, 50000);
+    for (int k = 0; k < 6; ++k) {
+        // Small: the bilinear interpolant has kinks at pixel borders, and a larger step averages
+        // the gradient over the points that cross one (1e-4 moves component 4 by 0.8%).
+        const double h = 3e-6;
+        Vector6d step = Vector6d::Zero();
+        step[k] = h;
+        const double plus = nid_from_histograms(nid_histograms_cpu(key_.points, live, key_.intrinsics, exp_left(step, at), 16)).nid;
+        const double minus = nid_from_histograms(nid_histograms_cpu(key_.points, live, key_.intrinsics, exp_left(-step, at), 16)).nid;
+        const double numeric = (plus - minus) / (2 * h);
+        std::printf("d NID / d xi_%d: analytic %+.6e, central difference %+.6e\n", k, value.gradient[k], numeric);
+        EXPECT_NEAR(value.gradient[k], numeric, 1e-3 * value.gradient.norm()) << "component " << k;
+    }
+}
+
+TEST_F(Nid, GpuHistogramsEqualTheCpuReference) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
+    truth.linear() = so3::exp(Eigen::Vector3d(-0.02, 0.02, 0.01)).toRotationMatrix();
+    const GreyImage live = live_at(truth);
+    for (int bins : {8, 16, 32}) {
+        NidGpu gpu(context(), bins);
+        gpu.set_key_frame(key_.points);
+        gpu.set_live_image(live);
+        const Eigen::Isometry3d at = exp_left((Vector6d() << 0.01, 0, 0.005, 0, 0.004, 0).finished(), truth);
+        const NidHistograms g = gpu.evaluate(key_.intrinsics, at);
+        const NidHistograms c = nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins);
+        EXPECT_EQ(g.count, c.count) << bins << " bins";
+        // Errors relative to each histogram's total mass (L1): the derivative histograms sum
+        // contributions of both signs, so single bins can be small differences of large sums
+        // that float accumulation cannot resolve better than ~1e-7 of the mass.
+        auto relative_error = [&](std::size_t offset, std::size_t size) {
+            double mass = 0, error = 0;
+            for (std::size_t i = offset; i < offset + size; ++i) mass += std::abs(c.derivative[i]);
+            for (std::size_t i = offset; i < offset + size; ++i) error = std::max(error, std::abs(g.derivative[i] - c.derivative[i]));
+            return error / mass;
+        };
+        double joint_mass = 0, joint_error = 0, derivative_error = 0;
+        for (std::size_t i = 0; i < c.joint.size(); ++i) {
+            joint_mass += c.joint[i];
+            joint_error = std::max(joint_error, std::abs(g.joint[i] - c.joint[i]));
+        }
+        const std::size_t b2 = std::size_t(bins) * bins;
+        for (int k = 0; k < 6; ++k) derivative_error = std::max(derivative_error, relative_error(k * b2, b2));
+        const NidValue gv = nid_from_histograms(g), cv = nid_from_histograms(c);
+        std::printf("%d bins: histogram error %.2e, derivative histogram error %.2e (of their mass), NID %.8f vs %.8f, "
+                    "gradient error %.2e\n",
+                    bins, joint_error / joint_mass, derivative_error, gv.nid, cv.nid,
+                    (gv.gradient - cv.gradient).norm() / cv.gradient.norm());
+        EXPECT_LT(joint_error, 1e-4 * joint_mass);
+        EXPECT_LT(derivative_error, 1e-4);
+        EXPECT_NEAR(gv.nid, cv.nid, 1e-4 * cv.nid);
+        EXPECT_LT((gv.gradient - cv.gradient).norm(), 1e-4 * cv.gradient.norm());
+    }
+}
+
+TEST_F(Nid, IdenticalImagesAreTheMinimumOverNearbyPoses) {
+    // (No gradient check here: at T = I every point lands on a pixel centre, where the bilinear
+    // interpolant has a kink and its derivative is one-sided.)
+    const NidValue at_identity =
+        nid_from_histograms(nid_histograms_cpu(key_.points, key_.intensity, key_.intrinsics, Eigen::Isometry3d::Identity(), 16));
+    for (int k = 0; k < 6; ++k) {
+        for (double sign : {-1.0, 1.0}) {
+            Vector6d xi = Vector6d::Zero();
+            xi[k] = sign * (k < 3 ? 0.01 : 0.5 * kDegreesToRadians);
+            const double moved = nid_from_histograms(nid_histograms_cpu(key_.points, key_.intensity, key_.intrinsics,
+                                                                        exp_left(xi, Eigen::Isometry3d::Identity()), 16)).nid;
+            EXPECT_GT(moved, at_identity.nid) << "direction " << k << " sign " << sign;
+        }
+    }
+}
+
+// With equalized live frames (as the tracker uses them), NID does not see a monotone remapping
+// of the camera's intensities; without equalization only the inversion is exact.
+TEST_F(Nid, MonotoneIntensityMapsLeaveNidUnchanged) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(0.02, 0.01, -0.02);
+    const GreyImage live = live_at(truth);
+    KeyFramePoints key = key_.points;
+    equalize(key);
+    const Eigen::Isometry3d at = exp_left((Vector6d() << 0.005, -0.003, 0, 0.002, 0, 0).finished(), truth);
+    const double original = nid_from_histograms(nid_histograms_cpu(key, equalized(live), key_.intrinsics, at, 16)).nid;
+    auto remapped = [&](auto map) {
+        GreyImage image = live;
+        for (float& p : image.pixels) p = map(p);
+        return nid_from_histograms(nid_histograms_cpu(key, equalized(image), key_.intrinsics, at, 16)).nid;
+    };
+    const double raw = nid_from_histograms(nid_histograms_cpu(key_.points, live, key_.intrinsics, at, 16)).nid;
+    GreyImage raw_inverted = live;
+    for (float& p : raw_inverted.pixels) p = 1.0f - p;
+    EXPECT_NEAR(nid_from_histograms(nid_histograms_cpu(key_.points, raw_inverted, key_.intrinsics, at, 16)).nid, raw, 1e-9);
+    const double inverted = remapped([](float p) { return 1.0f - p; });
+    const double gamma_low = remapped([](float p) { return std::pow(p, 0.6f); });
+    const double gamma_high = remapped([](float p) { return std::pow(p, 1.6f); });
+    std::printf("NID %.6f; inverted %.6f, gamma 0.6 %.6f, gamma 1.6 %.6f\n", original, inverted, gamma_low, gamma_high);
+    EXPECT_NEAR(inverted, original, 1e-3);
+    EXPECT_NEAR(gamma_low, original, 1e-3);
+    EXPECT_NEAR(gamma_high, original, 1e-3);
+}
+
+}  // namespace
+}  // namespace a4d

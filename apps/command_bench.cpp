@@ -9,6 +9,7 @@
 #include "bench_record.hpp"
 #include "commands.hpp"
 #include "imu_stage.hpp"
+#include "nid_stage.hpp"
 #include "render_stage.hpp"
 
 namespace a4d::app {
@@ -19,11 +20,11 @@ struct BenchCommandOptions {
     bool json = false;
     bench::BenchOptions bench;
 };
-const std::vector<std::string> kStages = {"render", "imu"};
+const std::vector<std::string> kStages = {"render", "imu", "nid"};
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
-    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu)");
+    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu, nid)");
     auto o = std::make_shared<BenchCommandOptions>();
     command->add_option("stages", o->stages, "stages to run (default: all)");
     command->add_flag("--json", o->json, "print one JSON array of {stage, case, metric, value, unit}");
@@ -33,7 +34,7 @@ void add_bench_command(CLI::App& app) {
         std::vector<std::string> stages = o->stages.empty() ? kStages : o->stages;
         for (const auto& stage : stages) {
             if (std::find(kStages.begin(), kStages.end(), stage) == kStages.end()) {
-                throw Error("unknown bench stage '" + stage + "' (known: render, imu)");
+                throw Error("unknown bench stage '" + stage + "' (known: render, imu, nid)");
             }
         }
         std::vector<bench::BenchRecord> records;
@@ -43,6 +44,9 @@ void add_bench_command(CLI::App& app) {
             if (stage == "render") {
                 if (!context) context = Context::create();
                 r = bench::run_render_stage(*context, o->bench);
+            } else if (stage == "nid") {
+                if (!context) context = Context::create();
+                r = bench::run_nid_stage(*context, o->bench);
             } else if (stage == "imu") {
                 r = bench::run_imu_stage(o->bench);
             }

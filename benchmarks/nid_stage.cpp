@@ -1,0 +1,61 @@
+#include "nid_stage.hpp"
+
+#include <chrono>
+#include <memory>
+
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/localization/key_frame.hpp"
+#include "attention4d/localization/nid.hpp"
+#include "attention4d/localization/nid_gpu.hpp"
+
+namespace a4d::bench {
+
+std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& options) {
+    OffscreenRenderer renderer(context);
+    DrawInstance room;
+    room.model = renderer.add_model(std::make_shared<SceneData>(make_demo_room()));
+    std::vector<BenchRecord> records;
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>> sizes =
+        options.quick ? std::vector<std::pair<std::uint32_t, std::uint32_t>>{{160, 120}}
+                      : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{160, 120}, {320, 240}, {640, 480}};
+    for (const auto& [w, h] : sizes) {
+        RenderView view;
+        const double f = 0.78 * w;
+        view.intrinsics = {f, f, (w - 1) / 2.0, (h - 1) / 2.0, 0, w, h};
+        view.world_from_camera = look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0});
+        const KeyFrame key = render_key_frame(renderer, view, {room});
+        RenderView live_view = view;
+        live_view.world_from_camera.translation() += Eigen::Vector3d(0.03, -0.01, 0.02);
+        const GreyImage live = render_grey(renderer, live_view, {room});
+        const Eigen::Isometry3d live_from_key = live_view.world_from_camera.inverse() * view.world_from_camera;
+
+        NidGpu gpu(context, 16);
+        gpu.set_key_frame(key.points);
+        gpu.set_live_image(live);
+        std::vector<double> gpu_ms, wall_ms, cpu_ms;
+        for (int i = 0; i < options.warmup + options.iterations; ++i) {
+            NidGpuTiming timing;
+            const auto start = std::chrono::steady_clock::now();
+            const NidValue value = nid_from_histograms(gpu.evaluate(view.intrinsics, live_from_key, &timing));
+            const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            const auto cpu_start = std::chrono::steady_clock::now();
+            const NidValue reference = nid_from_histograms(nid_histograms_cpu(key.points, live, view.intrinsics, live_from_key, 16, 2));
+            const double cpu = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
+            if (std::abs(value.nid - reference.nid) > 1e-4) throw std::runtime_error("nid benchmark: GPU and CPU disagree");
+            if (i < options.warmup) continue;
+            if (timing.gpu_ms >= 0) gpu_ms.push_back(timing.gpu_ms);
+            wall_ms.push_back(wall);
+            cpu_ms.push_back(cpu);
+        }
+        const std::string name = std::to_string(w) + "x" + std::to_string(h);
+        if (!gpu_ms.empty()) records.push_back({"nid", name, "gpu_ms", median(gpu_ms), "ms"});
+        records.push_back({"nid", name, "wall_ms", median(wall_ms), "ms"});
+        records.push_back({"nid", name, "cpu_ref_ms", median(cpu_ms), "ms"});
+        records.push_back({"nid", name, "ratio_gpu_to_cpu", median(wall_ms) / median(cpu_ms), "x"});
+        records.push_back({"nid", name, "key_pixels", double(key.points.points.size()), "pixels"});
+    }
+    return records;
+}
+
+}  // namespace a4d::bench

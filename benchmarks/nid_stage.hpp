@@ -1,0 +1,21 @@
+// Stage "nid": one NID + 6-DoF gradient evaluation at 16 bins on a key frame of the bundled room
+// at 160×120, 320×240 and 640×480 (every pixel with depth). Metrics per case:
+//   gpu_ms            the histogram kernel between GPU timestamps
+//   wall_ms           push, dispatch, wait, read back the histograms, NID and gradient on the CPU
+//   cpu_ref_ms        baseline: the double-precision CPU reference, 2 threads, same data
+//   ratio_gpu_to_cpu  wall_ms / cpu_ref_ms (below 1: the GPU path is faster)
+#pragma once
+
+#include <vector>
+
+#include "bench_record.hpp"
+
+namespace a4d {
+class Context;
+}
+
+namespace a4d::bench {
+
+std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& options);
+
+}  // namespace a4d::bench

@@ -30,7 +30,7 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         const GreyImage live = render_grey(renderer, live_view, {room});
         const Eigen::Isometry3d live_from_key = live_view.world_from_camera.inverse() * view.world_from_camera;
 
-        NidGpu gpu(context, 16);
+        NidGpu gpu(context, 16, default_nid_kernel(context));
         gpu.set_key_frame(key.points);
         gpu.set_live_image(live);
         std::vector<double> gpu_ms, wall_ms, cpu_ms;

@@ -9,4 +9,7 @@ a4d_module(localization
     src/visual_measurement.cpp
   PUBLIC attention4d::engine Eigen3::Eigen
   PRIVATE Threads::Threads)
-a4d_embed_shaders(attention4d_localization ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp)
+a4d_embed_shaders(attention4d_localization
+  ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp
+  ${PROJECT_SOURCE_DIR}/shaders/nid_chunks.comp
+  ${PROJECT_SOURCE_DIR}/shaders/nid_reduce.comp)

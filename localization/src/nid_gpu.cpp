@@ -1,5 +1,6 @@
 #include "attention4d/localization/nid_gpu.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -8,13 +9,16 @@
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/upload.hpp"
 #include "nid.h"
+#include "nid_chunks.h"
+#include "nid_chunks_comp_spv.h"
 #include "nid_histogram_comp_spv.h"
+#include "nid_reduce_comp_spv.h"
 
 namespace a4d {
 
 namespace {
 
-ComputePipelineDesc nid_pipeline(Context& context, int bins, std::uint32_t workgroup) {
+ComputePipelineDesc atomic_pipeline(Context& context, int bins, std::uint32_t workgroup) {
     if (!context.features().shader_buffer_float32_atomic_add || !context.features().shader_shared_float32_atomic_add) {
         throw Error("the NID kernel needs float atomic add on buffers and shared memory (VK_EXT_shader_atomic_float); " +
                     std::string(context.properties().deviceName) + " does not offer it");
@@ -31,29 +35,87 @@ ComputePipelineDesc nid_pipeline(Context& context, int bins, std::uint32_t workg
             {{0, workgroup}, {1, static_cast<std::uint32_t>(bins)}}};
 }
 
+void check_bins(int bins) {
+    if (bins < 8 || bins > 32) throw Error("NID bins must be in 8..32, got " + std::to_string(bins));
+}
+
 }  // namespace
 
 static_assert(sizeof(gpu::NidPush) == 80);
+static_assert(sizeof(gpu::NidChunk) == 16);
 
-NidGpu::NidGpu(Context& context, int bins, std::uint32_t workgroup_size)
+NidKernel default_nid_kernel(const Context& context) {
+    return context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? NidKernel::private_chunks : NidKernel::shared_atomics;
+}
+
+NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workgroup_size, std::uint32_t chunk_points)
     : context_(context),
       bins_(bins),
+      kernel_(kernel),
       workgroup_size_(workgroup_size),
+      chunk_points_(std::max<std::uint32_t>(1, chunk_points)),
       runner_(context),
-      pipeline_(context, nid_pipeline(context, bins, workgroup_size)),
       arena_(context, 4),
       profiler_(context, 2),
       histograms_(context, (7 * std::size_t(bins) * bins + 1) * sizeof(float),
-                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback) {}
+                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback) {
+    check_bins(bins);
+    const std::vector<SpecializationConstant> constants = {{0, workgroup_size}, {1, static_cast<std::uint32_t>(bins)}};
+    if (kernel == NidKernel::shared_atomics) {
+        pipeline_ = std::make_unique<ComputePipeline>(context, atomic_pipeline(context, bins, workgroup_size));
+    } else {
+        const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        pipeline_ = std::make_unique<ComputePipeline>(
+            context, ComputePipelineDesc{nid_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
+                                         sizeof(gpu::NidPush), constants});
+        reduce_ = std::make_unique<ComputePipeline>(
+            context, ComputePipelineDesc{nid_reduce_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}},
+                                         sizeof(gpu::NidReducePush), constants});
+    }
+}
 
 void NidGpu::set_key_frame(const KeyFramePoints& key) {
     if (key.points.size() != key.intensities.size()) throw Error("NidGpu: key frame points and intensities differ in count");
-    std::vector<gpu::NidKeyPoint> packed(key.points.size());
-    for (std::size_t i = 0; i < packed.size(); ++i) {
-        packed[i].point_and_intensity = {key.points[i].x(), key.points[i].y(), key.points[i].z(), key.intensities[i]};
+    // Sorted by the first reference bin (stable: the order within a bin stays the key frame's),
+    // which the chunk kernel needs and the atomic kernel does not mind.
+    std::vector<std::uint32_t> order(key.points.size());
+    std::vector<int> first_bin(key.points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        order[i] = static_cast<std::uint32_t>(i);
+        first_bin[i] = spline_weights(key.intensities[i], bins_).first_bin;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return first_bin[a] < first_bin[b]; });
+    std::vector<gpu::NidKeyPoint> packed(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        const std::uint32_t j = order[i];
+        packed[i].point_and_intensity = {key.points[j].x(), key.points[j].y(), key.points[j].z(), key.intensities[j]};
     }
     key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     key_count_ = packed.size();
+    if (kernel_ != NidKernel::private_chunks) return;
+
+    std::vector<gpu::NidChunk> chunks;
+    std::vector<std::uint32_t> row_chunks(static_cast<std::size_t>(bins_) + 1, 0);
+    std::size_t i = 0;
+    for (int bin = 0; bin < bins_; ++bin) {
+        row_chunks[static_cast<std::size_t>(bin)] = static_cast<std::uint32_t>(chunks.size());
+        while (i < order.size() && first_bin[order[i]] == bin) {
+            std::size_t end = i;
+            while (end < order.size() && first_bin[order[end]] == bin && end - i < chunk_points_) ++end;
+            chunks.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(end - i), static_cast<std::uint32_t>(bin), 0});
+            i = end;
+        }
+    }
+    row_chunks[static_cast<std::size_t>(bins_)] = static_cast<std::uint32_t>(chunks.size());
+    chunk_count_ = static_cast<std::uint32_t>(chunks.size());
+    chunks_ = create_device_buffer(runner_, chunks.data(), chunks.size() * sizeof(gpu::NidChunk), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    row_chunks_ = create_device_buffer(runner_, row_chunks.data(), row_chunks.size() * sizeof(std::uint32_t),
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    const std::size_t band = 7 * 4 * std::size_t(bins_);
+    bands_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * band * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                    MemoryUsage::device_local);
+    counts_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                     MemoryUsage::device_local);
 }
 
 void NidGpu::set_live_image(const GreyImage& image) {
@@ -82,17 +144,18 @@ NidHistograms NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry
     push.point_count = static_cast<std::uint32_t>(key_count_);
 
     arena_.reset();
-    const VkDescriptorSet set = arena_.allocate(pipeline_.set_layout());
-    DescriptorWriter(set).buffer(0, key_.handle()).buffer(1, live_.handle()).buffer(2, histograms_.handle()).update(context_);
-    const auto& vk = context_.vk();
     VkCommandBuffer cmd = runner_.begin();
     profiler_.reset(cmd);
-    vk.vkCmdFillBuffer(cmd, histograms_.handle(), 0, VK_WHOLE_SIZE, 0);
-    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-    {
+    if (kernel_ == NidKernel::private_chunks) {
+        record_chunks(cmd, &push);
+    } else {
+        const VkDescriptorSet set = arena_.allocate(pipeline_->set_layout());
+        DescriptorWriter(set).buffer(0, key_.handle()).buffer(1, live_.handle()).buffer(2, histograms_.handle()).update(context_);
+        context_.vk().vkCmdFillBuffer(cmd, histograms_.handle(), 0, VK_WHOLE_SIZE, 0);
+        memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         GpuStage stage(&profiler_, cmd, "nid_histograms");
-        pipeline_.dispatch(cmd, set, &push, group_count(static_cast<std::uint32_t>(key_count_), workgroup_size_));
+        pipeline_->dispatch(cmd, set, &push, group_count(static_cast<std::uint32_t>(key_count_), workgroup_size_));
     }
     memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
@@ -111,6 +174,32 @@ NidHistograms NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry
         timing->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
     return h;
+}
+
+void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data) {
+    gpu::NidPush push = *static_cast<const gpu::NidPush*>(push_data);
+    push.point_count = chunk_count_;  // the chunk pass runs one invocation per chunk
+    const VkDescriptorSet chunk_set = arena_.allocate(pipeline_->set_layout());
+    DescriptorWriter(chunk_set)
+        .buffer(0, key_.handle())
+        .buffer(1, live_.handle())
+        .buffer(2, chunks_.handle())
+        .buffer(3, bands_.handle())
+        .buffer(4, counts_.handle())
+        .update(context_);
+    const VkDescriptorSet reduce_set = arena_.allocate(reduce_->set_layout());
+    DescriptorWriter(reduce_set)
+        .buffer(0, bands_.handle())
+        .buffer(1, counts_.handle())
+        .buffer(2, row_chunks_.handle())
+        .buffer(3, histograms_.handle())
+        .update(context_);
+    GpuStage stage(&profiler_, cmd, "nid_histograms");
+    pipeline_->dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
+    reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(7 * std::uint32_t(bins_) * bins_ + 1, workgroup_size_));
 }
 
 }  // namespace a4d

@@ -84,8 +84,9 @@ TEST_F(Nid, GpuHistogramsEqualTheCpuReference) {
     truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
     truth.linear() = so3::exp(Eigen::Vector3d(-0.02, 0.02, 0.01)).toRotationMatrix();
     const GreyImage live = live_at(truth);
+    for (const NidKernel kernel : {NidKernel::shared_atomics, NidKernel::private_chunks})
     for (int bins : {8, 16, 32}) {
-        NidGpu gpu(context(), bins);
+        NidGpu gpu(context(), bins, kernel);
         gpu.set_key_frame(key_.points);
         gpu.set_live_image(live);
         const Eigen::Isometry3d at = exp_left((Vector6d() << 0.01, 0, 0.005, 0, 0.004, 0).finished(), truth);
@@ -109,9 +110,9 @@ TEST_F(Nid, GpuHistogramsEqualTheCpuReference) {
         const std::size_t b2 = std::size_t(bins) * bins;
         for (int k = 0; k < 6; ++k) derivative_error = std::max(derivative_error, relative_error(k * b2, b2));
         const NidValue gv = nid_from_histograms(g), cv = nid_from_histograms(c);
-        std::printf("%d bins: histogram error %.2e, derivative histogram error %.2e (of their mass), NID %.8f vs %.8f, "
+        std::printf("%s, %d bins: histogram error %.2e, derivative histogram error %.2e (of their mass), NID %.8f vs %.8f, "
                     "gradient error %.2e\n",
-                    bins, joint_error / joint_mass, derivative_error, gv.nid, cv.nid,
+                    kernel == NidKernel::shared_atomics ? "shared atomics" : "private chunks", bins, joint_error / joint_mass, derivative_error, gv.nid, cv.nid,
                     (gv.gradient - cv.gradient).norm() / cv.gradient.norm());
         EXPECT_LT(joint_error, 1e-4 * joint_mass);
         EXPECT_LT(derivative_error, 1e-4);

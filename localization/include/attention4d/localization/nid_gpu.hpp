@@ -1,7 +1,12 @@
-// NID histograms on the GPU (shaders/nid_histogram.comp): the key frame's points stay on the
-// device; per evaluation the pose is pushed, one invocation per key-frame pixel accumulates
-// into shared memory, and only the 7 small histograms (7·bins² floats) are read back.
-// Needs VK_EXT_shader_atomic_float (buffer and shared float add), which lavapipe and most GPUs have.
+// NID histograms on the GPU: the key frame's points stay on the device; per evaluation the pose
+// is pushed and only the 7 small histograms (7·bins² floats) are read back. Two kernels:
+//  - shared_atomics (nid_histogram.comp): one invocation per key-frame pixel, float atomics into
+//    a workgroup copy in shared memory, merged into the global one. What GPUs are built for;
+//    needs VK_EXT_shader_atomic_float.
+//  - private_chunks (nid_chunks.comp + nid_reduce.comp): the key frame is sorted by reference bin
+//    once; each invocation accumulates a chunk of points that share their reference bins into a
+//    private band, and a second pass sums the bands. No atomics: on a CPU driver (lavapipe) an
+//    atomic costs ~3.6 ns and dominated the first kernel's time.
 #pragma once
 
 #include <cstdint>
@@ -22,10 +27,15 @@ struct NidGpuTiming {
     double wall_ms = 0;  // record, submit, wait, read back and convert
 };
 
+enum class NidKernel { shared_atomics, private_chunks };
+// private_chunks on CPU devices, shared_atomics on GPUs.
+NidKernel default_nid_kernel(const Context& context);
+
 class NidGpu {
 public:
-    // Throws a4d::Error when the device lacks float atomics or the bin count does not fit shared memory.
-    NidGpu(Context& context, int bins = 16, std::uint32_t workgroup_size = 64);
+    // Throws a4d::Error when the kernel cannot run on the device (float atomics, shared memory).
+    NidGpu(Context& context, int bins = 16, NidKernel kernel = NidKernel::private_chunks, std::uint32_t workgroup_size = 64,
+           std::uint32_t chunk_points = 64);
 
     void set_key_frame(const KeyFramePoints& key);
     // The live image stays in host-visible memory; call again for every new frame.
@@ -34,20 +44,28 @@ public:
                            NidGpuTiming* timing = nullptr);
 
     int bins() const { return bins_; }
+    NidKernel kernel() const { return kernel_; }
     std::size_t key_points() const { return key_count_; }
 
 private:
+    void record_chunks(VkCommandBuffer cmd, const void* push);
+
     Context& context_;
     int bins_;
+    NidKernel kernel_;
     std::uint32_t workgroup_size_;
+    std::uint32_t chunk_points_;
     CommandRunner runner_;
-    ComputePipeline pipeline_;
+    std::unique_ptr<ComputePipeline> pipeline_;  // shared_atomics, or the chunk pass
+    std::unique_ptr<ComputePipeline> reduce_;    // private_chunks' second pass
     DescriptorArena arena_;
     GpuProfiler profiler_;
     Buffer key_;
     Buffer live_;
     Buffer histograms_;
+    Buffer chunks_, bands_, counts_, row_chunks_;
     std::size_t key_count_ = 0;
+    std::uint32_t chunk_count_ = 0;
     std::uint32_t live_width_ = 0, live_height_ = 0;
 };
 

@@ -52,7 +52,7 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
     : context_(context),
       bins_(bins),
       kernel_(kernel),
-      workgroup_size_(workgroup_size),
+      workgroup_size_(workgroup_size ? workgroup_size : kernel == NidKernel::shared_atomics ? 64u : 8u),
       chunk_points_(std::max<std::uint32_t>(1, chunk_points)),
       runner_(context),
       arena_(context, 4),
@@ -60,9 +60,9 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
       histograms_(context, (7 * std::size_t(bins) * bins + 1) * sizeof(float),
                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback) {
     check_bins(bins);
-    const std::vector<SpecializationConstant> constants = {{0, workgroup_size}, {1, static_cast<std::uint32_t>(bins)}};
+    const std::vector<SpecializationConstant> constants = {{0, workgroup_size_}, {1, static_cast<std::uint32_t>(bins)}};
     if (kernel == NidKernel::shared_atomics) {
-        pipeline_ = std::make_unique<ComputePipeline>(context, atomic_pipeline(context, bins, workgroup_size));
+        pipeline_ = std::make_unique<ComputePipeline>(context, atomic_pipeline(context, bins, workgroup_size_));
     } else {
         const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         pipeline_ = std::make_unique<ComputePipeline>(

@@ -34,8 +34,13 @@ NidKernel default_nid_kernel(const Context& context);
 class NidGpu {
 public:
     // Throws a4d::Error when the kernel cannot run on the device (float atomics, shared memory).
-    NidGpu(Context& context, int bins = 16, NidKernel kernel = NidKernel::private_chunks, std::uint32_t workgroup_size = 64,
-           std::uint32_t chunk_points = 64);
+    // chunk_points: points per invocation of the chunk kernel. 256 measured best on lavapipe
+    // (320×240: 16 → 12.8 ms, 64 → 6.9 ms, 256 → 5.2 ms); its loop stays under lavapipe's
+    // ~65k-iteration cut-off (256 × 112 accumulations).
+    // workgroup_size 0: 64 for shared_atomics (shared-memory clears and merges are per
+    // workgroup), 8 for private_chunks (lavapipe's SIMD width; few invocations per chunk pass).
+    NidGpu(Context& context, int bins = 16, NidKernel kernel = NidKernel::private_chunks, std::uint32_t workgroup_size = 0,
+           std::uint32_t chunk_points = 256);
 
     void set_key_frame(const KeyFramePoints& key);
     // The live image stays in host-visible memory; call again for every new frame.

@@ -28,6 +28,7 @@ find_library(A4D_STB_LIBRARY NAMES stb REQUIRED)
 find_path(A4D_STB_INCLUDE_DIR NAMES stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Ceres 2 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 

@@ -103,7 +103,8 @@ TextureImage checker_texture(const std::string& name, std::uint32_t size, std::u
 }
 
 // Smooth value noise with a few octaves, plus a pattern, so every wall has texture at every
-// scale: NID needs intensity structure, and a real camera blurs away the finest of it.
+// scale: NID needs intensity structure, and a real camera blurs away the finest of it. Nothing
+// is periodic: stripes or a tile grid give direct tracking false minima one period away.
 TextureImage pattern_texture(const std::string& name, std::uint32_t size, std::uint32_t seed, Eigen::Vector3f tint,
                              int pattern) {
     std::mt19937 rng(seed);
@@ -128,8 +129,9 @@ TextureImage pattern_texture(const std::string& name, std::uint32_t size, std::u
         for (std::uint32_t x = 0; x < size; ++x) {
             const float u = float(x) / size, v = float(y) / size;
             float value = 0.5f * noise(u * 8, v * 8) + 0.3f * noise(u * 32, v * 32) + 0.2f * noise(u * 128, v * 128);
-            if (pattern == 1) value = 0.6f * value + 0.4f * (std::fmod(u * 12.0f, 1.0f) < 0.08f || std::fmod(v * 6.0f, 1.0f) < 0.08f ? 0.1f : 1.0f);
-            if (pattern == 2) value = 0.5f * value + 0.5f * (0.5f + 0.5f * std::sin(float(2 * kPi) * (u * 5 + 0.3f * noise(u * 4, v * 4))));
+            // 1: blotches with sharp edges (thresholded coarse noise); 2: large soft patches.
+            if (pattern == 1) value = 0.55f * value + 0.45f * (noise(u * 6 + 17, v * 6 + 5) > 0.55f ? 0.15f : 1.0f);
+            if (pattern == 2) value = 0.4f * value + 0.6f * std::clamp(1.6f * noise(u * 3 + 31, v * 3 + 11) - 0.3f, 0.0f, 1.0f);
             for (int c = 0; c < 3; ++c) {
                 t.rgba[(std::size_t(y) * size + x) * 4 + c] = static_cast<std::uint8_t>(std::clamp(value * tint[c], 0.0f, 1.0f) * 255.0f);
             }

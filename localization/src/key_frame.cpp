@@ -34,7 +34,7 @@ KeyFrame render_key_frame(OffscreenRenderer& renderer, const RenderView& view, c
     KeyFrame key;
     key.world_from_camera = view.world_from_camera;
     key.intrinsics = view.intrinsics;
-    key.intensity = grey_image(patch);
+    key.intensity = normalize_illumination(gaussian_blur(grey_image(patch), options.blur_sigma), options.illumination_sigma);
     const std::uint32_t w = key.intensity.width, h = key.intensity.height;
     const std::uint32_t border = std::max<std::uint32_t>(options.border, options.min_gradient > 0 ? 1 : 0);
     for (std::uint32_t y = border; y + border < h; y += options.stride) {

@@ -54,6 +54,40 @@ void remap_levels(std::vector<float>& values, const std::vector<float>& table) {
 }
 }  // namespace
 
+GreyImage gaussian_blur(const GreyImage& image, double sigma) {
+    if (sigma <= 0) return image;
+    const int radius = static_cast<int>(std::ceil(3 * sigma));
+    std::vector<float> taps(static_cast<std::size_t>(2 * radius + 1));
+    float total = 0;
+    for (int t = -radius; t <= radius; ++t) total += taps[static_cast<std::size_t>(t + radius)] = float(std::exp(-0.5 * t * t / (sigma * sigma)));
+    for (float& t : taps) t /= total;
+    GreyImage out = image;
+    GreyImage pass = image;
+    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float sum = 0;
+            for (int t = -radius; t <= radius; ++t) sum += taps[static_cast<std::size_t>(t + radius)] * image.pixels[std::size_t(y) * w + std::clamp(x + t, 0, w - 1)];
+            pass.pixels[std::size_t(y) * w + x] = sum;
+        }
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float sum = 0;
+            for (int t = -radius; t <= radius; ++t) sum += taps[static_cast<std::size_t>(t + radius)] * pass.pixels[std::size_t(std::clamp(y + t, 0, h - 1)) * w + x];
+            out.pixels[std::size_t(y) * w + x] = sum;
+        }
+    return out;
+}
+
+GreyImage normalize_illumination(const GreyImage& image, double sigma) {
+    if (sigma <= 0) return image;
+    const GreyImage local = gaussian_blur(image, sigma);
+    GreyImage out = image;
+    for (std::size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = 0.25f * image.pixels[i] / (local.pixels[i] + 0.02f);
+    for (float& p : out.pixels) p = std::clamp(p, 0.0f, 1.0f);
+    return out;
+}
+
 GreyImage equalized(const GreyImage& image) {
     GreyImage out = image;
     remap_levels(out.pixels, equalization_table(image.pixels));

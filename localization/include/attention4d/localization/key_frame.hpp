@@ -27,6 +27,8 @@ struct KeyFrameOptions {
     std::uint32_t stride = 1;
     float min_gradient = 0.0f;
     std::uint32_t border = 0;  // pixels this close to the image border are left out
+    double blur_sigma = 0.0;   // Gaussian blur of the intensities before they are sampled (pixels)
+    double illumination_sigma = 0.0;  // normalize_illumination() before sampling (pixels; 0: off)
 };
 
 // Rec. 601 luma of an RGBA8 pixel (R in the low byte), in [0, 1].

@@ -64,6 +64,15 @@ NidValue nid_from_histograms(const NidHistograms& histograms);
 NidHistograms nid_histograms_cpu(const KeyFramePoints& key, const GreyImage& live, const PinholeIntrinsics& intrinsics,
                                  const Eigen::Isometry3d& live_from_key, int bins, int threads = 2);
 
+// Separable Gaussian blur (σ in pixels; 0 returns the image). NID's basin of convergence is as
+// wide as the images' structure is coarse: blurring both frames widens it.
+GreyImage gaussian_blur(const GreyImage& image, double sigma);
+
+// Divides out slowly varying illumination (shading, vignetting): each pixel over a Gaussian
+// average of its surroundings (σ in pixels), as local contrast. Equalization after it maps the
+// result back to [0, 1]. A global monotone map leaves NID alone; a spatially varying gain does not.
+GreyImage normalize_illumination(const GreyImage& image, double sigma);
+
 // Histogram equalization: each intensity replaced by its rank in the image (the midpoint of its
 // level's share of the cumulative histogram, 4096 levels). Fixed-bin Parzen histograms make NID
 // only approximately blind to monotone intensity maps (a gamma of 0.6 moves it by ~0.01); after

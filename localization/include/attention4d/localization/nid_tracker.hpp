@@ -1,0 +1,90 @@
+// C* direct tracking: the live frame's pose is found by minimizing NID against a key frame
+// rendered from the map at a known pose, with Ceres' BFGS line search on a left SE(3) increment
+// and coarse-to-fine over an image pyramid. Key frames are re-rendered when the tracked pose
+// leaves the key frame's neighbourhood.
+//
+// First version (issue 3 in progress): pinhole live frames already undistorted to the render's
+// intrinsics; no loss recovery search yet (a lost frame is reported, the caller re-seeds).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/draw_list.hpp"
+#include "attention4d/localization/key_frame.hpp"
+#include "attention4d/localization/nid.hpp"
+#include "attention4d/localization/nid_gpu.hpp"
+#include "attention4d/localization/visual_measurement.hpp"
+
+namespace a4d {
+
+class Context;
+class OffscreenRenderer;
+
+struct NidTrackerConfig {
+    int bins = 16;
+    int pyramid_levels = 2;           // level 0 is full resolution; each level halves the size
+    double blur_sigma = 0.0;          // Gaussian blur of key and live frames at every level (pixels)
+    // normalize_illumination() of key and live frames (full-resolution pixels; 0: off). Measured
+    // on re-lit renders: 8 px loses the basin, 16 px most of it, 32 px converges everywhere
+    // (worst 3.1 mm instead of 10.7 mm without).
+    double illumination_sigma = 32;
+    int max_iterations = 40;          // per level
+    double function_tolerance = 1e-9;
+    double gradient_tolerance = 1e-10;
+    double parameter_tolerance = 1e-8;
+    bool equalize = true;             // histogram-equalize key and live intensities (monotone invariance)
+    // Key-frame policy: re-render when the pose moved this far from the key frame's pose.
+    double key_frame_distance = 0.25;        // metres
+    double key_frame_angle = 8.0 * 3.14159265358979 / 180.0;  // radians
+    double min_overlap = 0.6;                 // share of key pixels projecting into the live frame
+    double lost_nid = 0.97;                   // NID above this at convergence: lost
+    KeyFrameOptions key_frame;
+};
+
+enum class TrackingStatus { tracked, lost };
+
+struct TrackingResult {
+    TrackingStatus status = TrackingStatus::lost;
+    Pose world_from_camera = Pose::Identity();
+    TrackingQuality quality;
+    bool new_key_frame = false;
+    int evaluations = 0;  // NID + gradient evaluations over all levels
+};
+
+class NidTracker {
+public:
+    NidTracker(Context& context, OffscreenRenderer& renderer, DrawList map, PinholeIntrinsics intrinsics,
+               NidTrackerConfig config = {});
+    ~NidTracker();
+
+    // `live` is the undistorted grey frame at the tracker's intrinsics; `initial_guess` its
+    // camera-to-world pose guess (the IMU filter's prediction, or the last pose).
+    TrackingResult track(const GreyImage& live, const Pose& initial_guess);
+
+    const NidTrackerConfig& config() const { return config_; }
+    std::size_t key_frames_rendered() const { return key_frames_rendered_; }
+
+private:
+    struct Level;
+    void render_key_frame_at(const Pose& pose);
+
+    Context& context_;
+    OffscreenRenderer& renderer_;
+    DrawList map_;
+    PinholeIntrinsics intrinsics_;
+    NidTrackerConfig config_;
+    std::vector<std::unique_ptr<Level>> levels_;
+    Pose key_pose_ = Pose::Identity();
+    bool has_key_frame_ = false;
+    std::size_t key_frames_rendered_ = 0;
+};
+
+// Half-size image by 2×2 box averaging (the pyramid's step).
+GreyImage half_size(const GreyImage& image);
+// Intrinsics of the half-size image (pixel centres at integers: c' = (c − 0.5) / 2).
+PinholeIntrinsics half_size(const PinholeIntrinsics& intrinsics);
+
+}  // namespace a4d

@@ -1,0 +1,178 @@
+#include "attention4d/localization/nid_tracker.hpp"
+
+#include <cmath>
+
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/localization/so3.hpp"
+
+namespace a4d {
+
+struct NidTracker::Level {
+    PinholeIntrinsics intrinsics;
+    std::unique_ptr<NidGpu> nid;
+};
+
+namespace {
+
+Eigen::Isometry3d exp_left(const double* xi, const Eigen::Isometry3d& t) {
+    Eigen::Isometry3d increment = Eigen::Isometry3d::Identity();
+    increment.linear() = so3::exp(Eigen::Vector3d(xi[3], xi[4], xi[5])).toRotationMatrix();
+    increment.translation() = Eigen::Vector3d(xi[0], xi[1], xi[2]);
+    return increment * t;
+}
+
+// The optimizer works on y = ξ / scale: a unit step is a few centimetres and degrees, so the
+// first (steepest-descent) steps of the line search are the size of real tracking errors
+// instead of metres (NID's gradient is ~3 per metre and ~10 per radian).
+constexpr double kTranslationScale = 0.05;  // metres
+constexpr double kRotationScale = 0.05;     // radians
+
+void to_increment(const double* y, double* xi) {
+    for (int k = 0; k < 3; ++k) xi[k] = y[k] * kTranslationScale;
+    for (int k = 3; k < 6; ++k) xi[k] = y[k] * kRotationScale;
+}
+
+// NID of the live frame against the key frame as a function of the scaled increment.
+class NidCost final : public ceres::FirstOrderFunction {
+public:
+    NidCost(NidGpu& nid, const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, int& evaluations)
+        : nid_(nid), intrinsics_(intrinsics), start_(live_from_key), evaluations_(evaluations) {}
+    bool Evaluate(const double* y, double* cost, double* gradient) const override {
+        double xi[6];
+        to_increment(y, xi);
+        const NidValue value = nid_from_histograms(nid_.evaluate(intrinsics_, exp_left(xi, start_)));
+        ++evaluations_;
+        if (value.count < 100) return false;  // out of view: Ceres backs off the step
+        *cost = value.nid;
+        if (gradient) {
+            // The histograms' gradient is for a further increment on Exp(ξ)·T0; to first order
+            // that is the gradient with respect to ξ (the line search tolerates the difference).
+            for (int k = 0; k < 6; ++k) gradient[k] = value.gradient[k] * (k < 3 ? kTranslationScale : kRotationScale);
+        }
+        last_ = value;
+        return true;
+    }
+    int NumParameters() const override { return 6; }
+    const NidValue& last() const { return last_; }
+
+private:
+    NidGpu& nid_;
+    PinholeIntrinsics intrinsics_;
+    Eigen::Isometry3d start_;
+    int& evaluations_;
+    mutable NidValue last_;
+};
+
+}  // namespace
+
+GreyImage half_size(const GreyImage& image) {
+    GreyImage out;
+    out.width = image.width / 2;
+    out.height = image.height / 2;
+    out.pixels.resize(std::size_t(out.width) * out.height);
+    for (std::uint32_t y = 0; y < out.height; ++y)
+        for (std::uint32_t x = 0; x < out.width; ++x)
+            out.pixels[std::size_t(y) * out.width + x] = 0.25f * (image.at(2 * x, 2 * y) + image.at(2 * x + 1, 2 * y) +
+                                                                  image.at(2 * x, 2 * y + 1) + image.at(2 * x + 1, 2 * y + 1));
+    return out;
+}
+
+PinholeIntrinsics half_size(const PinholeIntrinsics& k) {
+    PinholeIntrinsics out = k;
+    out.fx = k.fx / 2;
+    out.fy = k.fy / 2;
+    out.skew = k.skew / 2;
+    out.cx = (k.cx - 0.5) / 2;
+    out.cy = (k.cy - 0.5) / 2;
+    out.width = k.width / 2;
+    out.height = k.height / 2;
+    return out;
+}
+
+NidTracker::NidTracker(Context& context, OffscreenRenderer& renderer, DrawList map, PinholeIntrinsics intrinsics,
+                       NidTrackerConfig config)
+    : context_(context), renderer_(renderer), map_(std::move(map)), intrinsics_(intrinsics), config_(config) {
+    PinholeIntrinsics k = intrinsics;
+    for (int level = 0; level < std::max(1, config.pyramid_levels); ++level) {
+        auto l = std::make_unique<Level>();
+        l->intrinsics = k;
+        l->nid = std::make_unique<NidGpu>(context, config.bins, default_nid_kernel(context));
+        levels_.push_back(std::move(l));
+        k = half_size(k);
+    }
+}
+
+NidTracker::~NidTracker() = default;
+
+void NidTracker::render_key_frame_at(const Pose& pose) {
+    for (auto& level : levels_) {
+        RenderView view;
+        view.intrinsics = level->intrinsics;
+        view.world_from_camera = pose;
+        KeyFrameOptions options = config_.key_frame;
+        options.border = std::max<std::uint32_t>(options.border, 2);
+        options.blur_sigma = config_.blur_sigma;
+        options.illumination_sigma = config_.illumination_sigma / double(1 << (&level - &levels_.front()));
+        KeyFrame key = render_key_frame(renderer_, view, map_, options);
+        if (config_.equalize) equalize(key.points);
+        level->nid->set_key_frame(key.points);
+    }
+    key_pose_ = pose;
+    has_key_frame_ = true;
+    ++key_frames_rendered_;
+}
+
+TrackingResult NidTracker::track(const GreyImage& live, const Pose& initial_guess) {
+    TrackingResult result;
+    const Eigen::Isometry3d key_from_guess = key_pose_.inverse() * initial_guess;
+    const bool far = !has_key_frame_ || key_from_guess.translation().norm() > config_.key_frame_distance ||
+                     Eigen::AngleAxisd(key_from_guess.linear()).angle() > config_.key_frame_angle;
+    if (far) {
+        render_key_frame_at(initial_guess);
+        result.new_key_frame = true;
+    }
+
+    const GreyImage normalized = normalize_illumination(live, config_.illumination_sigma);
+    std::vector<GreyImage> pyramid{config_.equalize ? equalized(normalized) : normalized};
+    while (pyramid.size() < levels_.size()) pyramid.push_back(half_size(pyramid.back()));
+
+    Eigen::Isometry3d live_from_key = initial_guess.inverse() * key_pose_;
+    NidValue final_value;
+    for (int level = static_cast<int>(levels_.size()) - 1; level >= 0; --level) {
+        Level& l = *levels_[static_cast<std::size_t>(level)];
+        l.nid->set_live_image(gaussian_blur(pyramid[static_cast<std::size_t>(level)], config_.blur_sigma));
+        auto* cost = new NidCost(*l.nid, l.intrinsics, live_from_key, result.evaluations);
+        ceres::GradientProblem problem(cost);
+        ceres::GradientProblemSolver::Options options;
+        options.line_search_direction_type = ceres::BFGS;
+        options.max_num_iterations = config_.max_iterations;
+        options.function_tolerance = config_.function_tolerance;
+        options.gradient_tolerance = config_.gradient_tolerance;
+        options.parameter_tolerance = config_.parameter_tolerance;
+        options.logging_type = ceres::SILENT;
+        double y[6] = {0, 0, 0, 0, 0, 0};
+        ceres::GradientProblemSolver::Summary summary;
+        ceres::Solve(options, problem, y, &summary);
+        double xi[6];
+        to_increment(y, xi);
+        live_from_key = exp_left(xi, live_from_key);
+        result.quality.iterations += static_cast<int>(summary.iterations.size());
+        if (level == 0) {
+            final_value = nid_from_histograms(l.nid->evaluate(l.intrinsics, live_from_key));
+            ++result.evaluations;
+        }
+    }
+    result.world_from_camera = key_pose_ * live_from_key.inverse();
+    result.quality.final_nid = final_value.nid;
+    const double key_points = double(levels_.front()->nid->key_points());
+    result.quality.overlap = key_points > 0 ? final_value.count / key_points : 0.0;
+    result.status = final_value.nid < config_.lost_nid && result.quality.overlap >= config_.min_overlap * 0.5
+                        ? TrackingStatus::tracked
+                        : TrackingStatus::lost;
+    return result;
+}
+
+}  // namespace a4d

@@ -1,0 +1,135 @@
+// The C* tracker on renders of the bundled room: from 5 cm / 3° off, the pose converges; with
+// the live frame re-lit the way a camera differs from the map's albedo, it still does.
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/localization/key_frame.hpp"
+#include "attention4d/localization/nid_tracker.hpp"
+#include "attention4d/localization/so3.hpp"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+// What a real camera does to the map's albedo: a shading gradient across the image, a gamma,
+// Gaussian noise and a blur.
+GreyImage relight(const GreyImage& image, double gamma, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> noise(0.0f, 5.0f / 255.0f);
+    GreyImage shaded = image;
+    for (std::uint32_t y = 0; y < image.height; ++y) {
+        for (std::uint32_t x = 0; x < image.width; ++x) {
+            const float shade = 0.75f + 0.45f * float(x) / image.width - 0.15f * float(y) / image.height;
+            float& p = shaded.pixels[std::size_t(y) * image.width + x];
+            p = std::clamp(std::pow(std::clamp(p * shade, 0.0f, 1.0f), float(gamma)) + noise(rng), 0.0f, 1.0f);
+        }
+    }
+    // Gaussian blur, σ = 1 px (separable, 7 taps).
+    const float taps[7] = {0.0044f, 0.054f, 0.242f, 0.3992f, 0.242f, 0.054f, 0.0044f};
+    GreyImage blurred = shaded;
+    for (int pass = 0; pass < 2; ++pass) {
+        const GreyImage source = blurred;
+        for (std::uint32_t y = 0; y < image.height; ++y) {
+            for (std::uint32_t x = 0; x < image.width; ++x) {
+                float sum = 0;
+                for (int t = -3; t <= 3; ++t) {
+                    const int xx = std::clamp(int(x) + (pass == 0 ? t : 0), 0, int(image.width) - 1);
+                    const int yy = std::clamp(int(y) + (pass == 1 ? t : 0), 0, int(image.height) - 1);
+                    sum += taps[t + 3] * source.at(std::uint32_t(xx), std::uint32_t(yy));
+                }
+                blurred.pixels[std::size_t(y) * image.width + x] = sum;
+            }
+        }
+    }
+    return blurred;
+}
+
+class NidTracking : public test::ValidatedTest {
+protected:
+    void SetUp() override {
+        test::ValidatedTest::SetUp();
+        renderer_ = std::make_unique<OffscreenRenderer>(context());
+        room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
+        intrinsics_ = {250, 250, 159.5, 119.5, 0, 320, 240};
+    }
+    void TearDown() override {
+        renderer_.reset();
+        test::ValidatedTest::TearDown();
+    }
+    GreyImage render(const Pose& pose) {
+        RenderView view;
+        view.intrinsics = intrinsics_;
+        view.world_from_camera = pose;
+        return render_grey(*renderer_, view, {room_});
+    }
+    // Initial guesses 5 cm and 3° off the truth in random directions.
+    static Pose perturbed(const Pose& truth, std::mt19937& rng, double metres, double degrees) {
+        std::normal_distribution<double> normal(0.0, 1.0);
+        const Eigen::Vector3d dt = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * metres;
+        const Eigen::Vector3d dr = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * (degrees * kDegreesToRadians);
+        Pose guess = truth;
+        guess.translation() += dt;
+        guess.linear() = so3::exp(dr).toRotationMatrix() * truth.linear();
+        return guess;
+    }
+    void expect_converges(bool relit, double offset_metres, double offset_degrees, double max_translation, double max_rotation_deg) {
+        std::mt19937 rng(11);
+        const std::vector<Pose> truths = {look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0}),
+                                          look_at({3.2, 1.6, 1.0}, {1.5, 0.9, 4.0}, {0, -1, 0}),
+                                          look_at({2.0, 1.7, 5.2}, {2.2, 0.9, 2.0}, {0, -1, 0})};
+        int trial = 0;
+        for (const Pose& truth : truths) {
+            for (int repeat = 0; repeat < 2; ++repeat, ++trial) {
+                NidTracker tracker(context(), *renderer_, {room_}, intrinsics_);
+                GreyImage live = render(truth);
+                if (relit) live = relight(live, trial % 2 ? 0.6 : 1.6, 100 + trial);
+                const Pose guess = perturbed(truth, rng, offset_metres, offset_degrees);
+                const TrackingResult result = tracker.track(live, guess);
+                const Eigen::Isometry3d error = truth.inverse() * result.world_from_camera;
+                const double et = error.translation().norm();
+                const double er = Eigen::AngleAxisd(error.linear()).angle() / kDegreesToRadians;
+                std::printf("trial %d%s: %.1f mm, %.3f deg after %d evaluations (%d iterations), NID %.4f, overlap %.2f\n", trial,
+                            relit ? " (re-lit)" : "", et * 1e3, er, result.evaluations, result.quality.iterations,
+                            result.quality.final_nid, result.quality.overlap);
+                EXPECT_EQ(result.status, TrackingStatus::tracked) << "trial " << trial;
+                EXPECT_LT(et, max_translation) << "trial " << trial;
+                EXPECT_LT(er, max_rotation_deg) << "trial " << trial;
+            }
+        }
+    }
+
+    std::unique_ptr<OffscreenRenderer> renderer_;
+    DrawInstance room_;
+    PinholeIntrinsics intrinsics_;
+};
+
+TEST_F(NidTracking, ConvergesFrom5cmAnd3Degrees) { expect_converges(false, 0.05, 3.0, 0.005, 0.2); }
+
+TEST_F(NidTracking, ConvergesOnAReLitLiveFrame) { expect_converges(true, 0.05, 3.0, 0.01, 0.5); }
+
+TEST(ImagePyramid, HalfSizeKeepsPixelCentres) {
+    const PinholeIntrinsics k{500, 480, 319.5, 239.5, 0, 640, 480};
+    const PinholeIntrinsics h = half_size(k);
+    // The point at the full image's pixel (2i + 0.5, 2j + 0.5) is the half image's pixel (i, j).
+    const Eigen::Vector3d p(0.3, -0.2, 2.0);
+    const Eigen::Vector2d full = project(k, p), half = project(h, p);
+    EXPECT_NEAR(half.x(), (full.x() - 0.5) / 2, 1e-12);
+    EXPECT_NEAR(half.y(), (full.y() - 0.5) / 2, 1e-12);
+    GreyImage image;
+    image.width = 4;
+    image.height = 2;
+    image.pixels = {0, 1, 2, 3, 4, 5, 6, 7};
+    const GreyImage small = half_size(image);
+    ASSERT_EQ(small.pixels.size(), 2u);
+    EXPECT_FLOAT_EQ(small.pixels[0], 2.5f);
+    EXPECT_FLOAT_EQ(small.pixels[1], 4.5f);
+}
+
+}  // namespace
+}  // namespace a4d

@@ -8,6 +8,7 @@
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/nid_gpu.hpp"
+#include "attention4d/localization/nid_tracker.hpp"
 
 namespace a4d::bench {
 
@@ -54,6 +55,34 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         records.push_back({"nid", name, "cpu_ref_ms", median(cpu_ms), "ms"});
         records.push_back({"nid", name, "ratio_gpu_to_cpu", median(wall_ms) / median(cpu_ms), "x"});
         records.push_back({"nid", name, "key_pixels", double(key.points.points.size()), "pixels"});
+        if (w != 320) continue;
+
+        // Tracking at 320×240: a walk of frames 1 cm and 0.5° apart, each tracked from the
+        // previous result (the constant-pose guess a tracker without an IMU would use).
+        NidTracker tracker(context, renderer, {room}, view.intrinsics);
+        const int frames = options.quick ? 3 : 12;
+        std::vector<GreyImage> live_frames;
+        std::vector<Pose> truths;
+        for (int i = 0; i < frames; ++i) {
+            RenderView v = view;
+            v.world_from_camera.translation() += Eigen::Vector3d(0.01 * i, 0, 0.004 * i);
+            v.world_from_camera.linear() = Eigen::AngleAxisd(0.5 * i * 3.14159265 / 180, Eigen::Vector3d::UnitY()) * view.world_from_camera.linear();
+            truths.push_back(v.world_from_camera);
+            live_frames.push_back(render_grey(renderer, v, {room}));
+        }
+        Pose guess = truths.front();
+        int evaluations = 0;
+        const auto start = std::chrono::steady_clock::now();
+        for (int i = 0; i < frames; ++i) {
+            const TrackingResult r = tracker.track(live_frames[static_cast<std::size_t>(i)], guess);
+            evaluations += r.evaluations;
+            guess = r.world_from_camera;
+        }
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double drift = (guess.translation() - truths.back().translation()).norm();
+        if (drift > 0.02) throw std::runtime_error("nid benchmark: tracking drifted " + std::to_string(drift) + " m");
+        records.push_back({"nid", name, "evals_per_frame", double(evaluations) / frames, "evaluations"});
+        records.push_back({"nid", name, "track_fps", frames / seconds, "frames/s"});
     }
     return records;
 }

@@ -4,6 +4,9 @@
 //   wall_ms           push, dispatch, wait, read back the histograms, NID and gradient on the CPU
 //   cpu_ref_ms        baseline: the double-precision CPU reference, 2 threads, same data
 //   ratio_gpu_to_cpu  wall_ms / cpu_ref_ms (below 1: the GPU path is faster)
+// and at 320×240, tracking a walk of frames 1 cm / 0.5° apart from the previous pose:
+//   evals_per_frame   NID + gradient evaluations per tracked frame (both pyramid levels)
+//   track_fps         tracked frames per second (key-frame renders, pyramid, BFGS included)
 #pragma once
 
 #include <vector>

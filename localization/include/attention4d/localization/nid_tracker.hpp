@@ -32,9 +32,9 @@ struct NidTrackerConfig {
     // (worst 3.1 mm instead of 10.7 mm without).
     double illumination_sigma = 32;
     int max_iterations = 40;          // per level
-    double function_tolerance = 1e-9;
+    double function_tolerance = 1e-6;
     double gradient_tolerance = 1e-10;
-    double parameter_tolerance = 1e-8;
+    double parameter_tolerance = 1e-6;
     bool equalize = true;             // histogram-equalize key and live intensities (monotone invariance)
     // Key-frame policy: re-render when the pose moved this far from the key frame's pose.
     double key_frame_distance = 0.25;        // metres

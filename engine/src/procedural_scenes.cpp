@@ -102,6 +102,25 @@ TextureImage checker_texture(const std::string& name, std::uint32_t size, std::u
     return t;
 }
 
+// A grid of cells, each one of two colours at random: a poster with a checker's contrast but
+// no period (a checker gives direct tracking a false minimum one cell away).
+TextureImage random_cells_texture(const std::string& name, std::uint32_t size, std::uint32_t cells, std::uint32_t a,
+                                  std::uint32_t b, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<bool> dark(std::size_t(cells) * cells);
+    for (std::size_t i = 0; i < dark.size(); ++i) dark[i] = rng() % 2;
+    TextureImage t;
+    t.name = name;
+    t.width = t.height = size;
+    t.rgba.resize(std::size_t(size) * size * 4);
+    for (std::uint32_t y = 0; y < size; ++y)
+        for (std::uint32_t x = 0; x < size; ++x) {
+            const std::uint32_t c = dark[std::size_t(y * cells / size) * cells + x * cells / size] ? a : b;
+            std::memcpy(&t.rgba[(std::size_t(y) * size + x) * 4], &c, 4);
+        }
+    return t;
+}
+
 // Smooth value noise with a few octaves, plus a pattern, so every wall has texture at every
 // scale: NID needs intensity structure, and a real camera blurs away the finest of it. Nothing
 // is periodic: stripes or a tile grid give direct tracking false minima one period away.
@@ -214,7 +233,7 @@ SceneData make_demo_room() {
     b.scene.textures.push_back(pattern_texture("floor", 1024, 1, {0.75f, 0.6f, 0.45f}, 1));
     b.scene.textures.push_back(pattern_texture("wall", 1024, 2, {0.9f, 0.88f, 0.8f}, 2));
     b.scene.textures.push_back(pattern_texture("ceiling", 512, 3, {0.95f, 0.95f, 0.95f}, 0));
-    b.scene.textures.push_back(checker_texture("poster", 256, 8, rgba(20, 20, 20), rgba(240, 220, 60)));
+    b.scene.textures.push_back(random_cells_texture("poster", 256, 8, rgba(20, 20, 20), rgba(240, 220, 60), 9));
     b.scene.textures.push_back(pattern_texture("wood", 512, 5, {0.55f, 0.35f, 0.2f}, 2));
     const int floor = b.add_material("floor", 0);
     const int wall = b.add_material("wall", 1);

@@ -144,22 +144,29 @@ TrackingResult NidTracker::track(const GreyImage& live, const Pose& initial_gues
     for (int level = static_cast<int>(levels_.size()) - 1; level >= 0; --level) {
         Level& l = *levels_[static_cast<std::size_t>(level)];
         l.nid->set_live_image(gaussian_blur(pyramid[static_cast<std::size_t>(level)], config_.blur_sigma));
-        auto* cost = new NidCost(*l.nid, l.intrinsics, live_from_key, result.evaluations);
-        ceres::GradientProblem problem(cost);
-        ceres::GradientProblemSolver::Options options;
-        options.line_search_direction_type = ceres::BFGS;
-        options.max_num_iterations = config_.max_iterations;
-        options.function_tolerance = config_.function_tolerance;
-        options.gradient_tolerance = config_.gradient_tolerance;
-        options.parameter_tolerance = config_.parameter_tolerance;
-        options.logging_type = ceres::SILENT;
-        double y[6] = {0, 0, 0, 0, 0, 0};
-        ceres::GradientProblemSolver::Summary summary;
-        ceres::Solve(options, problem, y, &summary);
-        double xi[6];
-        to_increment(y, xi);
-        live_from_key = exp_left(xi, live_from_key);
-        result.quality.iterations += static_cast<int>(summary.iterations.size());
+        // The cost's gradient is exact at ξ = 0 (a left increment on the current pose) and only
+        // approximately ∂/∂ξ away from it; re-centring and solving again until the step vanishes
+        // lets the line search end where the true gradient is zero, not merely where it stalls.
+        for (int round = 0; round < config_.max_rounds; ++round) {
+            auto* cost = new NidCost(*l.nid, l.intrinsics, live_from_key, result.evaluations);
+            ceres::GradientProblem problem(cost);
+            ceres::GradientProblemSolver::Options options;
+            options.line_search_direction_type = ceres::BFGS;
+            options.max_num_iterations = config_.max_iterations;
+            options.function_tolerance = config_.function_tolerance;
+            options.gradient_tolerance = config_.gradient_tolerance;
+            options.parameter_tolerance = config_.parameter_tolerance;
+            options.logging_type = ceres::SILENT;
+            double y[6] = {0, 0, 0, 0, 0, 0};
+            ceres::GradientProblemSolver::Summary summary;
+            ceres::Solve(options, problem, y, &summary);
+            double xi[6];
+            to_increment(y, xi);
+            live_from_key = exp_left(xi, live_from_key);
+            result.quality.iterations += static_cast<int>(summary.iterations.size());
+            const double moved = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(xi).norm();
+            if (moved < config_.converged_step) break;
+        }
         if (level == 0) {
             final_value = nid_from_histograms(l.nid->evaluate(l.intrinsics, live_from_key));
             ++result.evaluations;

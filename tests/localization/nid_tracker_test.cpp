@@ -133,3 +133,4 @@ TEST(ImagePyramid, HalfSizeKeepsPixelCentres) {
 
 }  // namespace
 }  // namespace a4d
+

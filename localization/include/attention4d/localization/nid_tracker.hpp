@@ -31,14 +31,16 @@ struct NidTrackerConfig {
     // on re-lit renders: 8 px loses the basin, 16 px most of it, 32 px converges everywhere
     // (worst 3.1 mm instead of 10.7 mm without).
     double illumination_sigma = 32;
-    int max_iterations = 40;          // per level
+    int max_iterations = 40;          // per solve
+    int max_rounds = 4;               // solves per level, each re-centred on the last result
+    double converged_step = 1e-4;     // a round moving less than this (m / rad) ends the level
     double function_tolerance = 1e-6;
     double gradient_tolerance = 1e-10;
     double parameter_tolerance = 1e-6;
     bool equalize = true;             // histogram-equalize key and live intensities (monotone invariance)
     // Key-frame policy: re-render when the pose moved this far from the key frame's pose.
-    double key_frame_distance = 0.25;        // metres
-    double key_frame_angle = 8.0 * 3.14159265358979 / 180.0;  // radians
+    double key_frame_distance = 0.10;        // metres
+    double key_frame_angle = 5.0 * 3.14159265358979 / 180.0;  // radians
     double min_overlap = 0.6;                 // share of key pixels projecting into the live frame
     double lost_nid = 0.97;                   // NID above this at convergence: lost
     KeyFrameOptions key_frame;

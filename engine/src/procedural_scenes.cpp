@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <random>
 
 namespace a4d {
@@ -87,19 +88,24 @@ struct Builder {
     }
 };
 
-TextureImage checker_texture(const std::string& name, std::uint32_t size, std::uint32_t cells, std::uint32_t a,
-                             std::uint32_t b) {
+// A grid of `cells` × `cells` squares, each colour a or b as `dark(column, row)` says.
+TextureImage cells_texture(const std::string& name, std::uint32_t size, std::uint32_t cells, std::uint32_t a, std::uint32_t b,
+                           const std::function<bool(std::uint32_t, std::uint32_t)>& dark) {
     TextureImage t;
     t.name = name;
     t.width = t.height = size;
     t.rgba.resize(std::size_t(size) * size * 4);
     for (std::uint32_t y = 0; y < size; ++y)
         for (std::uint32_t x = 0; x < size; ++x) {
-            const bool odd = ((x * cells / size) + (y * cells / size)) % 2;
-            const std::uint32_t c = odd ? a : b;
+            const std::uint32_t c = dark(x * cells / size, y * cells / size) ? a : b;
             std::memcpy(&t.rgba[(std::size_t(y) * size + x) * 4], &c, 4);
         }
     return t;
+}
+
+TextureImage checker_texture(const std::string& name, std::uint32_t size, std::uint32_t cells, std::uint32_t a,
+                             std::uint32_t b) {
+    return cells_texture(name, size, cells, a, b, [](std::uint32_t column, std::uint32_t row) { return (column + row) % 2 == 1; });
 }
 
 // A grid of cells, each one of two colours at random: a poster with a checker's contrast but
@@ -109,16 +115,8 @@ TextureImage random_cells_texture(const std::string& name, std::uint32_t size, s
     std::mt19937 rng(seed);
     std::vector<bool> dark(std::size_t(cells) * cells);
     for (std::size_t i = 0; i < dark.size(); ++i) dark[i] = rng() % 2;
-    TextureImage t;
-    t.name = name;
-    t.width = t.height = size;
-    t.rgba.resize(std::size_t(size) * size * 4);
-    for (std::uint32_t y = 0; y < size; ++y)
-        for (std::uint32_t x = 0; x < size; ++x) {
-            const std::uint32_t c = dark[std::size_t(y * cells / size) * cells + x * cells / size] ? a : b;
-            std::memcpy(&t.rgba[(std::size_t(y) * size + x) * 4], &c, 4);
-        }
-    return t;
+    return cells_texture(name, size, cells, a, b,
+                         [&](std::uint32_t column, std::uint32_t row) { return dark[std::size_t(row) * cells + column]; });
 }
 
 // Smooth value noise with a few octaves, plus a pattern, so every wall has texture at every

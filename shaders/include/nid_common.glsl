@@ -1,0 +1,48 @@
+// GLSL shared by the two NID kernels (nid_histogram.comp, nid_chunks.comp): the cubic B-spline
+// Parzen weights and the projection/bilinear sampling of one key-frame point. Expects kBins,
+// the `live` buffer and the push constants `pc` (NidPush) to be declared by the includer.
+#ifndef A4D_NID_COMMON_GLSL
+#define A4D_NID_COMMON_GLSL
+
+// Weights of a value in [0, 1] over bins first..first+3, and their derivatives (same as
+// spline_weights() in localization/src/nid.cpp).
+void spline(float value, out int first, out vec4 weight, out vec4 derivative) {
+    float scale = float(kBins - 3u);
+    float c = clamp(value, 0.0, 1.0) * scale + 1.0;
+    float whole = min(floor(c), float(kBins - 3u));
+    float f = c - whole;
+    float g = 1.0 - f;
+    first = int(whole) - 1;
+    weight = vec4(g * g * g, 3.0 * f * f * f - 6.0 * f * f + 4.0, -3.0 * f * f * f + 3.0 * f * f + 3.0 * f + 1.0, f * f * f) / 6.0;
+    derivative = vec4(-0.5 * g * g, 1.5 * f * f - 2.0 * f, -1.5 * f * f + f + 0.5, 0.5 * f * f) * scale;
+}
+
+float live_pixel(uint x, uint y) { return live[y * pc.width + x]; }
+
+// Transforms a key-frame point into the live frame, projects it and samples the live image
+// bilinearly; false when it falls behind the camera or outside the image. dl receives ∂l/∂ξ
+// for a left increment ξ = [ρ; φ], from the exact derivative of the bilinear interpolant.
+bool sample_live(vec3 p, out float intensity, out float dl[6]) {
+    vec3 q = vec3(dot(pc.rotation_row0.xyz, p) + pc.rotation_row0.w,
+                  dot(pc.rotation_row1.xyz, p) + pc.rotation_row1.w,
+                  dot(pc.rotation_row2.xyz, p) + pc.rotation_row2.w);
+    if (q.z <= 1e-6) return false;
+    float inv_z = 1.0 / q.z;
+    float u = pc.intrinsics.x * q.x * inv_z + pc.skew * q.y * inv_z + pc.intrinsics.z;
+    float v = pc.intrinsics.y * q.y * inv_z + pc.intrinsics.w;
+    if (!(u >= 0.0 && v >= 0.0 && u < float(pc.width) - 1.0 && v < float(pc.height) - 1.0)) return false;
+    uint x0 = uint(u), y0 = uint(v);
+    float fx = u - float(x0), fy = v - float(y0);
+    float i00 = live_pixel(x0, y0), i10 = live_pixel(x0 + 1u, y0), i01 = live_pixel(x0, y0 + 1u), i11 = live_pixel(x0 + 1u, y0 + 1u);
+    intensity = (1.0 - fy) * ((1.0 - fx) * i00 + fx * i10) + fy * ((1.0 - fx) * i01 + fx * i11);
+    float du = (1.0 - fy) * (i10 - i00) + fy * (i11 - i01);
+    float dv = (1.0 - fx) * (i01 - i00) + fx * (i11 - i10);
+    vec3 dl_dq = vec3(du * pc.intrinsics.x * inv_z,
+                      du * pc.skew * inv_z + dv * pc.intrinsics.y * inv_z,
+                      -(du * (pc.intrinsics.x * q.x + pc.skew * q.y) + dv * pc.intrinsics.y * q.y) * inv_z * inv_z);
+    vec3 dl_dphi = cross(q, dl_dq);  // ∂l/∂φ = −∂l/∂qᵀ [q]×
+    dl = float[6](dl_dq.x, dl_dq.y, dl_dq.z, dl_dphi.x, dl_dphi.y, dl_dphi.z);
+    return true;
+}
+
+#endif

@@ -107,6 +107,13 @@ void parse_size(const std::string& text, std::uint32_t& width, std::uint32_t& he
     }
 }
 
+Pose orthonormalized(const Pose& pose) {
+    Pose out = Pose::Identity();
+    out.linear() = Eigen::Quaterniond(pose.linear()).normalized().toRotationMatrix();
+    out.translation() = pose.translation();
+    return out;
+}
+
 Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& down) {
     const Eigen::Vector3d z = (target - eye).normalized();
     Eigen::Vector3d x = down.cross(z);

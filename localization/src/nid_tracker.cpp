@@ -125,8 +125,9 @@ void NidTracker::render_key_frame_at(const Pose& pose) {
     ++key_frames_rendered_;
 }
 
-TrackingResult NidTracker::track(const GreyImage& live, const Pose& initial_guess) {
+TrackingResult NidTracker::track(const GreyImage& live, const Pose& guess) {
     TrackingResult result;
+    const Pose initial_guess = orthonormalized(guess);
     const Eigen::Isometry3d key_from_guess = key_pose_.inverse() * initial_guess;
     const bool far = !has_key_frame_ || key_from_guess.translation().norm() > config_.key_frame_distance ||
                      Eigen::AngleAxisd(key_from_guess.linear()).angle() > config_.key_frame_angle;
@@ -172,7 +173,7 @@ TrackingResult NidTracker::track(const GreyImage& live, const Pose& initial_gues
             ++result.evaluations;
         }
     }
-    result.world_from_camera = key_pose_ * live_from_key.inverse();
+    result.world_from_camera = orthonormalized(key_pose_ * live_from_key.inverse());
     result.quality.final_nid = final_value.nid;
     const double key_points = double(levels_.front()->nid->key_points());
     result.quality.overlap = key_points > 0 ? final_value.count / key_points : 0.0;

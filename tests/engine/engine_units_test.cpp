@@ -48,6 +48,17 @@ TEST(Camera, LookAtPointsTheOpticalAxisAtTheTarget) {
     EXPECT_GT(pose.linear().col(1).dot(Eigen::Vector3d(0, -1, 0)), 0.99);  // image down is world down
 }
 
+TEST(Camera, OrthonormalizedUndoesCompoundedRounding) {
+    Pose p = look_at({1, 2, 3}, {4, 2, 7}, {0, -1, 0});
+    p.linear() *= 1.01;  // what many products of poses drift towards
+    p.linear()(0, 1) += 0.02;
+    const Pose q = orthonormalized(p);
+    EXPECT_LT((q.linear().transpose() * q.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(q.linear().determinant(), 1.0, 1e-12);
+    EXPECT_TRUE(q.translation().isApprox(p.translation()));
+    EXPECT_LT((q.linear() - look_at({1, 2, 3}, {4, 2, 7}, {0, -1, 0}).linear()).norm(), 0.05);
+}
+
 TEST(Camera, ParsingRejectsBadInputWithTheText) {
     const Pose pose = parse_pose("1 2 3 0 0 0 2");
     EXPECT_NEAR((pose.translation() - Eigen::Vector3d(1, 2, 3)).norm(), 0, 1e-12);

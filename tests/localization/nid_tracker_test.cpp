@@ -134,3 +134,48 @@ TEST(ImagePyramid, HalfSizeKeepsPixelCentres) {
 }  // namespace
 }  // namespace a4d
 
+
+namespace a4d {
+namespace {
+
+// A head walking round the room: 10 s at 25 Hz, 0.84 m/s on a 1.2 m circle, yaw swinging at up
+// to 60°/s on top of the turn, tracked frame to frame from a constant-velocity guess (which
+// compounds poses: the tracker keeps them orthonormal), key frames re-rendered along the way.
+TEST_F(NidTracking, TracksATenSecondWalk) {
+    const double rate = 25.0;
+    const int frames = 250;
+    auto truth_at = [](double t) {
+        const double angle = 0.7 * t;
+        const Eigen::Vector3d eye(2.0 + 1.2 * std::cos(angle), 1.55 + 0.03 * std::sin(6.0 * t), 3.0 + 1.2 * std::sin(angle));
+        // Heading along the circle (0.7 rad/s) plus 0.2·sin(1.5t) (≤ 0.3 rad/s): ≤ 1.0 rad/s ≈ 57°/s.
+        const double heading = angle + 3.14159265 / 2 + 0.45 + 0.2 * std::sin(1.5 * t);
+        const Eigen::Vector3d forward(-std::sin(heading), -0.2, std::cos(heading));
+        return look_at(eye, eye + forward, {0, -1, 0});
+    };
+    NidTracker tracker(context(), *renderer_, {room_}, intrinsics_);
+    Pose previous = truth_at(0.0), before = truth_at(-1.0 / rate);
+    double sum_t = 0, sum_r = 0, max_t = 0;
+    int lost = 0;
+    for (int i = 0; i < frames; ++i) {
+        const Pose truth = truth_at(i / rate);
+        const Pose guess = previous * (before.inverse() * previous);  // constant velocity
+        const TrackingResult result = tracker.track(render(truth), guess);
+        lost += result.status == TrackingStatus::lost;
+        const Eigen::Isometry3d error = truth.inverse() * result.world_from_camera;
+        const double et = error.translation().norm();
+        sum_t += et;
+        sum_r += Eigen::AngleAxisd(error.linear()).angle() / kDegreesToRadians;
+        max_t = std::max(max_t, et);
+        before = previous;
+        previous = result.world_from_camera;
+    }
+    std::printf("10 s walk: mean error %.2f mm, %.3f deg (max %.2f mm), %zu key frames, %d lost\n", sum_t / frames * 1e3,
+                sum_r / frames, max_t * 1e3, tracker.key_frames_rendered(), lost);
+    EXPECT_EQ(lost, 0);
+    EXPECT_LT(sum_t / frames, 0.01);
+    EXPECT_LT(sum_r / frames, 0.3);
+    EXPECT_GT(tracker.key_frames_rendered(), 10u) << "the walk should need new key frames";
+}
+
+}  // namespace
+}  // namespace a4d

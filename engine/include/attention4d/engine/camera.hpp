@@ -46,6 +46,11 @@ PinholeIntrinsics parse_intrinsics(const std::string& text, std::uint32_t width,
 // "WxH" → width, height; throws a4d::Error on bad input.
 void parse_size(const std::string& text, std::uint32_t& width, std::uint32_t& height);
 
+// The pose with its rotation projected back onto SO(3) (through a normalized quaternion).
+// Isometry3d::inverse() transposes the rotation, so rounding that makes it non-orthonormal grows
+// with every product of poses — a constant-velocity guess P·B⁻¹·P triples it each frame.
+Pose orthonormalized(const Pose& pose);
+
 // A pose looking from `eye` at `target`, with image "down" (+y) as close to `down` as possible.
 Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& down);
 

@@ -74,7 +74,7 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         int evaluations = 0;
         const auto start = std::chrono::steady_clock::now();
         for (int i = 0; i < frames; ++i) {
-            const TrackingResult r = tracker.track(live_frames[static_cast<std::size_t>(i)], guess);
+            const TrackingResult r = tracker.track(live_frames[static_cast<std::size_t>(i)], i / 25.0, guess);
             evaluations += r.evaluations;
             guess = r.world_from_camera;
         }

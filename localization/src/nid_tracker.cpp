@@ -119,28 +119,64 @@ void NidTracker::render_key_frame_at(const Pose& pose) {
         KeyFrame key = render_key_frame(renderer_, view, map_, options);
         if (config_.equalize) equalize(key.points);
         level->nid->set_key_frame(key.points);
+        if (&level == &levels_.front()) {
+            // What a perfect match scores: the key frame against its own (prepared) image.
+            const GreyImage self = config_.equalize ? equalized(key.intensity) : key.intensity;
+            key_frame_self_nid_ = nid_from_histograms(nid_histograms_cpu(key.points, self, view.intrinsics,
+                                                                         Eigen::Isometry3d::Identity(), config_.bins)).nid;
+        }
     }
     key_pose_ = pose;
     has_key_frame_ = true;
     ++key_frames_rendered_;
 }
 
-TrackingResult NidTracker::track(const GreyImage& live, const Pose& guess) {
-    TrackingResult result;
+TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose& guess) {
     const Pose initial_guess = orthonormalized(guess);
     const Eigen::Isometry3d key_from_guess = key_pose_.inverse() * initial_guess;
-    const bool far = !has_key_frame_ || key_from_guess.translation().norm() > config_.key_frame_distance ||
+    const bool far = !has_key_frame_ || key_frame_due_ || key_from_guess.translation().norm() > config_.key_frame_distance ||
                      Eigen::AngleAxisd(key_from_guess.linear()).angle() > config_.key_frame_angle;
-    if (far) {
-        render_key_frame_at(initial_guess);
-        result.new_key_frame = true;
-    }
+    if (far) render_key_frame_at(initial_guess);
 
     const GreyImage normalized = normalize_illumination(live, config_.illumination_sigma);
     std::vector<GreyImage> pyramid{config_.equalize ? equalized(normalized) : normalized};
     while (pyramid.size() < levels_.size()) pyramid.push_back(half_size(pyramid.back()));
 
-    Eigen::Isometry3d live_from_key = initial_guess.inverse() * key_pose_;
+    TrackingResult result = track_from(pyramid, initial_guess);
+    if (result.status == TrackingStatus::lost && config_.recover) {
+        // Re-render at the guess (the key frame may be stale) and search around it.
+        if (!far) render_key_frame_at(initial_guess);
+        int evaluations = result.evaluations;
+        TrackingResult best = track_from(pyramid, initial_guess);
+        evaluations += best.evaluations;
+        for (int axis = 0; axis < 6 && best.status == TrackingStatus::lost; ++axis) {
+            for (double sign : {-1.0, 1.0}) {
+                Pose start = initial_guess;
+                if (axis < 3) {
+                    start.translation()[axis] += sign * config_.recovery_translation;
+                } else {
+                    Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
+                    rotation[axis - 3] = sign * config_.recovery_rotation;
+                    start.linear() = initial_guess.linear() * so3::exp(rotation).toRotationMatrix();
+                }
+                TrackingResult attempt = track_from(pyramid, start);
+                evaluations += attempt.evaluations;
+                if (attempt.quality.final_nid < best.quality.final_nid) best = attempt;
+            }
+        }
+        result = best;
+        result.evaluations = evaluations;
+        result.recovered = result.status == TrackingStatus::tracked;
+    }
+    result.time = time;
+    result.new_key_frame = far;
+    key_frame_due_ = result.status == TrackingStatus::tracked && result.quality.overlap < config_.min_overlap;
+    return result;
+}
+
+TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, const Pose& guess) {
+    TrackingResult result;
+    Eigen::Isometry3d live_from_key = guess.inverse() * key_pose_;
     NidValue final_value;
     for (int level = static_cast<int>(levels_.size()) - 1; level >= 0; --level) {
         Level& l = *levels_[static_cast<std::size_t>(level)];
@@ -165,8 +201,7 @@ TrackingResult NidTracker::track(const GreyImage& live, const Pose& guess) {
             to_increment(y, xi);
             live_from_key = exp_left(xi, live_from_key);
             result.quality.iterations += static_cast<int>(summary.iterations.size());
-            const double moved = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(xi).norm();
-            if (moved < config_.converged_step) break;
+            if (Eigen::Map<const Eigen::Matrix<double, 6, 1>>(xi).norm() < config_.converged_step) break;
         }
         if (level == 0) {
             final_value = nid_from_histograms(l.nid->evaluate(l.intrinsics, live_from_key));
@@ -177,9 +212,8 @@ TrackingResult NidTracker::track(const GreyImage& live, const Pose& guess) {
     result.quality.final_nid = final_value.nid;
     const double key_points = double(levels_.front()->nid->key_points());
     result.quality.overlap = key_points > 0 ? final_value.count / key_points : 0.0;
-    result.status = final_value.nid < config_.lost_nid && result.quality.overlap >= config_.min_overlap * 0.5
-                        ? TrackingStatus::tracked
-                        : TrackingStatus::lost;
+    const bool lost = final_value.nid > key_frame_self_nid_ + config_.lost_nid_margin || result.quality.overlap < config_.lost_overlap;
+    result.status = lost ? TrackingStatus::lost : TrackingStatus::tracked;
     return result;
 }
 

@@ -90,7 +90,7 @@ protected:
                 GreyImage live = render(truth);
                 if (relit) live = relight(live, trial % 2 ? 0.6 : 1.6, 100 + trial);
                 const Pose guess = perturbed(truth, rng, offset_metres, offset_degrees);
-                const TrackingResult result = tracker.track(live, guess);
+                const TrackingResult result = tracker.track(live, 0.0, guess);
                 const Eigen::Isometry3d error = truth.inverse() * result.world_from_camera;
                 const double et = error.translation().norm();
                 const double er = Eigen::AngleAxisd(error.linear()).angle() / kDegreesToRadians;
@@ -159,7 +159,7 @@ TEST_F(NidTracking, TracksATenSecondWalk) {
     for (int i = 0; i < frames; ++i) {
         const Pose truth = truth_at(i / rate);
         const Pose guess = previous * (before.inverse() * previous);  // constant velocity
-        const TrackingResult result = tracker.track(render(truth), guess);
+        const TrackingResult result = tracker.track(render(truth), i / rate, guess);
         lost += result.status == TrackingStatus::lost;
         const Eigen::Isometry3d error = truth.inverse() * result.world_from_camera;
         const double et = error.translation().norm();
@@ -175,6 +175,43 @@ TEST_F(NidTracking, TracksATenSecondWalk) {
     EXPECT_LT(sum_t / frames, 0.01);
     EXPECT_LT(sum_r / frames, 0.3);
     EXPECT_GT(tracker.key_frames_rendered(), 10u) << "the walk should need new key frames";
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// A black frame is lost, not tracked; a good frame whose guess is outside the basin (34 cm,
+// 14° off: tracked directly it ends 34 cm away at NID 0.99) is found by the recovery search.
+TEST_F(NidTracking, ReportsLossAndRecoversFromAPrior) {
+    const Pose truth = look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0});
+    NidTrackerConfig config;
+    config.recover = false;
+    NidTracker plain(context(), *renderer_, {room_}, intrinsics_, config);
+    GreyImage black = render(truth);
+    std::fill(black.pixels.begin(), black.pixels.end(), 0.0f);
+    const TrackingResult dark = plain.track(black, 0.0, truth);
+    EXPECT_EQ(dark.status, TrackingStatus::lost) << "NID " << dark.quality.final_nid;
+
+    Pose far = truth;
+    far.translation() += Eigen::Vector3d(0.32, -0.08, 0.10);
+    far.linear() = so3::exp(Eigen::Vector3d(0.04, -0.24, 0.06)).toRotationMatrix() * truth.linear();
+    NidTrackerConfig searching;
+    searching.recovery_translation = 0.24;
+    searching.recovery_rotation = 0.2;
+    NidTracker tracker(context(), *renderer_, {room_}, intrinsics_, searching);
+    const TrackingResult result = tracker.track(render(truth), 0.04, far);
+    const Eigen::Isometry3d error = truth.inverse() * result.world_from_camera;
+    std::printf("recovery: %s%s, %.1f mm, %.3f deg after %d evaluations, NID %.4f\n",
+                result.status == TrackingStatus::tracked ? "tracked" : "lost", result.recovered ? " (recovered)" : "",
+                error.translation().norm() * 1e3, Eigen::AngleAxisd(error.linear()).angle() / kDegreesToRadians,
+                result.evaluations, result.quality.final_nid);
+    EXPECT_EQ(result.status, TrackingStatus::tracked);
+    EXPECT_TRUE(result.recovered) << "the direct attempt should have been lost at 34 cm / 14 deg";
+    EXPECT_LT(error.translation().norm(), 0.005);
+    EXPECT_DOUBLE_EQ(result.time, 0.04);
 }
 
 }  // namespace

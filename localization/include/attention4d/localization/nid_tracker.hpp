@@ -3,8 +3,11 @@
 // and coarse-to-fine over an image pyramid. Key frames are re-rendered when the tracked pose
 // leaves the key frame's neighbourhood.
 //
-// First version (issue 3 in progress): pinhole live frames already undistorted to the render's
-// intrinsics; no loss recovery search yet (a lost frame is reported, the caller re-seeds).
+// Loss: a frame is lost when its final NID is far above the key frame's NID against its own
+// image (what a perfect match scores), or too few key pixels land in it. A lost frame is tried
+// again from a search over perturbations of the guess (the last good pose or the IMU's).
+//
+// In progress (issue 3): live frames must already be undistorted to the render's intrinsics.
 #pragma once
 
 #include <cstdint>
@@ -41,15 +44,22 @@ struct NidTrackerConfig {
     // Key-frame policy: re-render when the pose moved this far from the key frame's pose.
     double key_frame_distance = 0.10;        // metres
     double key_frame_angle = 5.0 * 3.14159265358979 / 180.0;  // radians
-    double min_overlap = 0.6;                 // share of key pixels projecting into the live frame
-    double lost_nid = 0.97;                   // NID above this at convergence: lost
+    double min_overlap = 0.6;                 // below this share of key pixels in view: new key frame next time
+    double lost_overlap = 0.3;                // below this: lost
+    double lost_nid_margin = 0.25;            // final NID this far above the key frame's own: lost
+    // Recovery after loss: the guess perturbed by ± these along each axis (12 more starts).
+    bool recover = true;
+    double recovery_translation = 0.06;       // metres
+    double recovery_rotation = 3.5 * 3.14159265358979 / 180.0;  // radians
     KeyFrameOptions key_frame;
 };
 
 enum class TrackingStatus { tracked, lost };
 
 struct TrackingResult {
+    double time = 0;  // the frame's time, as given
     TrackingStatus status = TrackingStatus::lost;
+    bool recovered = false;  // lost from the guess, found by the recovery search
     Pose world_from_camera = Pose::Identity();
     TrackingQuality quality;
     bool new_key_frame = false;
@@ -64,7 +74,7 @@ public:
 
     // `live` is the undistorted grey frame at the tracker's intrinsics; `initial_guess` its
     // camera-to-world pose guess (the IMU filter's prediction, or the last pose).
-    TrackingResult track(const GreyImage& live, const Pose& initial_guess);
+    TrackingResult track(const GreyImage& live, double time, const Pose& initial_guess);
 
     const NidTrackerConfig& config() const { return config_; }
     std::size_t key_frames_rendered() const { return key_frames_rendered_; }
@@ -72,6 +82,8 @@ public:
 private:
     struct Level;
     void render_key_frame_at(const Pose& pose);
+    // One tracking attempt from a guess against the current key frame.
+    TrackingResult track_from(const std::vector<GreyImage>& pyramid, const Pose& guess);
 
     Context& context_;
     OffscreenRenderer& renderer_;
@@ -81,6 +93,8 @@ private:
     std::vector<std::unique_ptr<Level>> levels_;
     Pose key_pose_ = Pose::Identity();
     bool has_key_frame_ = false;
+    bool key_frame_due_ = false;       // the last frame saw too little of the key frame
+    double key_frame_self_nid_ = 0.0;  // the key frame's NID against its own image
     std::size_t key_frames_rendered_ = 0;
 };
 

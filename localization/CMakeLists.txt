@@ -3,13 +3,14 @@ a4d_module(localization
   SOURCES
     src/error_state_filter.cpp
     src/key_frame.cpp
+    src/live_frame.cpp
     src/nid.cpp
     src/nid_gpu.cpp
     src/nid_tracker.cpp
     src/still_interval.cpp
     src/visual_measurement.cpp
   PUBLIC attention4d::engine Eigen3::Eigen
-  PRIVATE Threads::Threads Ceres::ceres)
+  PRIVATE Threads::Threads Ceres::ceres opencv_core opencv_imgproc opencv_calib3d)
 a4d_embed_shaders(attention4d_localization
   ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp
   ${PROJECT_SOURCE_DIR}/shaders/nid_chunks.comp

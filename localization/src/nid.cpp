@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <opencv2/imgproc.hpp>
+
 namespace a4d {
 
 NidHistograms::NidHistograms(int b)
@@ -56,26 +58,20 @@ void remap_levels(std::vector<float>& values, const std::vector<float>& table) {
 
 GreyImage gaussian_blur(const GreyImage& image, double sigma) {
     if (sigma <= 0) return image;
-    const int radius = static_cast<int>(std::ceil(3 * sigma));
-    std::vector<float> taps(static_cast<std::size_t>(2 * radius + 1));
-    float total = 0;
-    for (int t = -radius; t <= radius; ++t) total += taps[static_cast<std::size_t>(t + radius)] = float(std::exp(-0.5 * t * t / (sigma * sigma)));
-    for (float& t : taps) t /= total;
     GreyImage out = image;
-    GreyImage pass = image;
-    const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            float sum = 0;
-            for (int t = -radius; t <= radius; ++t) sum += taps[static_cast<std::size_t>(t + radius)] * image.pixels[std::size_t(y) * w + std::clamp(x + t, 0, w - 1)];
-            pass.pixels[std::size_t(y) * w + x] = sum;
-        }
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            float sum = 0;
-            for (int t = -radius; t <= radius; ++t) sum += taps[static_cast<std::size_t>(t + radius)] * pass.pixels[std::size_t(std::clamp(y + t, 0, h - 1)) * w + x];
-            out.pixels[std::size_t(y) * w + x] = sum;
-        }
+    const cv::Mat source(static_cast<int>(image.height), static_cast<int>(image.width), CV_32FC1, const_cast<float*>(image.pixels.data()));
+    cv::Mat destination(static_cast<int>(out.height), static_cast<int>(out.width), CV_32FC1, out.pixels.data());
+    // Wide blurs are done on a smaller image (the result is smooth at that scale anyway):
+    // σ = 32 px at 320×240 costs ~39 ms as a full-size separable filter, well under 1 ms this way.
+    const int factor = std::max(1, static_cast<int>(sigma / 4.0));
+    if (factor == 1) {
+        cv::GaussianBlur(source, destination, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+        return out;
+    }
+    cv::Mat small, blurred;
+    cv::resize(source, small, cv::Size(std::max(1, source.cols / factor), std::max(1, source.rows / factor)), 0, 0, cv::INTER_AREA);
+    cv::GaussianBlur(small, blurred, cv::Size(0, 0), sigma / factor, sigma / factor, cv::BORDER_REPLICATE);
+    cv::resize(blurred, destination, destination.size(), 0, 0, cv::INTER_LINEAR);
     return out;
 }
 

@@ -167,3 +167,35 @@ TEST_F(Nid, MonotoneIntensityMapsLeaveNidUnchanged) {
 
 }  // namespace
 }  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// The blur keeps the mass of an impulse and spreads it with the requested σ, for narrow filters
+// and for the wide ones done on a smaller image.
+TEST(GaussianBlur, ImpulseResponseHasTheRequestedSigma) {
+    for (double sigma : {1.5, 8.0, 24.0}) {
+        GreyImage image;
+        image.width = 257;
+        image.height = 257;
+        image.pixels.assign(std::size_t(257) * 257, 0.0f);
+        for (std::uint32_t y = 120; y < 137; ++y)
+            for (std::uint32_t x = 120; x < 137; ++x) image.pixels[std::size_t(y) * 257 + x] = 1.0f / 289.0f;  // a small square
+        const GreyImage blurred = gaussian_blur(image, sigma);
+        double mass = 0, second = 0;
+        for (std::uint32_t y = 0; y < 257; ++y)
+            for (std::uint32_t x = 0; x < 257; ++x) {
+                const double p = blurred.at(x, y);
+                mass += p;
+                second += p * (double(x) - 128.0) * (double(x) - 128.0);
+            }
+        // The square itself has variance (17² − 1) / 12 = 24 along x.
+        const double measured = std::sqrt(std::max(0.0, second / mass - 24.0));
+        std::printf("sigma %.1f: mass %.4f, measured sigma %.2f\n", sigma, mass, measured);
+        EXPECT_NEAR(mass, 1.0, 0.02);
+        EXPECT_NEAR(measured, sigma, 0.15 * sigma);
+    }
+}
+
+}  // namespace
+}  // namespace a4d

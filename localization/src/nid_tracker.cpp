@@ -149,7 +149,8 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
         int evaluations = result.evaluations;
         TrackingResult best = track_from(pyramid, initial_guess);
         evaluations += best.evaluations;
-        for (int axis = 0; axis < 6 && best.status == TrackingStatus::lost; ++axis) {
+        // Every start is tried and the lowest NID kept: a wrong pose can pass the loss test.
+        for (int axis = 0; axis < 6; ++axis) {
             for (double sign : {-1.0, 1.0}) {
                 Pose start = initial_guess;
                 if (axis < 3) {

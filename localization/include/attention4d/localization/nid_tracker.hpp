@@ -34,8 +34,8 @@ struct NidTrackerConfig {
     // on re-lit renders: 8 px loses the basin, 16 px most of it, 32 px converges everywhere
     // (worst 3.1 mm instead of 10.7 mm without).
     double illumination_sigma = 32;
-    int max_iterations = 40;          // per solve
-    int max_rounds = 4;               // solves per level, each re-centred on the last result
+    int max_iterations = 30;          // per solve
+    int max_rounds = 1;               // solves per level, each re-centred on the last result
     double converged_step = 1e-4;     // a round moving less than this (m / rad) ends the level
     double function_tolerance = 1e-6;
     double gradient_tolerance = 1e-10;

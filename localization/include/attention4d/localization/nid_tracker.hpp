@@ -7,7 +7,7 @@
 // image (what a perfect match scores), or too few key pixels land in it. A lost frame is tried
 // again from a search over perturbations of the guess (the last good pose or the IMU's).
 //
-// In progress (issue 3): live frames must already be undistorted to the render's intrinsics.
+// Live frames come undistorted to the tracker's intrinsics (LiveFrameUndistorter) and grey.
 #pragma once
 
 #include <cstdint>

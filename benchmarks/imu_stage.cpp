@@ -29,18 +29,15 @@ std::vector<ImuSample> make_imu(std::size_t count) {
     return samples;
 }
 
-// The textbook propagation: F and Q as dense 15×15 matrices, P = F P Fᵀ + Q.
+// The textbook covariance propagation: F and Q as dense 15×15 matrices, P = F P Fᵀ + Q (the
+// nominal step is the filter's own, so only the covariance product differs).
 void dense_propagation(Eigen::Matrix<double, 15, 15>& p, NominalState& x, const ImuSample& a, const ImuSample& b,
                        const ImuNoise& n, const Eigen::Vector3d& gravity) {
-    const double dt = b.time - a.time;
-    const Eigen::Vector3d omega = 0.5 * (a.gyro + b.gyro) - x.gyro_bias;
-    const Eigen::Vector3d accel = 0.5 * (a.accel + b.accel) - x.accel_bias;
-    const Eigen::Quaterniond delta = so3::exp(omega * dt);
-    const Eigen::Matrix3d r = (x.orientation * so3::exp(0.5 * omega * dt)).toRotationMatrix();
-    const Eigen::Vector3d accel_world = r * accel + gravity;
-    x.position += x.velocity * dt + 0.5 * accel_world * dt * dt;
-    x.velocity += accel_world * dt;
-    x.orientation = (x.orientation * delta).normalized();
+    const NominalStep step = propagate_nominal(x, a, b, gravity);
+    const double dt = step.dt;
+    const Eigen::Matrix3d& r = step.rotation;
+    const Eigen::Vector3d& accel = step.accel;
+    const Eigen::Quaterniond& delta = step.delta;
     Eigen::Matrix<double, 15, 15> f = Eigen::Matrix<double, 15, 15>::Identity();
     f.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() * dt;
     f.block<3, 3>(3, 6) = -r * so3::skew(accel) * dt;

@@ -189,24 +189,34 @@ void ErrorStateFilter::advance(const ImuSample& next, std::vector<Applied*>& mea
     checkpoints_.push_back(std::move(c));
 }
 
-void ErrorStateFilter::propagate(NominalState& x, ErrorCovariance& p, const ImuSample& from, const ImuSample& to,
-                                 bool with_covariance) const {
-    const double dt = to.time - from.time;
-    if (dt <= 0) return;
+NominalStep propagate_nominal(NominalState& x, const ImuSample& from, const ImuSample& to, const Eigen::Vector3d& gravity) {
+    NominalStep step;
+    step.dt = to.time - from.time;
+    if (step.dt <= 0) return step;
+    const double dt = step.dt;
     // Trapezoidal: the mean of the two samples over the interval.
     const Eigen::Vector3d omega = 0.5 * (from.gyro + to.gyro) - x.gyro_bias;
-    const Eigen::Vector3d accel = 0.5 * (from.accel + to.accel) - x.accel_bias;
-    const Eigen::Quaterniond delta = so3::exp(omega * dt);
+    step.accel = 0.5 * (from.accel + to.accel) - x.accel_bias;
+    step.delta = so3::exp(omega * dt);
     // The specific force is rotated with the orientation at the middle of the interval: second
     // order in the rotation over the step, where the start orientation would be first order.
-    const Eigen::Matrix3d r = (x.orientation * so3::exp(0.5 * omega * dt)).toRotationMatrix();
-    const Eigen::Vector3d accel_world = r * accel + gravity_;
-
+    step.rotation = (x.orientation * so3::exp(0.5 * omega * dt)).toRotationMatrix();
+    const Eigen::Vector3d accel_world = step.rotation * step.accel + gravity;
     x.position += x.velocity * dt + 0.5 * accel_world * dt * dt;
     x.velocity += accel_world * dt;
-    x.orientation = (x.orientation * delta).normalized();
+    x.orientation = (x.orientation * step.delta).normalized();
     x.time = to.time;
-    if (!with_covariance) return;
+    return step;
+}
+
+void ErrorStateFilter::propagate(NominalState& x, ErrorCovariance& p, const ImuSample& from, const ImuSample& to,
+                                 bool with_covariance) const {
+    const NominalStep step = propagate_nominal(x, from, to, gravity_);
+    if (step.dt <= 0 || !with_covariance) return;
+    const double dt = step.dt;
+    const Eigen::Matrix3d& r = step.rotation;
+    const Eigen::Vector3d& accel = step.accel;
+    const Eigen::Quaterniond& delta = step.delta;
 
     // P ← F P Fᵀ + Q with F = I + sparse blocks; written out blockwise, since the dense
     // 15×15 product would be most of the filter's cost.

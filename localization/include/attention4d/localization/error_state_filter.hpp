@@ -177,6 +177,16 @@ private:
     std::function<void(double, MeasurementOutcome, double)> callback_;
 };
 
+// One step of the nominal-state kinematics between two IMU samples (trapezoidal rates, the
+// specific force rotated at mid-interval), and what the error-state Jacobian needs from it.
+struct NominalStep {
+    double dt = 0;
+    Eigen::Quaterniond delta = Eigen::Quaterniond::Identity();  // the step's rotation
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();      // world_from_imu at mid-interval
+    Eigen::Vector3d accel = Eigen::Vector3d::Zero();             // bias-corrected specific force
+};
+NominalStep propagate_nominal(NominalState& x, const ImuSample& from, const ImuSample& to, const Eigen::Vector3d& gravity);
+
 // The IMU sample at time t, interpolated linearly between a and b (a.time <= t <= b.time).
 ImuSample interpolate(const ImuSample& a, const ImuSample& b, double t);
 

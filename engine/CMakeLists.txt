@@ -20,6 +20,7 @@ a4d_module(engine
     src/id_targets.cpp
     src/image.cpp
     src/image_export.cpp
+    src/lens_distortion.cpp
     src/memory_allocator.cpp
     src/offscreen_renderer.cpp
     src/procedural_scenes.cpp

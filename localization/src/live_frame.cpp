@@ -13,24 +13,7 @@ cv::Mat camera_matrix(const PinholeIntrinsics& k) {
     return (cv::Mat_<double>(3, 3) << k.fx, k.skew, k.cx, 0, k.fy, k.cy, 0, 0, 1);
 }
 
-void check_distortion(const std::vector<double>& d) {
-    if (d.size() != 4 && d.size() != 5 && d.size() != 8) {
-        throw Error("lens distortion needs 4, 5 or 8 OpenCV coefficients (k1 k2 p1 p2 [k3 [k4 k5 k6]]), got " +
-                    std::to_string(d.size()));
-    }
-}
-
 }  // namespace
-
-Eigen::Vector2d distort_normalized(const std::vector<double>& d, const Eigen::Vector2d& p) {
-    check_distortion(d);
-    const double k1 = d[0], k2 = d[1], p1 = d[2], p2 = d[3];
-    const double k3 = d.size() > 4 ? d[4] : 0, k4 = d.size() > 5 ? d[5] : 0, k5 = d.size() > 6 ? d[6] : 0,
-                 k6 = d.size() > 7 ? d[7] : 0;
-    const double x = p.x(), y = p.y(), r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
-    const double radial = (1 + k1 * r2 + k2 * r4 + k3 * r6) / (1 + k4 * r2 + k5 * r4 + k6 * r6);
-    return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x), y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
-}
 
 struct LiveFrameUndistorter::Maps {
     cv::Mat map1, map2;
@@ -38,7 +21,7 @@ struct LiveFrameUndistorter::Maps {
 
 LiveFrameUndistorter::LiveFrameUndistorter(const CalibratedCamera& camera, const PinholeIntrinsics& target)
     : camera_(camera), target_(target), maps_(new Maps) {
-    check_distortion(camera.distortion);
+    (void)distort_normalized(camera.distortion, Eigen::Vector2d::Zero());  // throws for a wrong coefficient count
     // OpenCV's rectification maps: for each target pixel, where to sample the distorted frame.
     cv::initUndistortRectifyMap(camera_matrix(camera.intrinsics), cv::Mat(camera.distortion), cv::Mat(), camera_matrix(target),
                                 cv::Size(static_cast<int>(target.width), static_cast<int>(target.height)), CV_32FC1,

@@ -14,6 +14,7 @@
 #include "attention4d/engine/depth_to_z.hpp"
 #include "attention4d/engine/device_report.hpp"
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/lens_distortion.hpp"
 #include "attention4d/engine/memory_allocator.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -57,6 +58,29 @@ TEST(Camera, OrthonormalizedUndoesCompoundedRounding) {
     EXPECT_NEAR(q.linear().determinant(), 1.0, 1e-12);
     EXPECT_TRUE(q.translation().isApprox(p.translation()));
     EXPECT_LT((q.linear() - look_at({1, 2, 3}, {4, 2, 7}, {0, -1, 0}).linear()).norm(), 0.05);
+}
+
+// distort(undistort(p)) = p over the whole image, for a Tobii G3-like Brown model and a Pupil
+// Neon-like rational one (coefficients of the kind their calibrations carry).
+TEST(LensDistortion, RoundTripOverTheWholeImage) {
+    const CalibratedCamera tobii{{911.3, 910.8, 961.2, 541.7, 0.4, 1920, 1080}, {-0.052, 0.083, 0.0006, -0.0003, -0.041}};
+    const CalibratedCamera neon{{891.6, 891.2, 815.4, 598.9, 0, 1600, 1200},
+                                {-0.129, 0.107, 0.0002, -0.0004, 0.0004, 0.170, 0.0437, 0.0019}};
+    for (const CalibratedCamera& camera : {tobii, neon}) {
+        double worst = 0;
+        for (std::uint32_t y = 0; y < camera.intrinsics.height; y += 7) {
+            for (std::uint32_t x = 0; x < camera.intrinsics.width; x += 7) {
+                const Eigen::Vector2d pixel(x, y);
+                const Eigen::Vector3d ray = pixel_to_ray(camera, pixel);
+                worst = std::max(worst, (point_to_pixel(camera, ray * 2.5) - pixel).norm());
+            }
+        }
+        std::printf("%ux%u: worst round-trip error %.2e px\n", camera.intrinsics.width, camera.intrinsics.height, worst);
+        EXPECT_LT(worst, 0.01);
+    }
+    const CalibratedCamera pinhole{{500, 500, 320, 240, 0, 640, 480}, {}};
+    EXPECT_TRUE(pixel_to_ray(pinhole, {100, 50}).isApprox(pixel_direction(pinhole.intrinsics, 100, 50)));
+    EXPECT_THROW(distort_normalized({0.1, 0.2}, {0, 0}), Error);
 }
 
 TEST(Camera, ParsingRejectsBadInputWithTheText) {

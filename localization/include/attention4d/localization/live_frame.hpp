@@ -6,19 +6,10 @@
 #include <vector>
 
 #include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/lens_distortion.hpp"
 #include "attention4d/localization/nid.hpp"
 
 namespace a4d {
-
-// The scene camera as calibrated: pinhole intrinsics of the distorted image plus OpenCV
-// distortion coefficients (k1 k2 p1 p2 [k3 [k4 k5 k6]]; Tobii G3 gives 5, Pupil Cloud 8).
-struct CalibratedCamera {
-    PinholeIntrinsics intrinsics;
-    std::vector<double> distortion;
-};
-
-// Distorts a normalized pinhole point (x/z, y/z) with the OpenCV model.
-Eigen::Vector2d distort_normalized(const std::vector<double>& distortion, const Eigen::Vector2d& point);
 
 // Undistorts frames from one camera into `target` intrinsics; the remap tables are built once.
 class LiveFrameUndistorter {

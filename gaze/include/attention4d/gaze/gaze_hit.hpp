@@ -1,0 +1,73 @@
+// What a gaze sample hits: the ID render pass answers which object, triangle and texel lie under
+// the gaze ray; the exact ray–triangle intersection with that triangle then gives the point.
+//
+// Each sample is rendered through a 1×1 window whose pixel centre lies exactly on the gaze ray
+// (so distortion, sub-pixel gaze and the pose of that very sample are all honoured), with the
+// whole scene — map and every object in place — in the draw list.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/draw_list.hpp"
+#include "attention4d/engine/lens_distortion.hpp"
+
+namespace a4d {
+
+class OffscreenRenderer;
+
+enum class GazeStatus {
+    hit,            // the ray meets a surface
+    miss,           // the ray leaves the scene (sky, open door)
+    invalid_gaze,   // the eye tracker had no gaze (blink, tracking loss)
+    no_pose,        // no camera pose at the sample's time
+    outside_image,  // the gaze point lies outside the scene camera's image
+};
+const char* to_string(GazeStatus status);
+
+// Tobii gaze2d (normalized, origin at the top-left image corner) → pixel with centres at integers.
+Eigen::Vector2d normalized_to_pixel(const Eigen::Vector2d& normalized, std::uint32_t width, std::uint32_t height);
+
+struct GazeQuery {
+    Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // in the distorted scene-camera image
+    bool valid_gaze = true;
+    bool has_pose = true;
+    Pose world_from_camera = Pose::Identity();
+};
+
+struct GazeHit {
+    GazeStatus status = GazeStatus::miss;
+    std::uint32_t draw = 0;        // index of the hit instance in the draw list
+    std::uint32_t object_id = 0;
+    std::uint8_t category = 0;
+    std::uint32_t primitive = 0;   // triangle index in the model
+    std::uint32_t texel = 0;       // ID-texture texel
+    Eigen::Vector3d world_point = Eigen::Vector3d::Zero();
+    Eigen::Vector3d model_point = Eigen::Vector3d::Zero();  // in the hit model's own frame
+    Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // of the triangle's corners 0, 1, 2
+    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+    double distance = 0;           // from the camera centre along the ray, metres
+    Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();  // unit gaze direction, world frame
+};
+
+class GazeHitLookup {
+public:
+    // The draw list's models must have been added to `renderer`.
+    GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near = 0.02);
+
+    std::vector<GazeHit> lookup(std::span<const GazeQuery> queries, const DrawList& draws);
+
+private:
+    GazeHit lookup_one(const GazeQuery& query, const DrawList& draws);
+
+    OffscreenRenderer& renderer_;
+    CalibratedCamera camera_;
+    double near_;
+};
+
+}  // namespace a4d

@@ -1,0 +1,178 @@
+// Gaze hits through the ID pass: exact points on analytic scenes (through a distorted camera),
+// occluders, every status, and agreement with Embree on real models.
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "attention4d/engine/gltf_loader.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/gaze/gaze_hit.hpp"
+#include "brute_force_ray_caster.hpp"
+#include "embree_scene.hpp"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+const CalibratedCamera kTobiiLike{{911.3, 910.8, 961.2, 541.7, 0, 1920, 1080}, {-0.052, 0.083, 0.0006, -0.0003, -0.041}};
+
+class GazeHits : public test::ValidatedTest {
+protected:
+    void SetUp() override {
+        test::ValidatedTest::SetUp();
+        renderer_ = std::make_unique<OffscreenRenderer>(context());
+    }
+    void TearDown() override {
+        renderer_.reset();
+        test::ValidatedTest::TearDown();
+    }
+    std::unique_ptr<OffscreenRenderer> renderer_;
+};
+
+TEST_F(GazeHits, AnalyticScenesAreHitExactly) {
+    // A plane, a cube and a sphere about 2 m in front of a camera with a real lens.
+    auto plane = std::make_shared<SceneData>(make_textured_quad(1.5, 64));
+    auto cube = std::make_shared<SceneData>(make_cube(0.25, true));
+    auto sphere = std::make_shared<SceneData>(make_sphere_mesh(4000, 0.3));
+    DrawList draws(3);
+    draws[0].model = renderer_->add_model(plane);
+    draws[0].object_id = 10;
+    draws[0].world_from_model.translation() = Eigen::Vector3d(0, 0, 2.6);
+    draws[1].model = renderer_->add_model(cube);
+    draws[1].object_id = 11;
+    draws[1].category = static_cast<std::uint8_t>(Category::object);
+    draws[1].world_from_model.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    draws[1].world_from_model.translation() = Eigen::Vector3d(-0.5, 0.1, 2.0);
+    draws[2].model = renderer_->add_model(sphere);
+    draws[2].object_id = 12;
+    draws[2].world_from_model.translation() = Eigen::Vector3d(0.5, -0.1, 2.0);
+    const std::vector<std::shared_ptr<const SceneData>> models{plane, cube, sphere};
+
+    GazeHitLookup lookup(*renderer_, kTobiiLike);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(500, 1420), v(250, 830);  // inside the plane behind
+    std::vector<GazeQuery> queries;
+    for (int i = 0; i < 300; ++i) queries.push_back({{u(rng), v(rng)}, true, true, Pose::Identity()});
+    const auto hits = lookup.lookup(queries, draws);
+    int checked = 0, occluder_hits = 0;
+    double worst = 0;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        const Eigen::Vector3d ray = pixel_to_ray(kTobiiLike, queries[i].pixel);
+        std::optional<oracle::ExactHit> nearest;
+        std::size_t nearest_draw = 0;
+        for (std::size_t d = 0; d < draws.size(); ++d) {
+            auto h = oracle::cast_exact(*models[d], draws[d].world_from_model, Eigen::Vector3d::Zero(), ray);
+            if (h && (!nearest || h->distance < nearest->distance)) {
+                nearest = h;
+                nearest_draw = d;
+            }
+        }
+        ASSERT_TRUE(nearest.has_value()) << "every ray meets the plane behind";
+        if (nearest->edge_margin < 1e-3) continue;  // a silhouette: either answer is right
+        ++checked;
+        ASSERT_EQ(hits[i].status, GazeStatus::hit);
+        EXPECT_EQ(hits[i].object_id, draws[nearest_draw].object_id);
+        EXPECT_EQ(hits[i].primitive, nearest->primitive);
+        const Eigen::Vector3d expected = nearest->distance * ray.normalized();
+        worst = std::max(worst, (hits[i].world_point - expected).norm());
+        EXPECT_NEAR(hits[i].distance, nearest->distance, 1e-5);
+        EXPECT_NEAR((hits[i].uv - nearest->uv).norm(), 0.0, 1e-6);
+        occluder_hits += nearest_draw != 0;
+        // Independently of the oracle: a point on the plane lies at z = 2.6 and inside it.
+        if (nearest_draw == 0) {
+            EXPECT_NEAR(hits[i].world_point.z(), 2.6, 1e-9);
+            EXPECT_LE(std::abs(hits[i].model_point.x()), 1.5 + 1e-9);
+        }
+    }
+    std::printf("%d exact hits checked (%d on the cube or sphere in front of the plane), worst point error %.2e m\n", checked,
+                occluder_hits, worst);
+    EXPECT_GT(checked, 250);
+    EXPECT_GT(occluder_hits, 20);
+    EXPECT_LT(worst, 1e-5);
+}
+
+TEST_F(GazeHits, EverySampleGetsAStatus) {
+    auto plane = std::make_shared<SceneData>(make_textured_quad(0.5, 16));
+    DrawList draws(1);
+    draws[0].model = renderer_->add_model(plane);
+    draws[0].world_from_model.translation() = Eigen::Vector3d(0, 0, 2.0);
+    GazeHitLookup lookup(*renderer_, kTobiiLike);
+    const std::vector<GazeQuery> queries = {
+        {normalized_to_pixel({0.5, 0.5}, 1920, 1080), true, true, Pose::Identity()},  // centre: the plane
+        {{100, 100}, true, true, Pose::Identity()},                                   // beside the small plane: nothing
+        {{960, 540}, false, true, Pose::Identity()},                                  // a blink
+        {{960, 540}, true, false, Pose::Identity()},                                  // no pose yet
+        {{-40, 540}, true, true, Pose::Identity()},                                   // off the image
+        {{960, std::nan("")}, true, true, Pose::Identity()},                          // garbage
+    };
+    const auto hits = lookup.lookup(queries, draws);
+    ASSERT_EQ(hits.size(), queries.size());
+    EXPECT_EQ(hits[0].status, GazeStatus::hit);
+    EXPECT_NEAR(hits[0].distance, 2.0, 1e-3);
+    EXPECT_EQ(hits[1].status, GazeStatus::miss);
+    EXPECT_EQ(hits[2].status, GazeStatus::invalid_gaze);
+    EXPECT_EQ(hits[3].status, GazeStatus::no_pose);
+    EXPECT_EQ(hits[4].status, GazeStatus::outside_image);
+    EXPECT_EQ(hits[5].status, GazeStatus::invalid_gaze);
+    EXPECT_STREQ(to_string(GazeStatus::outside_image), "outside_image");
+    // Tobii's normalized (0, 0) is the image corner, half a pixel before pixel (0, 0)'s centre.
+    EXPECT_TRUE(normalized_to_pixel({0, 0}, 1920, 1080).isApprox(Eigen::Vector2d(-0.5, -0.5)));
+}
+
+// 10,000 random gaze rays on real models, against Embree casting the same rays.
+class GazeOnRealModels : public GazeHits, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(GazeOnRealModels, AgreeWithEmbree) {
+    A4D_REQUIRE_DATA(std::string("models/") + GetParam(), path);
+    auto model = std::make_shared<SceneData>(load_gltf(path));
+    DrawList draws(1);
+    draws[0].model = renderer_->add_model(model);
+    draws[0].object_id = 1;
+    oracle::EmbreeScene embree;
+    embree.add(*model, Eigen::Isometry3d::Identity());
+    embree.commit();
+    const Eigen::AlignedBox3d box = model->bounds();
+    const double radius = 0.5 * box.diagonal().norm();
+    const CalibratedCamera camera{{400, 400, 319.5, 239.5, 0, 640, 480}, {-0.05, 0.02, 0.0005, -0.0002, 0.0}};
+    GazeHitLookup lookup(*renderer_, camera, radius * 0.01);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::vector<GazeQuery> queries;
+    for (int i = 0; i < 10000; ++i) {
+        // Cameras around the model looking at its middle, gaze anywhere in the central image.
+        const double a = 2 * 3.14159265 * unit(rng), e = -0.4 + 0.8 * unit(rng);
+        const Eigen::Vector3d eye = box.center() + 2.2 * radius * Eigen::Vector3d(std::cos(a) * std::cos(e), std::sin(e), std::sin(a) * std::cos(e));
+        queries.push_back({{120 + 400 * unit(rng), 90 + 300 * unit(rng)}, true, true, look_at(eye, box.center(), {0, -1, 0})});
+    }
+    const auto hits = lookup.lookup(queries, draws);
+    int same = 0, both = 0, disagree = 0, point_outliers = 0;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        const Eigen::Vector3d direction = queries[i].world_from_camera.linear() * pixel_to_ray(camera, queries[i].pixel);
+        const auto ray = embree.cast(queries[i].world_from_camera.translation(), direction);
+        const bool ours = hits[i].status == GazeStatus::hit;
+        if (ours != ray.hit || (ours && hits[i].primitive != ray.primitive)) {
+            ++disagree;
+        } else {
+            ++same;
+        }
+        if (ours && ray.hit) {
+            ++both;
+            if (std::abs(hits[i].distance - ray.distance) > 1e-4 * ray.distance && hits[i].primitive == ray.primitive) ++point_outliers;
+        }
+    }
+    std::printf("%s: %d of 10000 rays agree with Embree (%d disagree: silhouettes), %d hit by both, %d point outliers\n", GetParam(),
+                same, disagree, both, point_outliers);
+    EXPECT_GE(same, 9990);
+    EXPECT_EQ(point_outliers, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, GazeOnRealModels, ::testing::Values("FlightHelmet/FlightHelmet.gltf", "DepthOfFieldExample.glb"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                             return std::filesystem::path(info.param).stem().string();
+                         });
+
+}  // namespace
+}  // namespace a4d

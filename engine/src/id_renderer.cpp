@@ -246,13 +246,63 @@ VkDescriptorSet IdRenderer::allocate_draw_set(VkDeviceSize offset, VkDeviceSize 
     return set;
 }
 
-RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
-                               GpuProfiler* profiler) {
+std::array<Image*, 5> IdRenderer::attachment_images(IdTargets& targets, bool colour) {
+    return {&targets.texel, &targets.object, &targets.primitive, &targets.category,
+            targets.has_colour() && colour ? &targets.colour : nullptr};
+}
+
+void IdRenderer::begin_targets(VkCommandBuffer cmd, IdTargets& targets, bool colour) {
+    // Targets: discard old contents (UNDEFINED), wait for earlier reads of them to finish.
+    const VkPipelineStageFlags2 earlier_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
+                                                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    const auto colour_targets = attachment_images(targets, colour);
+    std::vector<VkImageMemoryBarrier2> to_attachment;
+    for (Image* image : colour_targets) {
+        if (!image) continue;
+        to_attachment.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT, earlier_reads, VK_ACCESS_2_NONE,
+                                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                                               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}));
+    }
+    to_attachment.push_back(image_barrier(
+        {targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, earlier_reads, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+         VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL}));
+    pipeline_barrier(context_, cmd, to_attachment.data(), static_cast<std::uint32_t>(to_attachment.size()));
+
+}
+
+void IdRenderer::end_targets(VkCommandBuffer cmd, IdTargets& targets, bool colour) {
+    const auto colour_targets = attachment_images(targets, colour);
+    // Everything to TRANSFER_SRC_OPTIMAL, the layout readback wants; GPU stages that sample a
+    // target (DepthToZ) move it to a read-only layout and back.
+    const VkPipelineStageFlags2 later_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
+                                              VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    const VkAccessFlags2 later_access = VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+    std::vector<VkImageMemoryBarrier2> to_transfer_source;
+    for (Image* image : colour_targets) {
+        if (!image) continue;
+        to_transfer_source.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                            later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
+    }
+    to_transfer_source.push_back(image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
+                                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                        later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
+    pipeline_barrier(context_, cmd, to_transfer_source.data(), static_cast<std::uint32_t>(to_transfer_source.size()));
+    targets.colour_written = colour_targets[4] != nullptr;
+}
+
+RenderStats IdRenderer::record_view(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
+                                    std::uint32_t x, std::uint32_t y) {
     const auto& vk = context_.vk();
-    if (view.intrinsics.width != targets.width() || view.intrinsics.height != targets.height()) {
-        throw Error("IdRenderer: the view is " + std::to_string(view.intrinsics.width) + "x" +
-                    std::to_string(view.intrinsics.height) + " but the targets are " + std::to_string(targets.width()) +
-                    "x" + std::to_string(targets.height()));
+    if (x + view.intrinsics.width > targets.width() || y + view.intrinsics.height > targets.height()) {
+        throw Error("IdRenderer: a " + std::to_string(view.intrinsics.width) + "x" + std::to_string(view.intrinsics.height) +
+                    " view at (" + std::to_string(x) + ", " + std::to_string(y) + ") does not fit the " +
+                    std::to_string(targets.width()) + "x" + std::to_string(targets.height()) + " targets");
     }
     if (!(view.near > 0.0) || !std::isfinite(view.near)) {
         throw Error("IdRenderer: the near plane must be a positive distance, got " + std::to_string(view.near));
@@ -260,7 +310,6 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     if (!(view.intrinsics.fx > 0.0) || !(view.intrinsics.fy > 0.0)) {
         throw Error("IdRenderer: focal lengths must be positive");
     }
-    GpuStage stage(profiler, cmd, "id_pass");
 
     const Eigen::Matrix4d clip_from_world =
         clip_from_camera(view.intrinsics, view.near) * view.world_from_camera.inverse().matrix();
@@ -287,32 +336,13 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     draw_data_used_ = offset + bytes;
     const VkDescriptorSet draw_set = allocate_draw_set(offset, bytes);
 
-    // Targets: discard old contents (UNDEFINED), wait for earlier reads of them to finish.
-    const VkPipelineStageFlags2 earlier_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
-                                                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    Image* colour_targets[5] = {&targets.texel, &targets.object, &targets.primitive, &targets.category,
-                                targets.has_colour() && view.colour ? &targets.colour : nullptr};
-    std::vector<VkImageMemoryBarrier2> to_attachment;
-    for (Image* image : colour_targets) {
-        if (!image) continue;
-        to_attachment.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT, earlier_reads, VK_ACCESS_2_NONE,
-                                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}));
-    }
-    to_attachment.push_back(image_barrier(
-        {targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, earlier_reads, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-         VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL}));
-    pipeline_barrier(context_, cmd, to_attachment.data(), static_cast<std::uint32_t>(to_attachment.size()));
-
+    const auto colour_targets = attachment_images(targets, view.colour);
     std::array<VkRenderingAttachmentInfo, 5> colour{};
     for (std::size_t i = 0; i < colour.size(); ++i) {
         colour[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
         colour[i].imageView = colour_targets[i] ? colour_targets[i]->view() : VK_NULL_HANDLE;
         colour[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        colour[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        colour[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // clears only the render area
         colour[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         if (i < 3) colour[i].clearValue.color.uint32[0] = gpu::kNoId;
     }
@@ -324,15 +354,15 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     depth.clearValue.depthStencil.depth = 0.0f;  // reversed depth: 0 is infinitely far
 
     VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    rendering.renderArea = {{0, 0}, {targets.width(), targets.height()}};
+    rendering.renderArea = {{std::int32_t(x), std::int32_t(y)}, {view.intrinsics.width, view.intrinsics.height}};
     rendering.layerCount = 1;
     rendering.colorAttachmentCount = static_cast<std::uint32_t>(colour.size());
     rendering.pColorAttachments = colour.data();
     rendering.pDepthAttachment = &depth;
     vk.vkCmdBeginRendering(cmd, &rendering);
 
-    VkViewport viewport{0, 0, float(targets.width()), float(targets.height()), 0.0f, 1.0f};
-    VkRect2D scissor{{0, 0}, {targets.width(), targets.height()}};
+    VkViewport viewport{float(x), float(y), float(view.intrinsics.width), float(view.intrinsics.height), 0.0f, 1.0f};
+    const VkRect2D scissor = rendering.renderArea;
     vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
     vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
@@ -373,26 +403,41 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
     }
     vk.vkCmdEndRendering(cmd);
 
-    // Everything to TRANSFER_SRC_OPTIMAL, the layout readback wants; GPU stages that sample a
-    // target (DepthToZ) move it to a read-only layout and back.
-    const VkPipelineStageFlags2 later_reads = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
-                                              VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    const VkAccessFlags2 later_access = VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-    std::vector<VkImageMemoryBarrier2> to_transfer_source;
-    for (Image* image : colour_targets) {
-        if (!image) continue;
-        to_transfer_source.push_back(image_barrier({image->handle(), VK_IMAGE_ASPECT_COLOR_BIT,
-                                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                            later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
-    }
-    to_transfer_source.push_back(image_barrier({targets.depth.handle(), VK_IMAGE_ASPECT_DEPTH_BIT,
-                                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                        later_reads, later_access, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL}));
-    pipeline_barrier(context_, cmd, to_transfer_source.data(), static_cast<std::uint32_t>(to_transfer_source.size()));
-    targets.colour_written = colour_targets[4] != nullptr;
     return stats;
+}
+
+RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
+                               GpuProfiler* profiler) {
+    if (view.intrinsics.width != targets.width() || view.intrinsics.height != targets.height()) {
+        throw Error("IdRenderer: the view is " + std::to_string(view.intrinsics.width) + "x" +
+                    std::to_string(view.intrinsics.height) + " but the targets are " + std::to_string(targets.width()) +
+                    "x" + std::to_string(targets.height()));
+    }
+    GpuStage stage(profiler, cmd, "id_pass");
+    begin_targets(cmd, targets, view.colour);
+    const RenderStats stats = record_view(cmd, targets, view, draws, 0, 0);
+    end_targets(cmd, targets, view.colour);
+    return stats;
+}
+
+RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views,
+                                     const DrawList& draws, GpuProfiler* profiler) {
+    GpuStage stage(profiler, cmd, "id_pass_batch");
+    const bool colour = !views.empty() && views.front().view.colour;
+    begin_targets(cmd, targets, colour);
+    RenderStats total;
+    for (const PlacedView& placed : views) {
+        RenderView view = placed.view;
+        view.colour = colour;
+        const RenderStats stats = record_view(cmd, targets, view, draws, placed.x, placed.y);
+        total.draw_calls += stats.draw_calls;
+        total.parts_drawn += stats.parts_drawn;
+        total.parts_culled += stats.parts_culled;
+        total.clusters_culled += stats.clusters_culled;
+        total.triangles_drawn += stats.triangles_drawn;
+    }
+    end_targets(cmd, targets, colour);
+    return total;
 }
 
 }  // namespace a4d

@@ -37,6 +37,29 @@ RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& d
     return result;
 }
 
+RenderResult OffscreenRenderer::render_batch(std::span<const PlacedView> views, std::uint32_t width, std::uint32_t height,
+                                            const DrawList& draws) {
+    const auto start = std::chrono::steady_clock::now();
+    TraceScope span(trace_, "render batch of " + std::to_string(views.size()));
+    if (!batch_targets_ || batch_targets_->width() != width || batch_targets_->height() != height) {
+        batch_targets_ = std::make_unique<IdTargets>(context_, width, height, false);
+    }
+    RenderResult result;
+    renderer_.begin_frame();
+    VkCommandBuffer cmd = runner_.begin();
+    profiler_.reset(cmd);
+    result.stats = renderer_.record_batch(cmd, *batch_targets_, views, draws, &profiler_);
+    const PixelRect all{0, 0, width, height};
+    readback_.record(cmd, *batch_targets_, {&all, 1}, false);
+    runner_.submit_and_wait();
+    const auto times = profiler_.resolve();
+    if (!times.empty()) result.gpu_ms = times.front().duration_ms;
+    // Depth is converted with each view's own near plane by the caller; the first one's here.
+    result.patches = readback_.results(views.empty() ? 0.05 : views.front().view.near);
+    result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
 IdPatch OffscreenRenderer::render_full(const RenderView& view, const DrawList& draws, bool with_colour) {
     const PixelRect all{0, 0, view.intrinsics.width, view.intrinsics.height};
     RenderView v = view;

@@ -1,5 +1,6 @@
 #include "attention4d/gaze/gaze_hit.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "attention4d/engine/error.hpp"
@@ -24,76 +25,90 @@ Eigen::Vector2d normalized_to_pixel(const Eigen::Vector2d& normalized, std::uint
     return {normalized.x() * width - 0.5, normalized.y() * height - 0.5};
 }
 
-GazeHitLookup::GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near)
-    : renderer_(renderer), camera_(std::move(camera)), near_(near) {}
+GazeHitLookup::GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near, std::uint32_t batch)
+    : renderer_(renderer), camera_(std::move(camera)), near_(near), batch_(std::max<std::uint32_t>(1, batch)) {}
 
-std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, const DrawList& draws) {
-    std::vector<GazeHit> hits;
-    hits.reserve(queries.size());
-    for (const GazeQuery& query : queries) hits.push_back(lookup_one(query, draws));
-    return hits;
-}
-
-GazeHit GazeHitLookup::lookup_one(const GazeQuery& query, const DrawList& draws) {
-    GazeHit hit;
+bool GazeHitLookup::prepare(const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera) const {
     if (!query.valid_gaze || !query.pixel.allFinite()) {
         hit.status = GazeStatus::invalid_gaze;
-        return hit;
+        return false;
     }
     if (!query.has_pose) {
         hit.status = GazeStatus::no_pose;
-        return hit;
+        return false;
     }
     const PinholeIntrinsics& k = camera_.intrinsics;
     if (query.pixel.x() < -0.5 || query.pixel.y() < -0.5 || query.pixel.x() > k.width - 0.5 || query.pixel.y() > k.height - 0.5) {
         hit.status = GazeStatus::outside_image;
-        return hit;
+        return false;
     }
-    const Eigen::Vector3d ray_camera = pixel_to_ray(camera_, query.pixel);
-    const Pose& pose = query.world_from_camera;
-    hit.ray = (pose.linear() * ray_camera).normalized();
+    ray_camera = pixel_to_ray(camera_, query.pixel);
+    hit.ray = (query.world_from_camera.linear() * ray_camera).normalized();
+    hit.status = GazeStatus::miss;  // until the render says otherwise
+    return true;
+}
 
-    // A 1×1 pinhole window whose pixel centre (0, 0) lies on the ray: u = fx·x + cx = 0.
-    RenderView view;
-    view.intrinsics = {k.fx, k.fy, -k.fx * ray_camera.x(), -k.fy * ray_camera.y(), 0, 1, 1};
-    view.world_from_camera = pose;
-    view.near = near_;
-    view.colour = false;
-    const PixelRect centre{0, 0, 1, 1};
-    const RenderResult result = renderer_.render(view, draws, {&centre, 1});
-    const IdPatch& patch = result.patches.front();
-    if (patch.object[0] == gpu::kNoId) {
-        hit.status = GazeStatus::miss;
-        return hit;
+std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, const DrawList& draws) {
+    std::vector<GazeHit> hits(queries.size());
+    std::vector<std::size_t> pending;  // queries that need a render
+    std::vector<PlacedView> views;
+    const PinholeIntrinsics& k = camera_.intrinsics;
+    auto flush = [&] {
+        if (views.empty()) return;
+        const RenderResult result = renderer_.render_batch(views, batch_, 1, draws);
+        const IdPatch& strip = result.patches.front();
+        for (std::size_t j = 0; j < pending.size(); ++j) {
+            if (strip.object[j] == gpu::kNoId) continue;  // miss
+            intersect(queries[pending[j]], draws, strip.object[j], strip.primitive[j], strip.texel[j], strip.category[j],
+                      hits[pending[j]]);
+        }
+        views.clear();
+        pending.clear();
+    };
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+        Eigen::Vector3d ray_camera;
+        if (!prepare(queries[i], hits[i], ray_camera)) continue;
+        // A 1×1 pinhole window whose pixel centre (0, 0) lies on the ray: u = fx·x + cx = 0.
+        PlacedView placed;
+        placed.view.intrinsics = {k.fx, k.fy, -k.fx * ray_camera.x(), -k.fy * ray_camera.y(), 0, 1, 1};
+        placed.view.world_from_camera = queries[i].world_from_camera;
+        placed.view.near = near_;
+        placed.view.colour = false;
+        placed.x = static_cast<std::uint32_t>(views.size());
+        views.push_back(placed);
+        pending.push_back(i);
+        if (views.size() == batch_) flush();
     }
-    hit.object_id = patch.object[0];
-    hit.category = patch.category[0];
-    hit.primitive = patch.primitive[0];
-    hit.texel = patch.texel[0];
+    flush();
+    return hits;
+}
 
-    // Which draw: the instance with that object id (ids are the caller's; first match wins).
+void GazeHitLookup::intersect(const GazeQuery& query, const DrawList& draws, std::uint32_t object, std::uint32_t primitive,
+                              std::uint32_t texel, std::uint8_t category, GazeHit& hit) const {
+    hit.object_id = object;
+    hit.category = category;
+    hit.primitive = primitive;
+    hit.texel = texel;
+    // Which draw: the instance with that object id (ids are the caller's; the first match wins).
     std::size_t d = 0;
-    while (d < draws.size() && draws[d].object_id != hit.object_id) ++d;
-    if (d == draws.size()) throw Error("gaze lookup: object id " + std::to_string(hit.object_id) + " is not in the draw list");
+    while (d < draws.size() && draws[d].object_id != object) ++d;
+    if (d == draws.size()) throw Error("gaze lookup: object id " + std::to_string(object) + " is not in the draw list");
     hit.draw = static_cast<std::uint32_t>(d);
     const SceneData& model = *renderer_.scene().model(draws[d].model).data;
     Eigen::Vector3d corners[3];
     const Part* part = nullptr;
-    if (!model.triangle(hit.primitive, corners, &part)) throw Error("gaze lookup: the render named a triangle the model lacks");
+    if (!model.triangle(primitive, corners, &part)) throw Error("gaze lookup: the render named a triangle the model lacks");
 
     // Exact intersection with the triangle's plane (Möller–Trumbore, in the world frame). At a
     // silhouette pixel the ray may pass just outside the triangle; the barycentrics say so.
     const Eigen::Isometry3d& world_from_model = draws[d].world_from_model;
     Eigen::Vector3d world[3];
     for (int c = 0; c < 3; ++c) world[c] = world_from_model * corners[c];
-    const Eigen::Vector3d origin = pose.translation();
+    const Eigen::Vector3d origin = query.world_from_camera.translation();
     const Eigen::Vector3d e1 = world[1] - world[0], e2 = world[2] - world[0];
     const Eigen::Vector3d p = hit.ray.cross(e2);
     const double det = e1.dot(p);
-    if (std::abs(det) < 1e-18) {
-        hit.status = GazeStatus::miss;  // the ray grazes the triangle's plane
-        return hit;
-    }
+    if (std::abs(det) < 1e-18) return;  // the ray grazes the triangle's plane: a miss
     const Eigen::Vector3d s = origin - world[0];
     const double b1 = s.dot(p) / det;
     const Eigen::Vector3d q = s.cross(e1);
@@ -102,13 +117,13 @@ GazeHit GazeHitLookup::lookup_one(const GazeQuery& query, const DrawList& draws)
     hit.barycentric = {1 - b1 - b2, b1, b2};
     hit.world_point = origin + hit.distance * hit.ray;
     hit.model_point = world_from_model.inverse() * hit.world_point;
-    const std::uint32_t local = hit.primitive - part->triangle_offset;
+    const std::uint32_t local = primitive - part->triangle_offset;
+    hit.uv.setZero();
     for (int c = 0; c < 3; ++c) {
         const Vertex& v = model.vertices[model.indices[part->first_index + local * 3 + c] + static_cast<std::uint32_t>(part->vertex_offset)];
         hit.uv += hit.barycentric[c] * Eigen::Vector2d(v.uv[0], v.uv[1]);
     }
     hit.status = GazeStatus::hit;
-    return hit;
 }
 
 }  // namespace a4d

@@ -5,7 +5,9 @@
 // culling (and small views, see crop()) is the lever (docs/lavapipe.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <vulkan/vulkan_core.h>
@@ -28,6 +30,13 @@ struct RenderView {
     double near = 0.05;  // metres; nothing closer is drawn
     bool colour = true;  // write the colour target (when the targets have one)
     bool cull = true;    // CPU frustum culling of parts
+};
+
+// A view rendered into a window of the targets whose top-left pixel is (x, y) (batches of small
+// views, such as one window per gaze sample, share one set of targets and one submission).
+struct PlacedView {
+    RenderView view;
+    std::uint32_t x = 0, y = 0;
 };
 
 struct RenderStats {
@@ -54,8 +63,17 @@ public:
     // shader reads.
     RenderStats record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
                        GpuProfiler* profiler = nullptr);
+    // Records many views, each into its own window of the targets, in one pass per view between
+    // one pair of layout transitions. The windows must not overlap.
+    RenderStats record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views, const DrawList& draws,
+                             GpuProfiler* profiler = nullptr);
 
 private:
+    static std::array<Image*, 5> attachment_images(IdTargets& targets, bool colour);
+    void begin_targets(VkCommandBuffer cmd, IdTargets& targets, bool colour);
+    void end_targets(VkCommandBuffer cmd, IdTargets& targets, bool colour);
+    RenderStats record_view(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
+                            std::uint32_t x, std::uint32_t y);
     void create_pipeline();
     VkDescriptorSet allocate_draw_set(VkDeviceSize offset, VkDeviceSize range);
 

@@ -34,6 +34,10 @@ public:
     // Renders the draw list from the view and reads back the rectangles (none: only render).
     RenderResult render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects = {},
                         bool with_colour = false);
+    // Renders many small views side by side into targets of width × height in one submission
+    // and reads back the whole of them (gaze lookups: one 1×1 view per sample).
+    RenderResult render_batch(std::span<const PlacedView> views, std::uint32_t width, std::uint32_t height, const DrawList& draws);
+
     // Renders and reads back the whole image (for pictures and tests).
     IdPatch render_full(const RenderView& view, const DrawList& draws, bool with_colour = true);
 
@@ -52,6 +56,7 @@ private:
     IdReadback readback_;
     GpuProfiler profiler_;
     std::unique_ptr<IdTargets> targets_;
+    std::unique_ptr<IdTargets> batch_targets_;  // kept apart so batches and full views don't resize each other
     ChromeTrace* trace_ = nullptr;
 };
 

@@ -3,7 +3,9 @@
 //
 // Each sample is rendered through a 1×1 window whose pixel centre lies exactly on the gaze ray
 // (so distortion, sub-pixel gaze and the pose of that very sample are all honoured), with the
-// whole scene — map and every object in place — in the draw list.
+// whole scene — map and every object in place — in the draw list. Windows of many samples are
+// rendered side by side in one submission, and culling leaves each only the clusters its ray
+// can meet.
 #pragma once
 
 #include <cstdint>
@@ -57,17 +59,23 @@ struct GazeHit {
 
 class GazeHitLookup {
 public:
-    // The draw list's models must have been added to `renderer`.
-    GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near = 0.02);
+    // The draw list's models must have been added to `renderer`. Samples are rendered in batches
+    // of up to `batch` 1×1 windows per submission.
+    GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near = 0.02, std::uint32_t batch = 256);
 
+    // One hit per query, in order, every one with a status.
     std::vector<GazeHit> lookup(std::span<const GazeQuery> queries, const DrawList& draws);
 
 private:
-    GazeHit lookup_one(const GazeQuery& query, const DrawList& draws);
+    // Status checks and the ray; false when the sample needs no rendering.
+    bool prepare(const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera) const;
+    void intersect(const GazeQuery& query, const DrawList& draws, std::uint32_t object, std::uint32_t primitive,
+                   std::uint32_t texel, std::uint8_t category, GazeHit& hit) const;
 
     OffscreenRenderer& renderer_;
     CalibratedCamera camera_;
     double near_;
+    std::uint32_t batch_;
 };
 
 }  // namespace a4d

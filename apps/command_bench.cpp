@@ -8,6 +8,7 @@
 #include "attention4d/engine/error.hpp"
 #include "bench_record.hpp"
 #include "commands.hpp"
+#include "gaze_stage.hpp"
 #include "imu_stage.hpp"
 #include "nid_stage.hpp"
 #include "render_stage.hpp"
@@ -20,11 +21,11 @@ struct BenchCommandOptions {
     bool json = false;
     bench::BenchOptions bench;
 };
-const std::vector<std::string> kStages = {"render", "imu", "nid"};
+const std::vector<std::string> kStages = {"render", "imu", "nid", "gaze"};
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
-    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu, nid)");
+    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu, nid, gaze)");
     auto o = std::make_shared<BenchCommandOptions>();
     command->add_option("stages", o->stages, "stages to run (default: all)");
     command->add_flag("--json", o->json, "print one JSON array of {stage, case, metric, value, unit}");
@@ -34,7 +35,7 @@ void add_bench_command(CLI::App& app) {
         std::vector<std::string> stages = o->stages.empty() ? kStages : o->stages;
         for (const auto& stage : stages) {
             if (std::find(kStages.begin(), kStages.end(), stage) == kStages.end()) {
-                throw Error("unknown bench stage '" + stage + "' (known: render, imu, nid)");
+                throw Error("unknown bench stage '" + stage + "' (known: render, imu, nid, gaze)");
             }
         }
         std::vector<bench::BenchRecord> records;
@@ -47,6 +48,9 @@ void add_bench_command(CLI::App& app) {
             } else if (stage == "nid") {
                 if (!context) context = Context::create();
                 r = bench::run_nid_stage(*context, o->bench);
+            } else if (stage == "gaze") {
+                if (!context) context = Context::create();
+                r = bench::run_gaze_stage(*context, o->bench);
             } else if (stage == "imu") {
                 r = bench::run_imu_stage(o->bench);
             }

@@ -110,6 +110,20 @@ TEST(Cli, BenchRenderReportsItsRecords) {
     expect_validation_clean(r);
 }
 
+TEST(Cli, BenchGazeAndNidReportTheirRecords) {
+    for (const char* stage : {"gaze", "nid"}) {
+        const CliRun r = run_a4d(std::string("bench ") + stage + " --json --quick --iterations 1");
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        const nlohmann::json records = json_of(r.output, '[', ']');
+        ASSERT_FALSE(records.empty()) << stage;
+        for (const auto& record : records) {
+            EXPECT_EQ(record["stage"], stage);
+            EXPECT_GT(record["value"].get<double>(), 0.0) << record.dump();
+        }
+        expect_validation_clean(r);
+    }
+}
+
 TEST(Cli, BenchImuReportsItsRecords) {
     const CliRun r = run_a4d("bench imu --json --quick --iterations 1");
     ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <numeric>
 
 #include "attention4d/engine/error.hpp"
 
@@ -37,8 +38,79 @@ bool SceneData::triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3],
     return true;
 }
 
+namespace {
+
+// Interleaves the bits of three 10-bit integers: nearby points get nearby codes.
+std::uint32_t morton(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+    auto spread = [](std::uint32_t v) {
+        v = (v | (v << 16)) & 0x030000FF;
+        v = (v | (v << 8)) & 0x0300F00F;
+        v = (v | (v << 4)) & 0x030C30C3;
+        v = (v | (v << 2)) & 0x09249249;
+        return v;
+    };
+    return spread(x) | (spread(y) << 1) | (spread(z) << 2);
+}
+
+// Puts the triangles of one index range in Morton order of their centroids (stable), recording
+// each slot's original triangle, so that runs of consecutive triangles are compact in space.
+void sort_spatially(SceneData& scene, const Part& part, std::vector<bool>& done) {
+    const std::uint32_t first_slot = part.first_index / 3, count = part.index_count / 3;
+    if (count == 0 || done[first_slot]) return;
+    done[first_slot] = true;
+    std::vector<Eigen::Vector3f> centroids(count);
+    Eigen::AlignedBox3f box;
+    for (std::uint32_t t = 0; t < count; ++t) {
+        Eigen::Vector3f c = Eigen::Vector3f::Zero();
+        for (int k = 0; k < 3; ++k) {
+            const float* p = scene.vertices[scene.indices[part.first_index + t * 3 + k] + static_cast<std::uint32_t>(part.vertex_offset)].position;
+            c += Eigen::Vector3f(p[0], p[1], p[2]) / 3.0f;
+        }
+        centroids[t] = c;
+        box.extend(c);
+    }
+    const Eigen::Vector3f extent = (box.max() - box.min()).cwiseMax(1e-12f);
+    std::vector<std::uint32_t> codes(count), order(count);
+    for (std::uint32_t t = 0; t < count; ++t) {
+        const Eigen::Vector3f q = ((centroids[t] - box.min()).cwiseQuotient(extent) * 1023.0f).cwiseMax(0.0f).cwiseMin(1023.0f);
+        codes[t] = morton(std::uint32_t(q.x()), std::uint32_t(q.y()), std::uint32_t(q.z()));
+        order[t] = t;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return codes[a] < codes[b]; });
+    std::vector<std::uint32_t> indices(std::size_t(count) * 3);
+    for (std::uint32_t t = 0; t < count; ++t) {
+        for (int k = 0; k < 3; ++k) indices[t * 3 + k] = scene.indices[part.first_index + order[t] * 3 + k];
+    }
+    // (source_triangle_of_slot is the identity for a range not yet sorted, so the order is it.)
+    for (std::uint32_t t = 0; t < count; ++t) scene.source_triangle_of_slot[first_slot + t] = order[t];
+    std::copy(indices.begin(), indices.end(), scene.indices.begin() + part.first_index);
+}
+
+}  // namespace
+
+std::uint32_t SceneData::source_triangle(std::uint32_t primitive_id) const {
+    auto it = std::upper_bound(parts.begin(), parts.end(), primitive_id,
+                               [](std::uint32_t id, const Part& p) { return id < p.triangle_offset; });
+    if (it == parts.begin()) return primitive_id;
+    const Part& part = *std::prev(it);
+    const std::uint32_t local = primitive_id - part.triangle_offset;
+    const std::size_t slot = part.first_index / 3 + local;
+    return slot < source_triangle_of_slot.size() ? source_triangle_of_slot[slot] : local;
+}
+
 void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles) {
     cluster_triangles = std::max<std::uint32_t>(1, cluster_triangles);
+    // Parts large enough to be split into clusters are sorted spatially first, so each cluster's
+    // bounds are tight and culling for small views (gaze windows) drops most of them.
+    scene.source_triangle_of_slot.resize(scene.indices.size() / 3);
+    for (std::size_t i = 0; i < scene.source_triangle_of_slot.size(); ++i) scene.source_triangle_of_slot[i] = 0;
+    for (const Part& part : scene.parts) {
+        for (std::uint32_t t = 0; t < part.index_count / 3; ++t) scene.source_triangle_of_slot[part.first_index / 3 + t] = t;
+    }
+    std::vector<bool> sorted(scene.source_triangle_of_slot.size(), false);
+    for (const Part& part : scene.parts) {
+        if (part.index_count / 3 > cluster_triangles) sort_spatially(scene, part, sorted);
+    }
     std::uint64_t triangles = 0;
     for (Part& part : scene.parts) {
         part.triangle_offset = static_cast<std::uint32_t>(triangles);

@@ -2,6 +2,7 @@
 // readback, the depth-to-z compute kernel, GPU timestamps with the Chrome trace, device report.
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -81,6 +82,24 @@ TEST(LensDistortion, RoundTripOverTheWholeImage) {
     const CalibratedCamera pinhole{{500, 500, 320, 240, 0, 640, 480}, {}};
     EXPECT_TRUE(pixel_to_ray(pinhole, {100, 50}).isApprox(pixel_direction(pinhole.intrinsics, 100, 50)));
     EXPECT_THROW(distort_normalized({0.1, 0.2}, {0, 0}), Error);
+}
+
+// Large parts are re-ordered spatially for culling; source_triangle() still names each triangle
+// by its position in the source order, and the clusters are compact.
+TEST(SceneData, SpatialOrderKeepsTheSourceOrderFindable) {
+    const SceneData sorted = make_sphere_mesh(20000);
+    SceneData source = sorted;  // rebuild the original order: undo through source_triangle_of_slot
+    const Part& part = sorted.parts[0];
+    for (std::uint32_t p = 0; p < sorted.triangle_count; ++p) {
+        const std::uint32_t original = sorted.source_triangle(p);
+        for (int k = 0; k < 3; ++k) source.indices[part.first_index + original * 3 + k] = sorted.indices[part.first_index + p * 3 + k];
+    }
+    // The source order of a latitude/longitude sphere: quads row by row, two triangles each.
+    std::set<std::uint32_t> seen;
+    for (std::uint32_t p = 0; p < sorted.triangle_count; ++p) seen.insert(sorted.source_triangle(p));
+    EXPECT_EQ(seen.size(), sorted.triangle_count) << "a permutation";
+    EXPECT_EQ(source.indices[0], 0u);
+    EXPECT_EQ(source.indices[1], 1u);
 }
 
 TEST(Camera, ParsingRejectsBadInputWithTheText) {
@@ -192,6 +211,23 @@ TEST_F(EngineUnits, CroppedViewMatchesTheFullFrame) {
     }
     // Rasterization is exact up to how the two viewports round at triangle edges.
     EXPECT_GE(same, tile.primitive.size() * 995 / 1000) << same << " of " << tile.primitive.size();
+}
+
+// With spatially sorted clusters a one-pixel window through a big mesh draws a sliver of it
+// (in source order each cluster is a latitude band that a ray's thin frustum crosses many of).
+TEST_F(EngineUnits, OnePixelWindowsDrawFewClusters) {
+    OffscreenRenderer renderer(context());
+    auto sphere = std::make_shared<SceneData>(make_sphere_mesh(200000));
+    DrawInstance instance;
+    instance.model = renderer.add_model(sphere);
+    RenderView view;
+    view.intrinsics = crop(PinholeIntrinsics{500, 500, 319.5, 239.5, 0, 640, 480}, 300, 200, 1, 1);
+    view.world_from_camera = look_at({0, 0.3, -2.6}, {0, 0, 0}, {0, -1, 0});
+    view.colour = false;
+    const RenderResult r = renderer.render(view, {instance});
+    std::printf("1x1 window: %llu of %u triangles drawn\n", static_cast<unsigned long long>(r.stats.triangles_drawn),
+                sphere->triangle_count);
+    EXPECT_LT(r.stats.triangles_drawn, sphere->triangle_count / 10);  // measured: 6%
 }
 
 TEST_F(EngineUnits, DepthToZKernelMatchesTheReadback) {

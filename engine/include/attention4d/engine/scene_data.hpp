@@ -82,9 +82,14 @@ struct SceneData {
     std::uint32_t triangle_count = 0;
     std::uint32_t texel_count = 0;  // total over all pages
     std::vector<std::string> warnings;  // what the loader skipped (points, lines, unknown extensions)
+    // For each triangle slot of `indices`, the triangle's index in its source primitive (the
+    // glTF file's order): large parts are re-ordered spatially for culling (finalize_parts).
+    std::vector<std::uint32_t> source_triangle_of_slot;
 
     // Bounds of the whole model in model coordinates.
     Eigen::AlignedBox3d bounds() const;
+    // The index, in its source primitive's own order, of the triangle a primitive id names.
+    std::uint32_t source_triangle(std::uint32_t primitive_id) const;
     // The three model-space vertices of a primitive id (triangle), and its part; false when out of range.
     bool triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3], const Part** part = nullptr) const;
 };
@@ -97,8 +102,9 @@ struct SceneData {
 void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size = 512, std::uint32_t max_page_size = 4096);
 
 // Fills Part::bounds, clusters and triangle offsets from the vertex/index data (after parts are
-// listed). Clusters are runs of `cluster_triangles` consecutive triangles: index order in real
-// meshes is spatially coherent enough for that to cull well.
+// listed). Parts with more than `cluster_triangles` triangles are first re-ordered along a Morton
+// curve of their centroids (source_triangle() still gives the original order), then cut into
+// clusters of that many consecutive triangles, each compact in space.
 void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles = 1024);
 
 }  // namespace a4d

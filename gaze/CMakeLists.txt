@@ -1,6 +1,7 @@
 # The 3D gaze layer: camera rays of gaze samples, hits through the ID render pass, exact points.
 a4d_module(gaze
   SOURCES
+    src/attention_texture.cpp
     src/gaze_hit.cpp
   PUBLIC attention4d::engine Eigen3::Eigen)
 target_include_directories(attention4d_gaze PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)

@@ -176,3 +176,78 @@ INSTANTIATE_TEST_SUITE_P(SharedData, GazeOnRealModels, ::testing::Values("Flight
 
 }  // namespace
 }  // namespace a4d
+
+#include "attention4d/gaze/attention_texture.hpp"
+
+namespace a4d {
+namespace {
+
+// Hit counting: the books balance, a fixation makes a peak where it looked, and a texel behind
+// an occluder receives nothing.
+TEST_F(GazeHits, AttentionIsConservedPeaksAtTheFixationAndSkipsOccludedTexels) {
+    auto plane = std::make_shared<SceneData>(make_textured_quad(1.0, 64));
+    auto box = std::make_shared<SceneData>(make_cube(0.15, true));
+    DrawList draws(2);
+    draws[0].model = renderer_->add_model(plane);
+    draws[0].object_id = 1;
+    draws[0].world_from_model.translation() = Eigen::Vector3d(0, 0, 2.0);
+    draws[1].model = renderer_->add_model(box);
+    draws[1].object_id = 2;
+    draws[1].world_from_model.translation() = Eigen::Vector3d(0.3, 0.0, 1.5);  // in front of the plane, to the right
+    const CalibratedCamera pinhole{{800, 800, 639.5, 359.5, 0, 1280, 720}, {}};
+    GazeHitLookup lookup(*renderer_, pinhole);
+
+    // A 0.5 s fixation (100 Hz) on the plane at (-0.4, -0.2) m with 0.3° of noise, then a scan
+    // across the image that crosses the box.
+    std::mt19937 rng(2);
+    std::normal_distribution<double> noise(0.0, 0.3 * 3.14159265 / 180);
+    std::vector<GazeQuery> queries;
+    const Eigen::Vector3d target(-0.4, -0.2, 2.0);
+    for (int i = 0; i < 50; ++i) {
+        const Eigen::Vector3d ray = target / target.z() + Eigen::Vector3d(noise(rng), noise(rng), 0);
+        queries.push_back({project(pinhole.intrinsics, ray), true, true, Pose::Identity()});
+    }
+    for (int i = 0; i < 150; ++i) queries.push_back({{100.0 + 7.0 * i, 360.0}, true, true, Pose::Identity()});
+    const auto hits = lookup.lookup(queries, draws);
+    AttentionAccumulator attention;
+    for (const auto& hit : hits) attention.add(hit, 0.01);
+
+    // Mass: every sample's 10 ms is attributed or not, nothing lost or made up.
+    double texture_sum = 0;
+    for (const auto& [object, texels] : attention.objects())
+        for (const auto& [texel, seconds] : texels) texture_sum += seconds;
+    EXPECT_NEAR(texture_sum, attention.attributed(), 1e-12);
+    EXPECT_NEAR(attention.attributed() + attention.unattributed(), 0.01 * queries.size(), 1e-12);
+
+    // The peak of the plane's page is where the fixation was: UV of (-0.4, -0.2) on a 2 m quad.
+    const std::vector<float> page = attention.page_image(1, *plane, 0);
+    const auto peak = std::max_element(page.begin(), page.end()) - page.begin();
+    const double peak_u = (peak % 64 + 0.5) / 64, peak_v = (peak / 64 + 0.5) / 64;
+    std::printf("attention peak at uv (%.3f, %.3f), expected (0.300, 0.400); box got %.2f s\n", peak_u, peak_v,
+                attention.objects().count(2) ? [&] { double s = 0; for (auto& [t, w] : attention.objects().at(2)) s += w; return s; }() : 0.0);
+    EXPECT_NEAR(peak_u, 0.3, 0.03);
+    EXPECT_NEAR(peak_v, 0.4, 0.03);
+
+    // Occlusion: the plane texels straight behind the box (seen from the camera) got nothing,
+    // although the scan crossed them; the box got the samples instead.
+    ASSERT_TRUE(attention.objects().count(2));
+    int behind_checked = 0;
+    for (std::size_t i = 52; i + 2 < hits.size(); ++i) {
+        // Well inside the box's shadow: the two scan samples on each side hit the box too (a
+        // texel is 3 cm, two samples; at the silhouette a texel is shared with plane hits).
+        bool inside = true;
+        for (std::size_t j = i - 2; j <= i + 2; ++j) inside &= hits[j].status == GazeStatus::hit && hits[j].object_id == 2;
+        if (!inside) continue;
+        const GazeHit& hit = hits[i];
+        ++behind_checked;
+        // Where this ray would have met the plane: z = 2.
+        const Eigen::Vector3d behind = hit.ray * (2.0 / hit.ray.z());
+        const double u = (behind.x() + 1.0) / 2.0, v = (behind.y() + 1.0) / 2.0;
+        const std::uint32_t texel = plane->texel_pages[0].base + std::uint32_t(v * 64) * 64 + std::uint32_t(u * 64);
+        EXPECT_EQ(attention.texel(1, texel), 0.0) << "texel " << texel << " behind the box";
+    }
+    EXPECT_GT(behind_checked, 10);
+}
+
+}  // namespace
+}  // namespace a4d

@@ -1,6 +1,7 @@
 #include "attention4d/engine/offscreen_renderer.hpp"
 
 #include <chrono>
+#include <functional>
 
 #include "attention4d/engine/context.hpp"
 
@@ -10,11 +11,25 @@ OffscreenRenderer::OffscreenRenderer(Context& context)
     : context_(context), runner_(context), scene_(context, runner_), renderer_(context, scene_), readback_(context),
       profiler_(context, 8) {}
 
+RenderResult OffscreenRenderer::submit(const std::function<RenderStats(VkCommandBuffer)>& record) {
+    const auto start = std::chrono::steady_clock::now();
+    const double submit_us = trace_ ? trace_->now_us() : 0.0;
+    RenderResult result;
+    renderer_.begin_frame();
+    VkCommandBuffer cmd = runner_.begin();
+    profiler_.reset(cmd);
+    result.stats = record(cmd);
+    runner_.submit_and_wait();
+    const auto times = profiler_.resolve();
+    if (trace_) trace_->add_gpu(times, submit_us);
+    if (!times.empty()) result.gpu_ms = times.front().duration_ms;
+    result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
 RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects,
                                        bool with_colour) {
-    const auto start = std::chrono::steady_clock::now();
     TraceScope span(trace_, "render " + std::to_string(view.intrinsics.width) + "x" + std::to_string(view.intrinsics.height));
-    const double submit_us = trace_ ? trace_->now_us() : 0.0;
     const bool need_colour = with_colour || view.colour;
     if (!targets_ || targets_->width() != view.intrinsics.width || targets_->height() != view.intrinsics.height ||
         (need_colour && !targets_->has_colour())) {
@@ -22,41 +37,29 @@ RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& d
     }
     RenderView effective = view;
     effective.colour = need_colour;
-    RenderResult result;
-    renderer_.begin_frame();
-    VkCommandBuffer cmd = runner_.begin();
-    profiler_.reset(cmd);
-    result.stats = renderer_.record(cmd, *targets_, effective, draws, &profiler_);
-    if (!rects.empty()) readback_.record(cmd, *targets_, rects, with_colour);
-    runner_.submit_and_wait();
-    const auto times = profiler_.resolve();
-    if (trace_) trace_->add_gpu(times, submit_us);
-    if (!times.empty()) result.gpu_ms = times.front().duration_ms;
+    RenderResult result = submit([&](VkCommandBuffer cmd) {
+        const RenderStats stats = renderer_.record(cmd, *targets_, effective, draws, &profiler_);
+        if (!rects.empty()) readback_.record(cmd, *targets_, rects, with_colour);
+        return stats;
+    });
     if (!rects.empty()) result.patches = readback_.results(view.near);
-    result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return result;
 }
 
 RenderResult OffscreenRenderer::render_batch(std::span<const PlacedView> views, std::uint32_t width, std::uint32_t height,
                                             const DrawList& draws) {
-    const auto start = std::chrono::steady_clock::now();
     TraceScope span(trace_, "render batch of " + std::to_string(views.size()));
     if (!batch_targets_ || batch_targets_->width() != width || batch_targets_->height() != height) {
         batch_targets_ = std::make_unique<IdTargets>(context_, width, height, false);
     }
-    RenderResult result;
-    renderer_.begin_frame();
-    VkCommandBuffer cmd = runner_.begin();
-    profiler_.reset(cmd);
-    result.stats = renderer_.record_batch(cmd, *batch_targets_, views, draws, &profiler_);
     const PixelRect all{0, 0, width, height};
-    readback_.record(cmd, *batch_targets_, {&all, 1}, false);
-    runner_.submit_and_wait();
-    const auto times = profiler_.resolve();
-    if (!times.empty()) result.gpu_ms = times.front().duration_ms;
+    RenderResult result = submit([&](VkCommandBuffer cmd) {
+        const RenderStats stats = renderer_.record_batch(cmd, *batch_targets_, views, draws, &profiler_);
+        readback_.record(cmd, *batch_targets_, {&all, 1}, false);
+        return stats;
+    });
     // Depth is converted with each view's own near plane by the caller; the first one's here.
     result.patches = readback_.results(views.empty() ? 0.05 : views.front().view.near);
-    result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return result;
 }
 

@@ -18,21 +18,17 @@ namespace a4d {
 
 namespace {
 
-ComputePipelineDesc atomic_pipeline(Context& context, int bins, std::uint32_t workgroup) {
+// What the shared-atomics kernel needs of the device.
+void check_atomic_kernel(const Context& context, int bins) {
     if (!context.features().shader_buffer_float32_atomic_add || !context.features().shader_shared_float32_atomic_add) {
         throw Error("the NID kernel needs float atomic add on buffers and shared memory (VK_EXT_shader_atomic_float); " +
                     std::string(context.properties().deviceName) + " does not offer it");
     }
-    if (bins < 8 || bins > 32) throw Error("NID bins must be in 8..32, got " + std::to_string(bins));
     const std::size_t shared_bytes = (7 * std::size_t(bins) * bins + 1) * sizeof(float);
     if (shared_bytes > context.properties().limits.maxComputeSharedMemorySize) {
         throw Error("NID with " + std::to_string(bins) + " bins needs " + std::to_string(shared_bytes) +
                     " bytes of shared memory; the device has " + std::to_string(context.properties().limits.maxComputeSharedMemorySize));
     }
-    return {nid_histogram_comp_spv,
-            {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}},
-            sizeof(gpu::NidPush),
-            {{0, workgroup}, {1, static_cast<std::uint32_t>(bins)}}};
 }
 
 void check_bins(int bins) {
@@ -61,10 +57,12 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback) {
     check_bins(bins);
     const std::vector<SpecializationConstant> constants = {{0, workgroup_size_}, {1, static_cast<std::uint32_t>(bins)}};
+    const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     if (kernel == NidKernel::shared_atomics) {
-        pipeline_ = std::make_unique<ComputePipeline>(context, atomic_pipeline(context, bins, workgroup_size_));
+        check_atomic_kernel(context, bins);
+        pipeline_ = std::make_unique<ComputePipeline>(
+            context, ComputePipelineDesc{nid_histogram_comp_spv, {{0, storage}, {1, storage}, {2, storage}}, sizeof(gpu::NidPush), constants});
     } else {
-        const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         pipeline_ = std::make_unique<ComputePipeline>(
             context, ComputePipelineDesc{nid_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
                                          sizeof(gpu::NidPush), constants});

@@ -52,18 +52,15 @@ public:
             // that is the gradient with respect to ξ (the line search tolerates the difference).
             for (int k = 0; k < 6; ++k) gradient[k] = value.gradient[k] * (k < 3 ? kTranslationScale : kRotationScale);
         }
-        last_ = value;
         return true;
     }
     int NumParameters() const override { return 6; }
-    const NidValue& last() const { return last_; }
 
 private:
     NidGpu& nid_;
     PinholeIntrinsics intrinsics_;
     Eigen::Isometry3d start_;
     int& evaluations_;
-    mutable NidValue last_;
 };
 
 }  // namespace

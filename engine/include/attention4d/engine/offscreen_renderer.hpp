@@ -3,6 +3,7 @@
 // runner, the GPU scene, the ID renderer, the targets (resized on demand) and the readback.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -49,6 +50,9 @@ public:
     CommandRunner& runner() { return runner_; }
 
 private:
+    // Frame start, record (what `record` puts in the command buffer), submit, wait, timings.
+    RenderResult submit(const std::function<RenderStats(VkCommandBuffer)>& record);
+
     Context& context_;
     CommandRunner runner_;
     GpuScene scene_;

@@ -19,6 +19,16 @@ void ValidatedTest::TearDown() {
     expect_no_validation_errors(*log_);
 }
 
+void RenderingTest::SetUp() {
+    ValidatedTest::SetUp();
+    renderer_ = std::make_unique<OffscreenRenderer>(context());
+}
+
+void RenderingTest::TearDown() {
+    renderer_.reset();
+    ValidatedTest::TearDown();
+}
+
 void expect_no_validation_errors(const ValidationLog& log) {
     std::printf("[validation] %u errors, %u warnings\n", log.error_count(), log.warning_count());
     for (const auto& message : log.messages()) std::printf("[validation] %s\n", message.c_str());

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "attention4d/engine/context.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/validation_log.hpp"
 
 namespace a4d::test {
@@ -27,6 +28,14 @@ protected:
 
     std::shared_ptr<ValidationLog> log_ = std::make_shared<ValidationLog>();
     std::unique_ptr<Context> context_;
+};
+
+// A validated test with an OffscreenRenderer on its context, destroyed before the context.
+class RenderingTest : public ValidatedTest {
+protected:
+    void SetUp() override;
+    void TearDown() override;
+    std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
 // Checks a validation log: prints its counts, fails on any error.

@@ -19,18 +19,7 @@ namespace {
 
 const CalibratedCamera kTobiiLike{{911.3, 910.8, 961.2, 541.7, 0, 1920, 1080}, {-0.052, 0.083, 0.0006, -0.0003, -0.041}};
 
-class GazeHits : public test::ValidatedTest {
-protected:
-    void SetUp() override {
-        test::ValidatedTest::SetUp();
-        renderer_ = std::make_unique<OffscreenRenderer>(context());
-    }
-    void TearDown() override {
-        renderer_.reset();
-        test::ValidatedTest::TearDown();
-    }
-    std::unique_ptr<OffscreenRenderer> renderer_;
-};
+using GazeHits = test::RenderingTest;
 
 TEST_F(GazeHits, AnalyticScenesAreHitExactly) {
     // A plane, a cube and a sphere about 2 m in front of a camera with a real lens.

@@ -41,16 +41,11 @@ TEST(LensDistortion, MatchesOpenCvProjectPoints) {
     EXPECT_THROW(distort_normalized({0.1, 0.2, 0.3}, {0, 0}), Error);
 }
 
-class LiveFrames : public test::ValidatedTest {
+class LiveFrames : public test::RenderingTest {
 protected:
     void SetUp() override {
-        test::ValidatedTest::SetUp();
-        renderer_ = std::make_unique<OffscreenRenderer>(context());
+        test::RenderingTest::SetUp();
         room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
-    }
-    void TearDown() override {
-        renderer_.reset();
-        test::ValidatedTest::TearDown();
     }
     // The frame a distorted camera would see: each distorted pixel looks up, through the inverse
     // model (OpenCV's undistortPoints), the pinhole render at 2× resolution.
@@ -83,7 +78,6 @@ protected:
         }
         return out;
     }
-    std::unique_ptr<OffscreenRenderer> renderer_;
     DrawInstance room_;
 };
 

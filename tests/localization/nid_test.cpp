@@ -25,21 +25,16 @@ Eigen::Isometry3d exp_left(const Vector6d& xi, const Eigen::Isometry3d& t) {
     return increment * t;
 }
 
-class Nid : public test::ValidatedTest {
+class Nid : public test::RenderingTest {
 protected:
     void SetUp() override {
-        test::ValidatedTest::SetUp();
-        renderer_ = std::make_unique<OffscreenRenderer>(context());
+        test::RenderingTest::SetUp();
         room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
         view_.intrinsics = {250, 250, 159.5, 119.5, 0, 320, 240};
         view_.world_from_camera = look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0});
         KeyFrameOptions options;
         options.border = 16;  // small motions keep every point inside the live image
         key_ = render_key_frame(*renderer_, view_, {room_}, options);
-    }
-    void TearDown() override {
-        renderer_.reset();
-        test::ValidatedTest::TearDown();
     }
     // The live frame rendered at world_from_key · key_from_live.
     GreyImage live_at(const Eigen::Isometry3d& live_from_key) {
@@ -48,7 +43,6 @@ protected:
         return render_grey(*renderer_, live, {room_});
     }
 
-    std::unique_ptr<OffscreenRenderer> renderer_;
     DrawInstance room_;
     RenderView view_;
     KeyFrame key_;

@@ -50,17 +50,12 @@ GreyImage relight(const GreyImage& image, double gamma, std::uint32_t seed) {
     return blurred;
 }
 
-class NidTracking : public test::ValidatedTest {
+class NidTracking : public test::RenderingTest {
 protected:
     void SetUp() override {
-        test::ValidatedTest::SetUp();
-        renderer_ = std::make_unique<OffscreenRenderer>(context());
+        test::RenderingTest::SetUp();
         room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
         intrinsics_ = {250, 250, 159.5, 119.5, 0, 320, 240};
-    }
-    void TearDown() override {
-        renderer_.reset();
-        test::ValidatedTest::TearDown();
     }
     GreyImage render(const Pose& pose) {
         RenderView view;
@@ -104,7 +99,6 @@ protected:
         }
     }
 
-    std::unique_ptr<OffscreenRenderer> renderer_;
     DrawInstance room_;
     PinholeIntrinsics intrinsics_;
 };

@@ -31,29 +31,89 @@ gpu::mat4 to_gpu(const Eigen::Matrix4d& m) {
     return out;
 }
 
-// True when the box, mapped by clip_from_part, lies entirely outside one clip plane (left,
-// right, top, bottom, near). Plane tests on homogeneous corners stay correct for corners
-// behind the camera, where a divide by w would not.
-bool outside_view(const Eigen::Matrix4d& clip_from_part, const Eigen::AlignedBox3d& box) {
-    std::array<Eigen::Vector4d, 8> corners;
-    for (int i = 0; i < 8; ++i) {
-        corners[static_cast<std::size_t>(i)] =
-            clip_from_part * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)).homogeneous();
+// The view's clip planes (left, right, top, bottom, near; the far plane is at infinity) in a
+// part's own coordinates, from the rows of clip_from_part: inside means w ± x ≥ 0, w ± y ≥ 0,
+// w − z ≥ 0. Plane tests on homogeneous coordinates stay right for points behind the camera.
+struct PartPlanes {
+    std::array<Eigen::Vector4d, 5> planes;
+    std::array<Eigen::Vector3d, 5> magnitude;  // |normal|, for the box's extent along it
+
+    explicit PartPlanes(const Eigen::Matrix4d& clip_from_part) {
+        const Eigen::Vector4d x = clip_from_part.row(0), y = clip_from_part.row(1), z = clip_from_part.row(2),
+                              w = clip_from_part.row(3);
+        planes = {w + x, w - x, w + y, w - y, w - z};
+        for (std::size_t i = 0; i < planes.size(); ++i) magnitude[i] = planes[i].head<3>().cwiseAbs();
     }
-    auto all = [&](auto predicate) {
-        return std::all_of(corners.begin(), corners.end(), predicate);
-    };
-    return all([](const Eigen::Vector4d& c) { return c.x() < -c.w(); }) ||
-           all([](const Eigen::Vector4d& c) { return c.x() > c.w(); }) ||
-           all([](const Eigen::Vector4d& c) { return c.y() < -c.w(); }) ||
-           all([](const Eigen::Vector4d& c) { return c.y() > c.w(); }) ||
-           all([](const Eigen::Vector4d& c) { return c.z() > c.w(); });  // closer than the near plane
+};
+
+enum class BoxInView { outside, partly, inside };
+
+BoxInView classify(const PartPlanes& view, const Eigen::AlignedBox3d& box) {
+    const Eigen::Vector3d centre = box.center(), half = 0.5 * box.sizes();
+    BoxInView result = BoxInView::inside;
+    for (std::size_t i = 0; i < view.planes.size(); ++i) {
+        const double distance = view.planes[i].head<3>().dot(centre) + view.planes[i].w();
+        const double reach = view.magnitude[i].dot(half);
+        if (distance + reach < 0) return BoxInView::outside;  // every corner beyond this plane
+        if (distance - reach < 0) result = BoxInView::partly;
+    }
+    return result;
 }
 
+// A half-open run [first, end) of consecutive clusters of a part.
+struct ClusterRun {
+    std::uint32_t first, end;
+};
+
+// Appends the runs of clusters under node `index` of `level` (−1: the clusters themselves) that
+// the view may see, descending only into nodes partly in view. Depth first in index order, so
+// runs come out sorted and touching runs are merged as they come.
+void collect_visible_clusters(const Part& part, const PartPlanes& view, int level, std::size_t index,
+                              std::vector<ClusterRun>& runs, std::uint32_t& tested) {
+    const Eigen::AlignedBox3d& box =
+        level < 0 ? part.clusters[index].bounds : part.cluster_levels[static_cast<std::size_t>(level)][index];
+    ++tested;
+    const BoxInView in_view = classify(view, box);
+    if (in_view == BoxInView::outside) return;
+    if (in_view == BoxInView::inside || level < 0) {
+        // The clusters a node covers: a contiguous range, fanout^(level + 1) wide.
+        std::size_t span = 1;
+        for (int l = 0; l <= level; ++l) span *= kClusterFanout;
+        const auto first = static_cast<std::uint32_t>(index * span);
+        const auto end = static_cast<std::uint32_t>(std::min(part.clusters.size(), index * span + span));
+        if (!runs.empty() && runs.back().end == first) {
+            runs.back().end = end;
+        } else {
+            runs.push_back({first, end});
+        }
+        return;
+    }
+    const std::size_t below = level == 0 ? part.clusters.size() : part.cluster_levels[static_cast<std::size_t>(level - 1)].size();
+    for (std::size_t child = index * kClusterFanout; child < std::min(below, (index + 1) * kClusterFanout); ++child) {
+        collect_visible_clusters(part, view, level - 1, child, runs, tested);
+    }
+}
+
+// Sorted, disjoint, non-touching runs covering the union of `runs`.
+void merge_runs(std::vector<ClusterRun>& runs) {
+    std::sort(runs.begin(), runs.end(), [](const ClusterRun& a, const ClusterRun& b) { return a.first < b.first; });
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (out > 0 && runs[i].first <= runs[out - 1].end) {
+            runs[out - 1].end = std::max(runs[out - 1].end, runs[i].end);
+        } else {
+            runs[out++] = runs[i];
+        }
+    }
+    runs.resize(out);
+}
+
+// One draw: a run of consecutive clusters of a part, instanced over its visible instances.
 struct Batch {
     ModelHandle model;
     std::uint32_t part;
-    std::uint32_t cluster;
+    std::uint32_t first_cluster;
+    std::uint32_t cluster_count;
     std::uint32_t first_draw;
     std::uint32_t instance_count;
     std::uint32_t texture_index;
@@ -67,12 +127,13 @@ struct FrameDraws {
 
 FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world,
                          const DrawList& draws) {
-    // One draw per visible cluster of each part, instanced over the part's visible instances: a
-    // cluster is drawn when it is in view for any of them (conservative for instancing).
+    // One draw per run of visible clusters of each part, instanced over the part's visible
+    // instances: a cluster is drawn when it is in view for any of them (conservative for instancing).
     FrameDraws frame;
     std::vector<gpu::DrawData>& draw_data = frame.draw_data;
     RenderStats& stats = frame.stats;
-    std::vector<Eigen::Matrix4d> clip_from_visible;  // per visible instance of the current part
+    std::vector<PartPlanes> visible_instances;  // the view's planes in each visible instance's part frame
+    std::vector<ClusterRun> runs;               // visible clusters of the current part
     for (ModelHandle handle = 0; handle < scene.model_count(); ++handle) {
         const GpuModel& model = scene.model(handle);
         const SceneData& data = *model.data;
@@ -83,12 +144,12 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                                                     ? model.first_texture + static_cast<std::uint32_t>(material->base_color_texture)
                                                     : gpu::kNoTexture;
             const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
-            clip_from_visible.clear();
+            visible_instances.clear();
             for (const DrawInstance& instance : draws) {
                 if (instance.model != handle) continue;
                 const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
-                const Eigen::Matrix4d clip_from_part = clip_from_world * world_from_part;
-                if (view.cull && outside_view(clip_from_part, part.bounds)) {
+                PartPlanes planes(clip_from_world * world_from_part);
+                if (view.cull && classify(planes, part.bounds) == BoxInView::outside) {
                     ++stats.parts_culled;
                     continue;
                 }
@@ -106,28 +167,100 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                 d.texel_height = page.height;
                 d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
                 draw_data.push_back(d);
-                clip_from_visible.push_back(clip_from_part);
+                visible_instances.push_back(planes);
                 ++stats.parts_drawn;
             }
-            if (clip_from_visible.empty()) continue;
-            const auto instance_count = static_cast<std::uint32_t>(clip_from_visible.size());
-            for (std::uint32_t c = 0; c < part.clusters.size(); ++c) {
-                const Cluster& cluster = part.clusters[c];
-                // A part of one cluster was already tested through the part's bounds.
-                const bool visible = !view.cull || part.clusters.size() == 1 ||
-                                     std::any_of(clip_from_visible.begin(), clip_from_visible.end(),
-                                                 [&](const Eigen::Matrix4d& m) { return !outside_view(m, cluster.bounds); });
-                if (!visible) {
-                    ++stats.clusters_culled;
-                    continue;
+            if (visible_instances.empty()) continue;
+            const auto instance_count = static_cast<std::uint32_t>(visible_instances.size());
+            const auto clusters = static_cast<std::uint32_t>(part.clusters.size());
+            // A part of one cluster was already tested through the part's bounds.
+            runs.clear();
+            if (view.cull && clusters > 1) {
+                const int top = static_cast<int>(part.cluster_levels.size()) - 1;
+                for (const PartPlanes& planes : visible_instances) {
+                    collect_visible_clusters(part, planes, top, 0, runs, stats.cluster_tests);
                 }
-                frame.batches.push_back({handle, p, c, first_draw, instance_count, texture_index});
-                stats.triangles_drawn += std::uint64_t(cluster.triangle_count) * instance_count;
+                if (visible_instances.size() > 1) merge_runs(runs);
+            } else {
+                runs.push_back({0, clusters});
             }
+            std::uint32_t drawn = 0;
+            for (const ClusterRun& run : runs) {
+                const Cluster& last = part.clusters[run.end - 1];
+                const std::uint64_t triangles = last.first_triangle + last.triangle_count - part.clusters[run.first].first_triangle;
+                frame.batches.push_back({handle, p, run.first, run.end - run.first, first_draw, instance_count, texture_index});
+                stats.triangles_drawn += triangles * instance_count;
+                drawn += run.end - run.first;
+            }
+            stats.clusters_culled += clusters - drawn;
         }
     }
 
     return frame;
+}
+
+// What the command buffer has bound inside the pass, so views after the first re-bind nothing
+// they share: on a CPU driver each state change is work at execution time, per view.
+struct BoundState {
+    ModelHandle model = ~0u;
+    std::uint32_t texture_index = gpu::kNoTexture;
+    std::uint32_t first_triangle = 0;
+};
+
+constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+
+// Binds the pipeline, the draw data and the "no texture" set, and zeroes the push constants.
+void begin_pass_state(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipeline pipeline, VkPipelineLayout layout,
+                      const GpuScene& scene, VkDescriptorSet draw_set, BoundState& bound) {
+    vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    const VkDescriptorSet sets[2] = {draw_set, scene.texture_set(gpu::kNoTexture)};
+    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
+    const gpu::IdPassPush push{{}, gpu::kNoTexture, 0, 0, 0};
+    vk.vkCmdPushConstants(cmd, layout, kPushStages, 0, sizeof(push), &push);
+    bound = BoundState{};
+}
+
+// One view's draws inside an open rendering pass, into its window at (x, y).
+void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelineLayout layout, const GpuScene& scene,
+                       const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
+                       std::uint32_t first_draw_base, std::uint32_t x, std::uint32_t y, BoundState& bound, RenderStats& stats) {
+    if (frame.batches.empty()) return;  // the window keeps its clear values
+    VkViewport viewport{float(x), float(y), float(view.intrinsics.width), float(view.intrinsics.height), 0.0f, 1.0f};
+    const VkRect2D scissor{{std::int32_t(x), std::int32_t(y)}, {view.intrinsics.width, view.intrinsics.height}};
+    vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
+    const gpu::mat4 clip = to_gpu(clip_from_world);
+    vk.vkCmdPushConstants(cmd, layout, kPushStages, offsetof(gpu::IdPassPush, clip_from_world), sizeof(clip), &clip);
+
+    for (const Batch& batch : frame.batches) {
+        const GpuModel& model = scene.model(batch.model);
+        if (batch.model != bound.model) {
+            const VkBuffer vertex_buffer = model.vertices.handle();
+            const VkDeviceSize zero = 0;
+            vk.vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
+            vk.vkCmdBindIndexBuffer(cmd, model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+            bound.model = batch.model;
+        }
+        if (batch.texture_index != bound.texture_index) {
+            bound.texture_index = batch.texture_index;
+            vk.vkCmdPushConstants(cmd, layout, kPushStages, offsetof(gpu::IdPassPush, texture_index), sizeof(std::uint32_t),
+                                  &bound.texture_index);
+            const VkDescriptorSet texture = scene.texture_set(batch.texture_index);
+            vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &texture, 0, nullptr);
+        }
+        const Part& part = model.data->parts[batch.part];
+        const Cluster& first = part.clusters[batch.first_cluster];
+        const Cluster& last = part.clusters[batch.first_cluster + batch.cluster_count - 1];
+        const std::uint32_t triangles = last.first_triangle + last.triangle_count - first.first_triangle;
+        if (first.first_triangle != bound.first_triangle) {
+            bound.first_triangle = first.first_triangle;
+            vk.vkCmdPushConstants(cmd, layout, kPushStages, offsetof(gpu::IdPassPush, first_triangle), sizeof(std::uint32_t),
+                                  &bound.first_triangle);
+        }
+        vk.vkCmdDrawIndexed(cmd, triangles * 3, batch.instance_count, part.first_index + first.first_triangle * 3,
+                            part.vertex_offset, first_draw_base + batch.first_draw);
+        ++stats.draw_calls;
+    }
 }
 
 }  // namespace
@@ -296,9 +429,7 @@ void IdRenderer::end_targets(VkCommandBuffer cmd, IdTargets& targets, bool colou
     targets.colour_written = colour_targets[4] != nullptr;
 }
 
-RenderStats IdRenderer::record_view(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
-                                    std::uint32_t x, std::uint32_t y) {
-    const auto& vk = context_.vk();
+void IdRenderer::check_view(const IdTargets& targets, const RenderView& view, std::uint32_t x, std::uint32_t y) const {
     if (x + view.intrinsics.width > targets.width() || y + view.intrinsics.height > targets.height()) {
         throw Error("IdRenderer: a " + std::to_string(view.intrinsics.width) + "x" + std::to_string(view.intrinsics.height) +
                     " view at (" + std::to_string(x) + ", " + std::to_string(y) + ") does not fit the " +
@@ -310,15 +441,9 @@ RenderStats IdRenderer::record_view(VkCommandBuffer cmd, IdTargets& targets, con
     if (!(view.intrinsics.fx > 0.0) || !(view.intrinsics.fy > 0.0)) {
         throw Error("IdRenderer: focal lengths must be positive");
     }
+}
 
-    const Eigen::Matrix4d clip_from_world =
-        clip_from_camera(view.intrinsics, view.near) * view.world_from_camera.inverse().matrix();
-
-    const FrameDraws frame = collect_draws(scene_, view, clip_from_world, draws);
-    const std::vector<gpu::DrawData>& draw_data = frame.draw_data;
-    const std::vector<Batch>& batches = frame.batches;
-    RenderStats stats = frame.stats;
-
+VkDescriptorSet IdRenderer::upload_draw_data(const std::vector<gpu::DrawData>& draw_data) {
     // Per-frame draw data: append to the upload buffer (grow it when full).
     const VkDeviceSize alignment = std::max<VkDeviceSize>(16, context_.properties().limits.minStorageBufferOffsetAlignment);
     const VkDeviceSize bytes = std::max<VkDeviceSize>(sizeof(gpu::DrawData), draw_data.size() * sizeof(gpu::DrawData));
@@ -334,17 +459,19 @@ RenderStats IdRenderer::record_view(VkCommandBuffer cmd, IdTargets& targets, con
         draw_data_.flush();
     }
     draw_data_used_ = offset + bytes;
-    const VkDescriptorSet draw_set = allocate_draw_set(offset, bytes);
+    return allocate_draw_set(offset, bytes);
+}
 
-    const auto colour_targets = attachment_images(targets, view.colour);
-    std::array<VkRenderingAttachmentInfo, 5> colour{};
-    for (std::size_t i = 0; i < colour.size(); ++i) {
-        colour[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
-        colour[i].imageView = colour_targets[i] ? colour_targets[i]->view() : VK_NULL_HANDLE;
-        colour[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        colour[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // clears only the render area
-        colour[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        if (i < 3) colour[i].clearValue.color.uint32[0] = gpu::kNoId;
+void IdRenderer::begin_rendering(VkCommandBuffer cmd, IdTargets& targets, bool colour, const VkRect2D& area) {
+    const auto colour_targets = attachment_images(targets, colour);
+    std::array<VkRenderingAttachmentInfo, 5> attachments{};
+    for (std::size_t i = 0; i < attachments.size(); ++i) {
+        attachments[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+        attachments[i].imageView = colour_targets[i] ? colour_targets[i]->view() : VK_NULL_HANDLE;
+        attachments[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        attachments[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // clears only the render area
+        attachments[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        if (i < 3) attachments[i].clearValue.color.uint32[0] = gpu::kNoId;
     }
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = targets.depth.view();
@@ -354,56 +481,12 @@ RenderStats IdRenderer::record_view(VkCommandBuffer cmd, IdTargets& targets, con
     depth.clearValue.depthStencil.depth = 0.0f;  // reversed depth: 0 is infinitely far
 
     VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    rendering.renderArea = {{std::int32_t(x), std::int32_t(y)}, {view.intrinsics.width, view.intrinsics.height}};
+    rendering.renderArea = area;
     rendering.layerCount = 1;
-    rendering.colorAttachmentCount = static_cast<std::uint32_t>(colour.size());
-    rendering.pColorAttachments = colour.data();
+    rendering.colorAttachmentCount = static_cast<std::uint32_t>(attachments.size());
+    rendering.pColorAttachments = attachments.data();
     rendering.pDepthAttachment = &depth;
-    vk.vkCmdBeginRendering(cmd, &rendering);
-
-    VkViewport viewport{float(x), float(y), float(view.intrinsics.width), float(view.intrinsics.height), 0.0f, 1.0f};
-    const VkRect2D scissor = rendering.renderArea;
-    vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
-    vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-    const VkDescriptorSet sets[2] = {draw_set, scene_.texture_set(gpu::kNoTexture)};
-    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 2, sets, 0, nullptr);
-    gpu::IdPassPush push{to_gpu(clip_from_world), gpu::kNoTexture, 0, 0, 0};
-    constexpr std::uint32_t kFirstTriangleOffset = offsetof(gpu::IdPassPush, first_triangle);
-    constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, 0, sizeof(push), &push);
-
-    ModelHandle bound = ~0u;
-    for (const Batch& batch : batches) {
-        const GpuModel& model = scene_.model(batch.model);
-        if (batch.model != bound) {
-            const VkBuffer vertex_buffer = model.vertices.handle();
-            const VkDeviceSize zero = 0;
-            vk.vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
-            vk.vkCmdBindIndexBuffer(cmd, model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-            bound = batch.model;
-        }
-        if (batch.texture_index != push.texture_index) {
-            push.texture_index = batch.texture_index;
-            vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, offsetof(gpu::IdPassPush, texture_index),
-                                  sizeof(std::uint32_t), &push.texture_index);
-            const VkDescriptorSet texture = scene_.texture_set(batch.texture_index);
-            vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 1, 1, &texture, 0, nullptr);
-        }
-        const Part& part = model.data->parts[batch.part];
-        const Cluster& cluster = part.clusters[batch.cluster];
-        if (cluster.first_triangle != push.first_triangle) {
-            push.first_triangle = cluster.first_triangle;
-            vk.vkCmdPushConstants(cmd, pipeline_layout_, kPushStages, kFirstTriangleOffset, sizeof(std::uint32_t),
-                                  &push.first_triangle);
-        }
-        vk.vkCmdDrawIndexed(cmd, cluster.triangle_count * 3, batch.instance_count, part.first_index + cluster.first_triangle * 3,
-                            part.vertex_offset, batch.first_draw);
-        ++stats.draw_calls;
-    }
-    vk.vkCmdEndRendering(cmd);
-
-    return stats;
+    context_.vk().vkCmdBeginRendering(cmd, &rendering);
 }
 
 RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
@@ -413,28 +496,60 @@ RenderStats IdRenderer::record(VkCommandBuffer cmd, IdTargets& targets, const Re
                     std::to_string(view.intrinsics.height) + " but the targets are " + std::to_string(targets.width()) +
                     "x" + std::to_string(targets.height()));
     }
-    GpuStage stage(profiler, cmd, "id_pass");
-    begin_targets(cmd, targets, view.colour);
-    const RenderStats stats = record_view(cmd, targets, view, draws, 0, 0);
-    end_targets(cmd, targets, view.colour);
-    return stats;
+    const PlacedView placed{view, 0, 0};
+    return record_batch(cmd, targets, {&placed, 1}, draws, profiler, "id_pass");
 }
 
 RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views,
                                      const DrawList& draws, GpuProfiler* profiler) {
-    GpuStage stage(profiler, cmd, "id_pass_batch");
+    return record_batch(cmd, targets, views, draws, profiler, "id_pass_batch");
+}
+
+RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views,
+                                     const DrawList& draws, GpuProfiler* profiler, const char* stage_name) {
+    // All views in one rendering pass: on a CPU driver each pass costs a scene set-up and a
+    // flush, far more than the few draws a small gaze window needs. Each view sets its own
+    // viewport, scissor and projection; all share one block of draw data.
     const bool colour = !views.empty() && views.front().view.colour;
+    std::vector<FrameDraws> frames;
+    std::vector<Eigen::Matrix4d> clip_from_world;
+    frames.reserve(views.size());
+    clip_from_world.reserve(views.size());
+    std::vector<gpu::DrawData> draw_data;
+    std::vector<std::uint32_t> first_draw_base;
+    std::uint32_t x0 = ~0u, y0 = ~0u, x1 = 0, y1 = 0;
+    for (const PlacedView& placed : views) {
+        check_view(targets, placed.view, placed.x, placed.y);
+        clip_from_world.push_back(clip_from_camera(placed.view.intrinsics, placed.view.near) *
+                                  placed.view.world_from_camera.inverse().matrix());
+        frames.push_back(collect_draws(scene_, placed.view, clip_from_world.back(), draws));
+        first_draw_base.push_back(static_cast<std::uint32_t>(draw_data.size()));
+        draw_data.insert(draw_data.end(), frames.back().draw_data.begin(), frames.back().draw_data.end());
+        x0 = std::min(x0, placed.x);
+        y0 = std::min(y0, placed.y);
+        x1 = std::max(x1, placed.x + placed.view.intrinsics.width);
+        y1 = std::max(y1, placed.y + placed.view.intrinsics.height);
+    }
+    GpuStage stage(profiler, cmd, stage_name);
     begin_targets(cmd, targets, colour);
     RenderStats total;
-    for (const PlacedView& placed : views) {
-        RenderView view = placed.view;
-        view.colour = colour;
-        const RenderStats stats = record_view(cmd, targets, view, draws, placed.x, placed.y);
-        total.draw_calls += stats.draw_calls;
-        total.parts_drawn += stats.parts_drawn;
-        total.parts_culled += stats.parts_culled;
-        total.clusters_culled += stats.clusters_culled;
-        total.triangles_drawn += stats.triangles_drawn;
+    if (!views.empty()) {
+        const VkDescriptorSet draw_set = upload_draw_data(draw_data);
+        begin_rendering(cmd, targets, colour, {{std::int32_t(x0), std::int32_t(y0)}, {x1 - x0, y1 - y0}});
+        BoundState bound;
+        begin_pass_state(context_.vk(), cmd, pipeline_, pipeline_layout_, scene_, draw_set, bound);
+        for (std::size_t v = 0; v < views.size(); ++v) {
+            RenderStats stats = frames[v].stats;
+            record_view_draws(context_.vk(), cmd, pipeline_layout_, scene_, views[v].view, clip_from_world[v], frames[v],
+                              first_draw_base[v], views[v].x, views[v].y, bound, stats);
+            total.draw_calls += stats.draw_calls;
+            total.parts_drawn += stats.parts_drawn;
+            total.parts_culled += stats.parts_culled;
+            total.clusters_culled += stats.clusters_culled;
+            total.cluster_tests += stats.cluster_tests;
+            total.triangles_drawn += stats.triangles_drawn;
+        }
+        context_.vk().vkCmdEndRendering(cmd);
     }
     end_targets(cmd, targets, colour);
     return total;

@@ -227,7 +227,34 @@ TEST_F(EngineUnits, OnePixelWindowsDrawFewClusters) {
     const RenderResult r = renderer.render(view, {instance});
     std::printf("1x1 window: %llu of %u triangles drawn\n", static_cast<unsigned long long>(r.stats.triangles_drawn),
                 sphere->triangle_count);
-    EXPECT_LT(r.stats.triangles_drawn, sphere->triangle_count / 10);  // measured: 6%
+    EXPECT_LT(r.stats.triangles_drawn, sphere->triangle_count / 200);  // measured: 176 of 200,704
+    EXPECT_LT(r.stats.cluster_tests, 500u);  // the tree, not every one of the 12,544 clusters
+
+    // The whole mesh in view: every cluster is drawn, the runs merged into one draw call.
+    view.intrinsics = PinholeIntrinsics{500, 500, 319.5, 239.5, 0, 640, 480};
+    const RenderResult whole = renderer.render(view, {instance});
+    EXPECT_EQ(whole.stats.triangles_drawn, sphere->triangle_count);
+    EXPECT_EQ(whole.stats.draw_calls, 1u);
+    EXPECT_EQ(whole.stats.clusters_culled, 0u);
+}
+
+// The cluster tree: each node's box holds the boxes of the nodes (or clusters) it covers, and
+// the top level is a single node holding the part.
+TEST(ClusterTree, NodesBoundTheirChildren) {
+    const SceneData sphere = make_sphere_mesh(50000);
+    const Part& part = sphere.parts.at(0);
+    ASSERT_GT(part.clusters.size(), kClusterFanout * kClusterFanout);
+    ASSERT_FALSE(part.cluster_levels.empty());
+    EXPECT_EQ(part.cluster_levels.back().size(), 1u);
+    EXPECT_TRUE(part.cluster_levels.back()[0].contains(part.bounds));
+    for (std::size_t level = 0; level < part.cluster_levels.size(); ++level) {
+        const std::size_t below = level == 0 ? part.clusters.size() : part.cluster_levels[level - 1].size();
+        EXPECT_EQ(part.cluster_levels[level].size(), (below + kClusterFanout - 1) / kClusterFanout);
+        for (std::size_t child = 0; child < below; ++child) {
+            const Eigen::AlignedBox3d& box = level == 0 ? part.clusters[child].bounds : part.cluster_levels[level - 1][child];
+            EXPECT_TRUE(part.cluster_levels[level][child / kClusterFanout].contains(box)) << "level " << level << " child " << child;
+        }
+    }
 }
 
 TEST_F(EngineUnits, DepthToZKernelMatchesTheReadback) {

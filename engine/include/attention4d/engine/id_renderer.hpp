@@ -18,6 +18,10 @@
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/engine/id_targets.hpp"
 
+namespace a4d::gpu {
+struct DrawData;  // shaders/include/id_pass.h
+}
+
 namespace a4d {
 
 class Context;
@@ -44,6 +48,7 @@ struct RenderStats {
     std::uint32_t parts_drawn = 0;
     std::uint32_t parts_culled = 0;     // (instance, part) pairs outside the view
     std::uint32_t clusters_culled = 0;  // clusters of drawn parts outside the view
+    std::uint32_t cluster_tests = 0;    // bounding boxes tested while culling clusters
     std::uint64_t triangles_drawn = 0;
 };
 
@@ -72,8 +77,12 @@ private:
     static std::array<Image*, 5> attachment_images(IdTargets& targets, bool colour);
     void begin_targets(VkCommandBuffer cmd, IdTargets& targets, bool colour);
     void end_targets(VkCommandBuffer cmd, IdTargets& targets, bool colour);
-    RenderStats record_view(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
-                            std::uint32_t x, std::uint32_t y);
+    RenderStats record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views, const DrawList& draws,
+                             GpuProfiler* profiler, const char* stage_name);
+    void check_view(const IdTargets& targets, const RenderView& view, std::uint32_t x, std::uint32_t y) const;
+    // Copies this frame's draw data to the GPU and returns the descriptor set that reads it.
+    VkDescriptorSet upload_draw_data(const std::vector<gpu::DrawData>& draw_data);
+    void begin_rendering(VkCommandBuffer cmd, IdTargets& targets, bool colour, const VkRect2D& area);
     void create_pipeline();
     VkDescriptorSet allocate_draw_set(VkDeviceSize offset, VkDeviceSize range);
 

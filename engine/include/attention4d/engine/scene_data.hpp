@@ -62,7 +62,15 @@ struct Part {
     Eigen::Matrix4d model_from_part = Eigen::Matrix4d::Identity();  // the node's world transform
     Eigen::AlignedBox3d bounds;  // of the part's vertices, in part coordinates
     std::vector<Cluster> clusters;  // consecutive runs of triangles covering the part
+    // Bounds of runs of clusters, level by level: node i of level 0 covers clusters
+    // [i·kClusterFanout, (i+1)·kClusterFanout), node i of level k covers nodes of level k − 1 the
+    // same way; the last level has one node. Culling descends from the top instead of testing
+    // every cluster (a 1M-triangle part has thousands). Empty for a part of one cluster.
+    std::vector<std::vector<Eigen::AlignedBox3d>> cluster_levels;
 };
+
+inline constexpr std::uint32_t kClusterFanout = 8;
+inline constexpr std::uint32_t kDefaultClusterTriangles = 16;
 
 struct Node {
     std::string name;
@@ -104,7 +112,9 @@ void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size = 512,
 // Fills Part::bounds, clusters and triangle offsets from the vertex/index data (after parts are
 // listed). Parts with more than `cluster_triangles` triangles are first re-ordered along a Morton
 // curve of their centroids (source_triangle() still gives the original order), then cut into
-// clusters of that many consecutive triangles, each compact in space.
-void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles = 1024);
+// clusters of that many consecutive triangles, each compact in space, with a tree of their bounds.
+// Small clusters let a one-pixel gaze window draw few triangles; the renderer merges runs of
+// consecutive visible clusters into one draw, so a full view still costs a few draws per part.
+void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles = kDefaultClusterTriangles);
 
 }  // namespace a4d

@@ -6,6 +6,7 @@
 
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/gaze/foveal_attention.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "embree_scene.hpp"
 
@@ -63,6 +64,17 @@ std::vector<BenchRecord> run_gaze_stage(Context& context, const BenchOptions& op
             rates.push_back(samples / (ms_since(start) / 1000.0));
         }
 
+        // Foveal attention on top of the hits: one 31×31 window (σ = 1°, 3σ reach) per hit sample.
+        FovealSplatter splatter(renderer);
+        const std::vector<double> weights(samples, 0.01);
+        std::vector<double> foveal_rates;
+        for (int run = 0; run < std::max(1, options.iterations / 3); ++run) {
+            AttentionAccumulator attention;
+            const auto start = std::chrono::steady_clock::now();
+            splatter.accumulate(queries, hits, weights, draws, attention);
+            foveal_rates.push_back(samples / (ms_since(start) / 1000.0));
+        }
+
         auto build_start = std::chrono::steady_clock::now();
         oracle::EmbreeScene embree;
         embree.add(*c.model, Eigen::Isometry3d::Identity());
@@ -81,6 +93,7 @@ std::vector<BenchRecord> run_gaze_stage(Context& context, const BenchOptions& op
             agree += ours == rays[i].hit && (!ours || hits[i].primitive == rays[i].primitive);
         }
         records.push_back({"gaze", c.name, "samples_per_s", median(rates), "1/s"});
+        records.push_back({"gaze", c.name, "foveal_samples_per_s", median(foveal_rates), "1/s"});
         records.push_back({"gaze", c.name, "embree_rays_per_s", embree_rate, "1/s"});
         records.push_back({"gaze", c.name, "embree_build_ms", build_ms, "ms"});
         records.push_back({"gaze", c.name, "agreement", double(agree) / samples, "fraction"});

@@ -2,6 +2,7 @@
 a4d_module(gaze
   SOURCES
     src/attention_texture.cpp
+    src/foveal_attention.cpp
     src/gaze_hit.cpp
   PUBLIC attention4d::engine Eigen3::Eigen)
 target_include_directories(attention4d_gaze PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)

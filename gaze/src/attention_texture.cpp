@@ -13,6 +13,13 @@ void AttentionAccumulator::add(const GazeHit& hit, double weight) {
     attributed_ += weight;
 }
 
+void AttentionAccumulator::add_shares(std::span<const AttentionShare> shares) {
+    for (const AttentionShare& share : shares) {
+        objects_[share.object_id][share.texel] += share.seconds;
+        attributed_ += share.seconds;
+    }
+}
+
 double AttentionAccumulator::texel(std::uint32_t object_id, std::uint32_t texel_id) const {
     const auto object = objects_.find(object_id);
     if (object == objects_.end()) return 0.0;

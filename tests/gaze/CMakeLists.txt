@@ -3,3 +3,7 @@ include(GoogleTest)
 add_executable(gaze_hit_test gaze_hit_test.cpp)
 target_link_libraries(gaze_hit_test PRIVATE attention4d::gaze a4d_test_support a4d_oracles GTest::gtest_main)
 gtest_discover_tests(gaze_hit_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(foveal_attention_test foveal_attention_test.cpp)
+target_link_libraries(foveal_attention_test PRIVATE attention4d::gaze a4d_test_support GTest::gtest_main)
+gtest_discover_tests(foveal_attention_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

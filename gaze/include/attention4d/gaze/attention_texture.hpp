@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -12,11 +13,22 @@
 
 namespace a4d {
 
+// One share of a sample's dwell: the seconds credited to one texel of one object.
+struct AttentionShare {
+    std::uint32_t object_id = 0;
+    std::uint32_t texel = 0;
+    double seconds = 0;
+};
+
 class AttentionAccumulator {
 public:
-    // Adds `weight` (seconds of dwell) to the texel a hit names; non-hits add nothing and are
-    // counted as unattributed weight, so the books always balance.
+    // Hit counting: adds `weight` (seconds of dwell) to the texel a hit names; non-hits add
+    // nothing and are counted as unattributed weight, so the books always balance.
     void add(const GazeHit& hit, double weight);
+    // A sample's dwell already divided among texels (foveal weighting).
+    void add_shares(std::span<const AttentionShare> shares);
+    // A sample's dwell that lands on nothing.
+    void add_unattributed(double weight) { unattributed_ += weight; }
 
     double attributed() const { return attributed_; }      // sum over all texels of all objects
     double unattributed() const { return unattributed_; }  // weight of samples that hit nothing

@@ -1,8 +1,10 @@
 # The 3D gaze layer: camera rays of gaze samples, hits through the ID render pass, exact points.
 a4d_module(gaze
   SOURCES
+    src/aoi_labels.cpp
     src/attention_texture.cpp
     src/foveal_attention.cpp
     src/gaze_hit.cpp
-  PUBLIC attention4d::engine Eigen3::Eigen)
+  PUBLIC attention4d::engine Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc)
 target_include_directories(attention4d_gaze PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)

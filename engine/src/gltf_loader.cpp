@@ -246,6 +246,7 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
     // Nodes: names and model-space transforms, walked from the scene's roots.
     scene.nodes.resize(model.nodes.size());
     for (std::size_t i = 0; i < model.nodes.size(); ++i) scene.nodes[i].name = model.nodes[i].name;
+    for (const tinygltf::Mesh& mesh : model.meshes) scene.mesh_names.push_back(mesh.name);
     std::vector<int> roots;
     if (!model.scenes.empty()) {
         const int s = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
@@ -366,6 +367,7 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
                 part.vertex_count = found->second[3];
                 part.material = primitive.material;
                 part.node = index;
+                part.mesh = node.mesh;
                 part.has_uv = has_uv;
                 part.model_from_part = world;
                 scene.parts.push_back(part);

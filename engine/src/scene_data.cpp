@@ -21,14 +21,20 @@ Eigen::AlignedBox3d SceneData::bounds() const {
     return box;
 }
 
-bool SceneData::triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3], const Part** part_out) const {
+const Part* SceneData::part_of(std::uint32_t primitive_id) const {
     // Parts are sorted by triangle_offset (finalize_parts assigns them in order).
     auto it = std::upper_bound(parts.begin(), parts.end(), primitive_id,
                                [](std::uint32_t id, const Part& p) { return id < p.triangle_offset; });
-    if (it == parts.begin()) return false;
+    if (it == parts.begin()) return nullptr;
     const Part& part = *std::prev(it);
+    return primitive_id - part.triangle_offset < part.index_count / 3 ? &part : nullptr;
+}
+
+bool SceneData::triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3], const Part** part_out) const {
+    const Part* found = part_of(primitive_id);
+    if (!found) return false;
+    const Part& part = *found;
     const std::uint32_t local = primitive_id - part.triangle_offset;
-    if (local >= part.index_count / 3) return false;
     for (int k = 0; k < 3; ++k) {
         const std::uint32_t index = indices[part.first_index + local * 3 + k] + static_cast<std::uint32_t>(part.vertex_offset);
         const float* p = vertices[index].position;

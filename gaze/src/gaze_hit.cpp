@@ -28,6 +28,11 @@ Eigen::Vector2d normalized_to_pixel(const Eigen::Vector2d& normalized, std::uint
 GazeHitLookup::GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near, std::uint32_t batch)
     : renderer_(renderer), camera_(std::move(camera)), near_(near), batch_(std::max<std::uint32_t>(1, batch)) {}
 
+void GazeHitLookup::set_aois(ModelHandle model, AoiLabels labels) {
+    labels.check_against(*renderer_.scene().model(model).data, "gaze lookup");
+    aois_[model] = std::move(labels);
+}
+
 bool GazeHitLookup::prepare(const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera) const {
     if (!query.valid_gaze || !query.pixel.allFinite()) {
         hit.status = GazeStatus::invalid_gaze;
@@ -123,6 +128,7 @@ void GazeHitLookup::intersect(const GazeQuery& query, const DrawList& draws, std
         const Vertex& v = model.vertices[model.indices[part->first_index + local * 3 + c] + static_cast<std::uint32_t>(part->vertex_offset)];
         hit.uv += hit.barycentric[c] * Eigen::Vector2d(v.uv[0], v.uv[1]);
     }
+    if (const auto aoi = aois_.find(draws[d].model); aoi != aois_.end()) hit.aoi = aoi->second.label(model, primitive, hit.uv);
     hit.status = GazeStatus::hit;
 }
 

@@ -57,6 +57,7 @@ struct Part {
     std::uint32_t triangle_offset = 0;  // primitive ids of this part start here (unique in the model)
     int material = -1;
     int node = -1;
+    int mesh = -1;  // index into SceneData::mesh_names (-1: a generated part)
     std::uint32_t texel_page = 0;
     bool has_uv = false;
     Eigen::Matrix4d model_from_part = Eigen::Matrix4d::Identity();  // the node's world transform
@@ -86,6 +87,7 @@ struct SceneData {
     std::vector<Material> materials;
     std::vector<TextureImage> textures;
     std::vector<Node> nodes;
+    std::vector<std::string> mesh_names;  // of the glTF meshes, by index
     std::vector<TexelPage> texel_pages;
     std::uint32_t triangle_count = 0;
     std::uint32_t texel_count = 0;  // total over all pages
@@ -98,6 +100,8 @@ struct SceneData {
     Eigen::AlignedBox3d bounds() const;
     // The index, in its source primitive's own order, of the triangle a primitive id names.
     std::uint32_t source_triangle(std::uint32_t primitive_id) const;
+    // The part a primitive id (triangle) belongs to; null when out of range.
+    const Part* part_of(std::uint32_t primitive_id) const;
     // The three model-space vertices of a primitive id (triangle), and its part; false when out of range.
     bool triangle(std::uint32_t primitive_id, Eigen::Vector3d corners[3], const Part** part = nullptr) const;
 };

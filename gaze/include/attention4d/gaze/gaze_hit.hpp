@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "attention4d/engine/camera.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/gaze/aoi_labels.hpp"
 
 namespace a4d {
 
@@ -54,6 +56,7 @@ struct GazeHit {
     Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  // of the triangle's corners 0, 1, 2
     Eigen::Vector2d uv = Eigen::Vector2d::Zero();
     double distance = 0;           // from the camera centre along the ray, metres
+    std::string aoi;               // AOI label of the hit surface ("" when its model has none)
     Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();  // unit gaze direction, world frame
 };
 
@@ -62,6 +65,9 @@ public:
     // The draw list's models must have been added to `renderer`. Samples are rendered in batches
     // of up to `batch` 1×1 windows per submission.
     GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near = 0.02, std::uint32_t batch = 256);
+
+    // AOI definitions for the instances of a model: every hit on them carries its label.
+    void set_aois(ModelHandle model, AoiLabels labels);
 
     // One hit per query, in order, every one with a status.
     std::vector<GazeHit> lookup(std::span<const GazeQuery> queries, const DrawList& draws);
@@ -76,6 +82,7 @@ private:
     CalibratedCamera camera_;
     double near_;
     std::uint32_t batch_;
+    std::map<ModelHandle, AoiLabels> aois_;
 };
 
 }  // namespace a4d

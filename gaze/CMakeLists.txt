@@ -2,6 +2,7 @@
 a4d_module(gaze
   SOURCES
     src/aoi_labels.cpp
+    src/attention_export.cpp
     src/attention_texture.cpp
     src/foveal_attention.cpp
     src/gaze_hit.cpp

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include <stb_image_write.h>
 #include <tiny_gltf.h>
 
 #include "attention4d/engine/error.hpp"
@@ -49,15 +50,21 @@ void write_glb(const SceneData& scene, const std::string& path) {
     model.buffers.emplace_back();
 
     for (const TextureImage& texture : scene.textures) {
+        // PNG bytes in the binary chunk, as a GLB should hold images (a data URI would be a
+        // third larger and draws the validator's DATA_URI_GLB warning).
+        std::vector<std::uint8_t> png;
+        const auto append = [](void* context, void* data, int size) {
+            auto* out = static_cast<std::vector<std::uint8_t>*>(context);
+            out->insert(out->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + size);
+        };
+        if (!stbi_write_png_to_func(append, &png, static_cast<int>(texture.width), static_cast<int>(texture.height), 4,
+                                    texture.rgba.data(), static_cast<int>(texture.width * 4))) {
+            throw Error(path + ": could not encode texture '" + texture.name + "' as PNG");
+        }
         tinygltf::Image image;
         image.name = texture.name;
-        image.width = static_cast<int>(texture.width);
-        image.height = static_cast<int>(texture.height);
-        image.component = 4;
-        image.bits = 8;
-        image.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-        image.image = texture.rgba;
         image.mimeType = "image/png";
+        image.bufferView = add_view(model, png.data(), png.size(), 0);
         model.images.push_back(std::move(image));
         tinygltf::Texture t;
         t.source = static_cast<int>(model.images.size() - 1);

@@ -1,0 +1,175 @@
+// Attention written out: float pages read back bit for bit, heatmaps transparent where nothing
+// was seen and hottest at the peak, and baked .glb files that keep the base colour where nobody
+// looked, show heat where they did, load back, and pass the Khronos glTF-Validator.
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "attention4d/engine/gltf_loader.hpp"
+#include "attention4d/engine/gltf_writer.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/gaze/attention_export.hpp"
+#include "attention4d/gaze/gaze_hit.hpp"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+// Runs the Khronos glTF-Validator on the files; its output goes to the test log.
+int validate_gltf(const std::vector<std::string>& files) {
+    std::string command = "NODE_PATH='" A4D_GLTF_VALIDATOR_MODULES "' '" A4D_NODE "' '" A4D_VALIDATE_GLTF_SCRIPT "'";
+    for (const std::string& file : files) command += " '" + file + "'";
+    return std::system(command.c_str());
+}
+
+// A fixation's worth of attention on a block of texels of the quad (page 0 is 64 × 64).
+AttentionAccumulator block_attention(const SceneData& quad, std::uint32_t object) {
+    AttentionAccumulator attention;
+    const TexelPage& page = quad.texel_pages.at(0);
+    for (std::uint32_t row = 20; row < 30; ++row) {
+        for (std::uint32_t column = 40; column < 52; ++column) {
+            GazeHit hit;
+            hit.status = GazeStatus::hit;
+            hit.object_id = object;
+            hit.texel = page.base + row * page.width + column;
+            attention.add(hit, 0.01 * (1 + (row == 25 && column == 45 ? 9 : 0)));  // a peak at (45, 25)
+        }
+    }
+    return attention;
+}
+
+TEST(AttentionExport, FloatPagesReadBackExactlyAndHeatmapsShowThePeak) {
+    const std::string folder = test::temporary_folder("attention_export");
+    const SceneData quad = make_textured_quad(0.5, 64);
+    const AttentionAccumulator attention = block_attention(quad, 3);
+    const auto files = write_attention_images(attention, 3, quad, folder, "quad");
+    ASSERT_EQ(files.size(), 2u);
+    EXPECT_EQ(files[0], folder + "/quad_page0.tiff");
+
+    const cv::Mat seconds = cv::imread(files[0], cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(seconds.type(), CV_32FC1);
+    ASSERT_EQ(seconds.cols, 64);
+    ASSERT_EQ(seconds.rows, 64);
+    const std::vector<float> expected = attention.page_image(3, quad, 0);
+    for (int row = 0; row < 64; ++row)
+        for (int column = 0; column < 64; ++column) ASSERT_EQ(seconds.at<float>(row, column), expected[std::size_t(row) * 64 + column]);
+
+    const cv::Mat heat = cv::imread(files[1], cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(heat.type(), CV_8UC4);
+    EXPECT_EQ(heat.at<cv::Vec4b>(5, 5)[3], 0);      // nothing seen: transparent
+    EXPECT_GT(heat.at<cv::Vec4b>(22, 41)[3], 0);    // in the block: visible
+    const cv::Vec4b peak = heat.at<cv::Vec4b>(25, 45);
+    EXPECT_EQ(peak[3], 217);  // full opacity 0.85
+    // The top of turbo is a dark red: red dominates.
+    EXPECT_GT(peak[2], 100);
+    EXPECT_LT(peak[0], 40);
+}
+
+TEST(AttentionExport, BakedTexturesKeepTheBaseWhereNobodyLookedAndShowHeatWhereTheyDid) {
+    const SceneData quad = make_textured_quad(0.5, 64);
+    const AttentionAccumulator attention = block_attention(quad, 3);
+    const SceneData baked = bake_attention(quad, attention, 3);
+    ASSERT_EQ(baked.textures.size(), 1u);
+    const TextureImage& base = quad.textures.at(0);
+    const TextureImage& out = baked.textures.at(0);
+    ASSERT_EQ(out.width, 64u);
+    int changed = 0;
+    for (std::uint32_t row = 0; row < 64; ++row) {
+        for (std::uint32_t column = 0; column < 64; ++column) {
+            const bool looked = row >= 20 && row < 30 && column >= 40 && column < 52;
+            int difference = 0;
+            for (int c = 0; c < 3; ++c) {
+                const std::size_t i = (std::size_t(row) * 64 + column) * 4 + c;
+                difference = std::max(difference, std::abs(int(out.rgba[i]) - int(base.rgba[i])));
+            }
+            if (looked) {
+                changed += difference > 3;
+            } else {
+                EXPECT_LE(difference, 1) << "texel (" << column << ", " << row << ") nobody looked at";
+            }
+        }
+    }
+    EXPECT_EQ(changed, 120);  // every texel looked at
+    EXPECT_EQ(baked.materials.at(static_cast<std::size_t>(baked.parts.at(0).material)).base_color_texture, 0);
+}
+
+TEST(AttentionExport, PartsWithoutUvsAreColouredPerTriangle) {
+    const SceneData cube = make_cube(0.5, false);
+    AttentionAccumulator attention;
+    GazeHit hit;
+    hit.status = GazeStatus::hit;
+    hit.object_id = 1;
+    hit.texel = cube.texel_pages.at(0).base + 4;  // triangle 4 of the part
+    attention.add(hit, 0.5);
+    const SceneData baked = bake_attention(cube, attention, 1);
+    const Part& part = baked.parts.at(0);
+    EXPECT_EQ(part.vertex_count, 36u);
+    EXPECT_EQ(part.index_count, 36u);
+    // White vertices × the material's factor (0.8, 0.5, 0.2) where nobody looked; COLOR_0
+    // carries it now, under a plain material.
+    const std::uint32_t base = 0xFF000000u | (51u << 16) | (128u << 8) | 204u;
+    EXPECT_EQ(baked.materials.at(static_cast<std::size_t>(part.material)).base_color_factor, Eigen::Vector4f::Ones());
+    for (std::uint32_t t = 0; t < 12; ++t) {
+        const std::uint32_t colour = baked.vertices[static_cast<std::size_t>(part.vertex_offset) + t * 3].color;
+        if (t == 4) {
+            EXPECT_NE(colour, base);
+        } else {
+            EXPECT_EQ(colour, base) << "triangle " << t;
+        }
+    }
+    // The geometry is unchanged: every un-welded corner is the original corner.
+    for (std::uint32_t t = 0; t < 12; ++t) {
+        Eigen::Vector3d before[3], after[3];
+        ASSERT_TRUE(cube.triangle(t, before));
+        ASSERT_TRUE(baked.triangle(t, after));
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(before[k], after[k]);
+    }
+}
+
+// Real gaze on the demo room and (where the shared data is present) FlightHelmet, baked and
+// written; each .glb loads back with its geometry and passes the Khronos validator.
+using BakedGltf = test::RenderingTest;
+
+TEST_F(BakedGltf, BakedModelsAreValidGltf) {
+    const std::string folder = test::temporary_folder("attention_glb");
+    std::vector<std::string> files;
+    auto bake_and_write = [&](std::shared_ptr<const SceneData> model, const std::string& name, Eigen::Vector3d eye,
+                              Eigen::Vector3d target) {
+        DrawList draws(1);
+        draws[0].model = renderer_->add_model(model);
+        draws[0].object_id = 5;
+        GazeHitLookup lookup(*renderer_, {{800, 800, 639.5, 359.5, 0, 1280, 720}, {}});
+        std::mt19937 rng(1);
+        std::normal_distribution<double> spread(0, 120);
+        std::vector<GazeQuery> queries;
+        for (int i = 0; i < 500; ++i) queries.push_back({{639.5 + spread(rng), 359.5 + spread(rng)}, true, true, look_at(eye, target, {0, -1, 0})});
+        AttentionAccumulator attention;
+        for (const GazeHit& hit : lookup.lookup(queries, draws)) attention.add(hit, 0.01);
+        ASSERT_GT(attention.attributed(), 1.0);
+        const std::string path = folder + "/" + name + ".glb";
+        write_glb(bake_attention(*model, attention, 5, {0, 2.0}), path);
+        const SceneData loaded = load_gltf(path);
+        EXPECT_EQ(loaded.triangle_count, model->triangle_count) << path;
+        files.push_back(path);
+    };
+    bake_and_write(std::make_shared<SceneData>(make_demo_room()), "room", {2.0, 1.6, 0.8}, {2.0, 1.2, 5.0});
+    bake_and_write(std::make_shared<SceneData>(make_cube(0.5, false)), "cube", {1.5, 1.0, -2.0}, {0, 0, 0});
+    const auto data = test::data_dir();
+    const std::string helmet = data ? *data + "/models/FlightHelmet/FlightHelmet.gltf" : "";
+    if (data && std::filesystem::exists(helmet)) {
+        auto model = std::make_shared<SceneData>(load_gltf(helmet));
+        const Eigen::Vector3d centre = model->bounds().center();
+        bake_and_write(model, "helmet", centre + Eigen::Vector3d(0.1, 0.05, 0.8), centre);
+    } else {
+        std::printf("real data not found: ../shared/data/models/FlightHelmet (the procedural models were still checked)\n");
+    }
+    EXPECT_EQ(validate_gltf(files), 0) << "the Khronos glTF-Validator found errors (its report is above)";
+}
+
+}  // namespace
+}  // namespace a4d

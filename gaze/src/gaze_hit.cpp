@@ -123,6 +123,8 @@ void GazeHitLookup::intersect(const GazeQuery& query, const DrawList& draws, std
     hit.world_point = origin + hit.distance * hit.ray;
     hit.model_point = world_from_model.inverse() * hit.world_point;
     const std::uint32_t local = primitive - part->triangle_offset;
+    hit.part = static_cast<std::uint32_t>(part - model.parts.data());
+    hit.source_triangle = model.source_triangle(primitive);
     hit.uv.setZero();
     for (int c = 0; c < 3; ++c) {
         const Vertex& v = model.vertices[model.indices[part->first_index + local * 3 + c] + static_cast<std::uint32_t>(part->vertex_offset)];

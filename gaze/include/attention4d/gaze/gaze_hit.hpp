@@ -49,7 +49,9 @@ struct GazeHit {
     std::uint32_t draw = 0;        // index of the hit instance in the draw list
     std::uint32_t object_id = 0;
     std::uint8_t category = 0;
-    std::uint32_t primitive = 0;   // triangle index in the model
+    std::uint32_t primitive = 0;   // triangle index in the model (the ID pass's numbering)
+    std::uint32_t part = 0;        // the model part (a glTF mesh primitive placed by its node) hit
+    std::uint32_t source_triangle = 0;  // the triangle's index in its glTF primitive, in the file's order
     std::uint32_t texel = 0;       // ID-texture texel
     Eigen::Vector3d world_point = Eigen::Vector3d::Zero();
     Eigen::Vector3d model_point = Eigen::Vector3d::Zero();  // in the hit model's own frame

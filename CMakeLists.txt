@@ -30,6 +30,7 @@ find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(TIFF REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 

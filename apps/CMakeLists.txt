@@ -6,5 +6,5 @@ add_executable(a4d
   command_render.cpp
   scene_loading.cpp
 )
-target_link_libraries(a4d PRIVATE attention4d::engine a4d_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(a4d PRIVATE attention4d::engine attention4d::gaze a4d_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS a4d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -22,10 +22,10 @@ void main() {
     if ((d.flags & kDrawPerTriangleTexels) != 0u) {
         out_texel = d.texel_base + triangle;
     } else {
-        // The ID texture in the paper's sense: texel id = v * width + u of the page's grid.
-        // fract() follows the REPEAT wrap the glTF default sampler uses.
-        vec2 wrapped = fract(in_uv);
-        uvec2 texel = min(uvec2(wrapped * vec2(d.texel_width, d.texel_height)),
+        // The ID texture in the paper's sense: texel id = row * width + column of the page's
+        // grid, which spans every repeat of the texture the part's UVs cover (TexelPage).
+        vec2 local = max((in_uv - d.texel_uv_origin) / d.texel_uv_extent, vec2(0.0));
+        uvec2 texel = min(uvec2(local * vec2(d.texel_width, d.texel_height)),
                           uvec2(d.texel_width - 1u, d.texel_height - 1u));
         out_texel = d.texel_base + texel.y * d.texel_width + texel.x;
     }

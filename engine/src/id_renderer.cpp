@@ -17,7 +17,7 @@
 
 namespace a4d {
 
-static_assert(sizeof(gpu::DrawData) == 112, "DrawData must match its std430 layout in id_pass.h");
+static_assert(sizeof(gpu::DrawData) == 128, "DrawData must match its std430 layout in id_pass.h");
 static_assert(sizeof(gpu::IdPassPush) == 80);
 
 namespace {
@@ -165,6 +165,8 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                 d.texel_base = page.base;
                 d.texel_width = page.width;
                 d.texel_height = page.height;
+                d.texel_uv_origin = {page.uv_origin.x(), page.uv_origin.y()};
+                d.texel_uv_extent = {page.uv_extent.x(), page.uv_extent.y()};
                 d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
                 draw_data.push_back(d);
                 visible_instances.push_back(planes);

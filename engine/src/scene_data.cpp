@@ -154,49 +154,79 @@ void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles) {
     scene.triangle_count = static_cast<std::uint32_t>(triangles);
 }
 
+std::uint32_t TexelPage::texel_at(const Eigen::Vector2d& uv) const {
+    // As shaders/id_pass.frag computes it (in float there).
+    const double u = (uv.x() - uv_origin.x()) / uv_extent.x(), v = (uv.y() - uv_origin.y()) / uv_extent.y();
+    const auto column = static_cast<std::uint32_t>(std::clamp(u * width, 0.0, double(width - 1)));
+    const auto row = static_cast<std::uint32_t>(std::clamp(v * height, 0.0, double(height - 1)));
+    return base + row * width + column;
+}
+
 void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size, std::uint32_t max_page_size) {
-    scene.texel_pages.clear();
-    std::uint64_t next = 0;
-    auto add_page = [&](TexelPage page) {
-        page.base = static_cast<std::uint32_t>(next);
-        next += std::uint64_t(page.width) * page.height;
-        if (next > std::numeric_limits<std::uint32_t>::max()) {
-            throw Error(scene.source + ": the model's ID texture needs more than 2^32 texels");
-        }
-        scene.texel_pages.push_back(page);
-        return static_cast<std::uint32_t>(scene.texel_pages.size() - 1);
+    // Each part its own page: parts that share a material often share its UV space too (four
+    // walls on one wall texture, a mesh placed by several nodes), and one page per material would
+    // give them the same texel ids, so attention on one would show on all.
+    struct Layout {
+        Eigen::Vector2f origin, extent;
+        std::uint32_t tile_width, tile_height;
     };
-    std::map<int, std::uint32_t> page_of_material;
-    for (Part& part : scene.parts) {
-        if (!part.has_uv) {
-            TexelPage page;
-            page.width = std::max<std::uint32_t>(1, part.index_count / 3);
-            page.height = 1;
-            page.material = part.material;
-            page.per_triangle = true;
-            part.texel_page = add_page(page);
-            continue;
+    std::vector<Layout> layouts(scene.parts.size());
+    for (std::size_t p = 0; p < scene.parts.size(); ++p) {
+        const Part& part = scene.parts[p];
+        if (!part.has_uv) continue;
+        Eigen::AlignedBox2f range;
+        for (std::uint32_t i = 0; i < part.index_count; ++i) {
+            const Vertex& v = scene.vertices[scene.indices[part.first_index + i] + static_cast<std::uint32_t>(part.vertex_offset)];
+            range.extend(Eigen::Vector2f(v.uv[0], v.uv[1]));
         }
-        auto found = page_of_material.find(part.material);
-        if (found != page_of_material.end()) {
-            part.texel_page = found->second;
-            continue;
-        }
-        TexelPage page;
-        page.material = part.material;
-        page.width = page.height = default_page_size;
+        if (range.isEmpty()) range.extend(Eigen::Vector2f::Zero());
+        Layout& layout = layouts[p];
+        layout.origin = range.min().array().floor().matrix();
+        layout.extent = range.max().array().ceil().matrix() - layout.origin;
+        layout.extent = layout.extent.cwiseMax(Eigen::Vector2f::Ones());
+        layout.tile_width = layout.tile_height = default_page_size;
         if (part.material >= 0) {
             const int texture = scene.materials[static_cast<std::size_t>(part.material)].base_color_texture;
             if (texture >= 0) {
                 const TextureImage& image = scene.textures[static_cast<std::size_t>(texture)];
-                page.width = std::min(image.width, max_page_size);
-                page.height = std::min(image.height, max_page_size);
+                layout.tile_width = image.width;
+                layout.tile_height = image.height;
             }
         }
-        part.texel_page = add_page(page);
-        page_of_material[part.material] = part.texel_page;
     }
-    scene.texel_count = static_cast<std::uint32_t>(next);
+    // At the textures' own density when the ids fit in 32 bits; else at half, a quarter, …
+    for (double density = 1.0;; density *= 0.5) {
+        scene.texel_pages.clear();
+        std::uint64_t next = 0;
+        for (std::size_t p = 0; p < scene.parts.size(); ++p) {
+            Part& part = scene.parts[p];
+            TexelPage page;
+            page.material = part.material;
+            if (!part.has_uv) {
+                page.width = std::max<std::uint32_t>(1, part.index_count / 3);
+                page.height = 1;
+                page.per_triangle = true;
+            } else {
+                const Layout& layout = layouts[p];
+                auto side = [&](std::uint32_t tile, float tiles) {
+                    return static_cast<std::uint32_t>(std::clamp<double>(std::round(tile * density * tiles), 1.0, double(max_page_size)));
+                };
+                page.uv_origin = layout.origin;
+                page.uv_extent = layout.extent;
+                page.width = side(layout.tile_width, layout.extent.x());
+                page.height = side(layout.tile_height, layout.extent.y());
+            }
+            page.base = static_cast<std::uint32_t>(std::min<std::uint64_t>(next, std::numeric_limits<std::uint32_t>::max()));
+            next += std::uint64_t(page.width) * page.height;
+            part.texel_page = static_cast<std::uint32_t>(scene.texel_pages.size());
+            scene.texel_pages.push_back(page);
+        }
+        if (next <= std::numeric_limits<std::uint32_t>::max()) {
+            scene.texel_count = static_cast<std::uint32_t>(next);
+            return;
+        }
+        if (density < 1e-3) throw Error(scene.source + ": the model's ID texture needs more than 2^32 texels");
+    }
 }
 
 }  // namespace a4d

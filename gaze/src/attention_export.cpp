@@ -7,6 +7,7 @@
 #include <map>
 
 #include <opencv2/imgcodecs.hpp>
+#include <tiffio.h>
 #include <opencv2/imgproc.hpp>
 
 #include "attention4d/engine/error.hpp"
@@ -95,12 +96,16 @@ std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention
 
 double heatmap_scale(const std::vector<AttentionPage>& pages, const HeatmapStyle& style) {
     if (style.max_seconds > 0) return style.max_seconds;
-    double top = 0;
+    std::vector<float> attended;
     for (const AttentionPage& page : pages) {
-        const std::vector<float> shown = displayed(page, style);
-        if (!shown.empty()) top = std::max(top, double(*std::max_element(shown.begin(), shown.end())));
+        for (float seconds : displayed(page, style))
+            if (seconds > 0) attended.push_back(seconds);
     }
-    return top;
+    if (attended.empty()) return 0;
+    const double fraction = std::clamp(style.top_percentile, 0.0, 100.0) / 100;
+    const auto rank = static_cast<std::size_t>(std::llround(fraction * double(attended.size() - 1)));
+    std::nth_element(attended.begin(), attended.begin() + static_cast<std::ptrdiff_t>(rank), attended.end());
+    return attended[rank];
 }
 
 std::vector<std::uint8_t> heatmap_rgba(const AttentionPage& page, double scale, const HeatmapStyle& style) {
@@ -116,15 +121,32 @@ std::vector<std::uint8_t> heatmap_rgba(const AttentionPage& page, double scale, 
 }
 
 void write_attention_tiff(const AttentionPage& page, const std::string& path) {
+    // libtiff directly: OpenCV writes 32-bit float TIFFs uncompressed (a floor page of 12 M
+    // texels would be 50 MB). Deflate with the floating-point predictor is lossless and shrinks
+    // a mostly-zero page to almost nothing.
     ensure_parent(path);
-    const cv::Mat image(static_cast<int>(page.height), static_cast<int>(page.width), CV_32F, const_cast<float*>(page.seconds.data()));
-    bool written = false;
-    try {
-        written = cv::imwrite(path, image);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": could not write the attention image (" + e.what() + ")");
+    TIFF* tiff = TIFFOpen(path.c_str(), "w");
+    if (!tiff) throw Error(path + ": could not open the attention image for writing");
+    TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, page.width);
+    TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, page.height);
+    TIFFSetField(tiff, TIFFTAG_SAMPLESPERPIXEL, 1);
+    TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, 32);
+    TIFFSetField(tiff, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_IEEEFP);
+    TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+    TIFFSetField(tiff, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(tiff, TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
+    TIFFSetField(tiff, TIFFTAG_PREDICTOR, PREDICTOR_FLOATINGPOINT);
+    TIFFSetField(tiff, TIFFTAG_ROWSPERSTRIP, std::min<std::uint32_t>(page.height, 64));
+    TIFFSetField(tiff, TIFFTAG_IMAGEDESCRIPTION, "attention4d attention page: seconds of gaze per ID-texture texel");
+    std::vector<float> row(page.width);
+    bool ok = true;
+    for (std::uint32_t y = 0; y < page.height && ok; ++y) {
+        // libtiff's predictor works in place on the buffer it is given: hand it a copy.
+        std::copy_n(page.seconds.begin() + static_cast<std::ptrdiff_t>(std::size_t(y) * page.width), page.width, row.begin());
+        ok = TIFFWriteScanline(tiff, row.data(), y, 0) == 1;
     }
-    if (!written) throw Error(path + ": could not write the attention image");
+    TIFFClose(tiff);
+    if (!ok) throw Error(path + ": could not write the attention image (disk full?)");
 }
 
 void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapStyle& style, const std::string& path) {
@@ -181,14 +203,20 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         if (page.per_triangle) continue;
         const Material* material = page.material >= 0 ? &model.materials[static_cast<std::size_t>(page.material)] : nullptr;
         const Eigen::Vector4f factor = material ? material->base_color_factor : Eigen::Vector4f::Ones();
-        cv::Mat base(static_cast<int>(page.height), static_cast<int>(page.width), CV_8UC4, cv::Scalar(255, 255, 255, 255));
-        if (material && material->base_color_texture >= 0) {
-            const TextureImage& texture = model.textures[static_cast<std::size_t>(material->base_color_texture)];
-            const cv::Mat source(static_cast<int>(texture.height), static_cast<int>(texture.width), CV_8UC4,
-                                 const_cast<std::uint8_t*>(texture.rgba.data()));
-            const bool shrinking = texture.width > page.width || texture.height > page.height;
-            cv::resize(source, base, base.size(), 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
-        }
+        // The base colour under each page texel: the page spans uv_extent repeats of the texture,
+        // sampled at texel centres (exactly the texture's own texels when the page is uncapped).
+        const TextureImage* texture = material && material->base_color_texture >= 0
+                                          ? &model.textures[static_cast<std::size_t>(material->base_color_texture)]
+                                          : nullptr;
+        auto base_at = [&](std::uint32_t column, std::uint32_t row) -> const std::uint8_t* {
+            static const std::uint8_t white[4] = {255, 255, 255, 255};
+            if (!texture) return white;
+            const double u = page.uv_origin.x() + (column + 0.5) / page.width * page.uv_extent.x();
+            const double v = page.uv_origin.y() + (row + 0.5) / page.height * page.uv_extent.y();
+            const auto x = std::min<std::uint32_t>(texture->width - 1, static_cast<std::uint32_t>((u - std::floor(u)) * texture->width));
+            const auto y = std::min<std::uint32_t>(texture->height - 1, static_cast<std::uint32_t>((v - std::floor(v)) * texture->height));
+            return texture->rgba.data() + (std::size_t(y) * texture->width + x) * 4;
+        };
         TextureImage out;
         out.name = (material ? material->name : std::string("untextured")) + " attention";
         out.width = page.width;
@@ -196,7 +224,7 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         out.rgba.resize(std::size_t(page.width) * page.height * 4);
         const auto found = shown.find(p);
         for (std::size_t i = 0; i < std::size_t(page.width) * page.height; ++i) {
-            const std::uint8_t* b = base.data + i * 4;  // RGBA, as TextureImage stores it
+            const std::uint8_t* b = base_at(static_cast<std::uint32_t>(i % page.width), static_cast<std::uint32_t>(i / page.width));
             double rgb[3];
             for (int c = 0; c < 3; ++c) rgb[c] = linear_to_srgb(linear[b[c]] * factor[c]);
             const Heat heat = found == shown.end() ? Heat{{0, 0, 0}, 0.0} : heat_of(found->second[i], scale, style);
@@ -216,9 +244,20 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
     // Parts without UVs: every triangle its own three vertices, coloured base × heat. COLOR_0
     // is linear light in glTF, so the blend is done there.
     int plain = -1;
+    std::vector<bool> remapped(baked.vertices.size(), false);
     for (Part& part : baked.parts) {
-        if (!model.texel_pages[part.texel_page].per_triangle) {
+        const TexelPage& page = model.texel_pages[part.texel_page];
+        if (!page.per_triangle) {
+            // The baked texture covers the page's whole UV range once: UVs map into [0, 1].
             part.material = material_of_page.at(part.texel_page);
+            for (std::uint32_t v = 0; v < part.vertex_count; ++v) {
+                const std::size_t index = static_cast<std::size_t>(part.vertex_offset) + v;
+                if (remapped[index]) continue;
+                remapped[index] = true;
+                for (int c = 0; c < 2; ++c) {
+                    baked.vertices[index].uv[c] = (baked.vertices[index].uv[c] - page.uv_origin[c]) / page.uv_extent[c];
+                }
+            }
             continue;
         }
         if (plain < 0) {
@@ -254,6 +293,9 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         part.vertex_count = triangles * 3;
         part.material = plain;
     }
+    // Its own ID texture, laid out for the remapped UVs (a viewer never sees it; a4d renders
+    // the baked model for pictures).
+    assign_texel_pages(baked);
     return baked;
 }
 

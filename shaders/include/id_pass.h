@@ -33,6 +33,8 @@ struct DrawData {
     uint texel_width;        // page size in texels (for per-triangle pages: triangle count, 1)
     uint texel_height;
     uint flags;
+    vec2 texel_uv_origin;    // the page's grid spans [origin, origin + extent] in UV (whole tiles)
+    vec2 texel_uv_extent;
 };
 
 struct IdPassPush {

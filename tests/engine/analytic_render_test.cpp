@@ -78,7 +78,8 @@ protected:
                 // A triangle edge passes within ~1e-3 of the hit's barycentric range, or a texel
                 // border within 1% of a texel: both neighbours are valid rasterizations.
                 const TexelPage& page = hit_model->model->texel_pages[hit_model->model->parts[0].texel_page];
-                const double tu = nearest->uv.x() * page.width, tv = nearest->uv.y() * page.height;
+                const double tu = (nearest->uv.x() - page.uv_origin.x()) / page.uv_extent.x() * page.width;
+                const double tv = (nearest->uv.y() - page.uv_origin.y()) / page.uv_extent.y() * page.height;
                 const bool near_texel_border = !page.per_triangle &&
                                                (std::abs(tu - std::round(tu)) < 0.01 || std::abs(tv - std::round(tv)) < 0.01);
                 if (nearest->edge_margin < 2e-3 || near_texel_border) continue;

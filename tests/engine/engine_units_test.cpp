@@ -2,8 +2,8 @@
 // readback, the depth-to-z compute kernel, GPU timestamps with the Chrome trace, device report.
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <memory>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -236,6 +236,48 @@ TEST_F(EngineUnits, OnePixelWindowsDrawFewClusters) {
     EXPECT_EQ(whole.stats.triangles_drawn, sphere->triangle_count);
     EXPECT_EQ(whole.stats.draw_calls, 1u);
     EXPECT_EQ(whole.stats.clusters_culled, 0u);
+}
+
+// A texture repeated 3 × 3 times across a quad: the ID page spans all nine repeats, so the
+// same spot of the texture on different tiles has different texel ids, each the one
+// TexelPage::texel_at names.
+TEST_F(EngineUnits, RepeatedTexturesGetDistinctTexelsOnEveryRepeat) {
+    auto quad = std::make_shared<SceneData>(make_textured_quad(0.5, 16));
+    for (Vertex& v : quad->vertices) v.uv[0] *= 3, v.uv[1] *= 3;
+    assign_texel_pages(*quad);
+    const TexelPage& page = quad->texel_pages.at(0);
+    EXPECT_EQ(page.uv_extent, Eigen::Vector2f(3, 3));
+    EXPECT_EQ(page.width, 48u);
+    EXPECT_EQ(page.height, 48u);
+    OffscreenRenderer renderer(context());
+    DrawInstance instance;
+    instance.model = renderer.add_model(quad);
+    instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 1.5);
+    RenderView view;
+    view.intrinsics = {500, 500, 319.5, 239.5, 0, 640, 480};
+    const IdPatch image = renderer.render_full(view, {instance}, false);
+    std::set<std::uint32_t> seen;
+    int checked = 0;
+    for (double x = -0.47; x < 0.47; x += 0.0313) {
+        for (double y = -0.47; y < 0.47; y += 0.0313) {
+            const Eigen::Vector2d uv((x + 0.5) * 3, (y + 0.5) * 3);
+            const Eigen::Vector2d texel = uv * 16;  // texel coordinates across the page
+            if (std::abs(texel.x() - std::round(texel.x())) < 0.15 || std::abs(texel.y() - std::round(texel.y())) < 0.15) continue;
+            const auto column = static_cast<std::uint32_t>(std::lround(500 * x / 1.5 + 319.5));
+            const auto row = static_cast<std::uint32_t>(std::lround(500 * y / 1.5 + 239.5));
+            // The pixel centre's own point, not (x, y): UV from where its ray meets the quad.
+            const Eigen::Vector2d at((column - 319.5) * 1.5 / 500, (row - 239.5) * 1.5 / 500);
+            const Eigen::Vector2d pixel_uv((at.x() + 0.5) * 3, (at.y() + 0.5) * 3);
+            const Eigen::Vector2d pixel_texel = pixel_uv * 16;
+            if (std::abs(pixel_texel.x() - std::round(pixel_texel.x())) < 0.05 ||
+                std::abs(pixel_texel.y() - std::round(pixel_texel.y())) < 0.05) continue;
+            ASSERT_EQ(image.texel[image.index(column, row)], page.texel_at(pixel_uv)) << "at uv " << pixel_uv.transpose();
+            seen.insert(image.texel[image.index(column, row)]);
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 200);
+    EXPECT_EQ(seen.size(), static_cast<std::size_t>(checked));  // 48 × 48 texels, one sample each: no repeats alias
 }
 
 // The cluster tree: each node's box holds the boxes of the nodes (or clusters) it covers, and

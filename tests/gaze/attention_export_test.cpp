@@ -47,7 +47,9 @@ TEST(AttentionExport, FloatPagesReadBackExactlyAndHeatmapsShowThePeak) {
     const std::string folder = test::temporary_folder("attention_export");
     const SceneData quad = make_textured_quad(0.5, 64);
     const AttentionAccumulator attention = block_attention(quad, 3);
-    const auto files = write_attention_images(attention, 3, quad, folder, "quad");
+    HeatmapStyle style;
+    style.max_seconds = 0.1;  // the peak's value: the rest of the block sits at a tenth of the scale
+    const auto files = write_attention_images(attention, 3, quad, folder, "quad", style);
     ASSERT_EQ(files.size(), 2u);
     EXPECT_EQ(files[0], folder + "/quad_page0.tiff");
 
@@ -62,7 +64,7 @@ TEST(AttentionExport, FloatPagesReadBackExactlyAndHeatmapsShowThePeak) {
     const cv::Mat heat = cv::imread(files[1], cv::IMREAD_UNCHANGED);
     ASSERT_EQ(heat.type(), CV_8UC4);
     EXPECT_EQ(heat.at<cv::Vec4b>(5, 5)[3], 0);      // nothing seen: transparent
-    EXPECT_GT(heat.at<cv::Vec4b>(22, 41)[3], 0);    // in the block: visible
+    EXPECT_EQ(heat.at<cv::Vec4b>(22, 41)[3], 79);   // in the block: visible, (0.25 + 0.6 × 0.1) × 255
     const cv::Vec4b peak = heat.at<cv::Vec4b>(25, 45);
     EXPECT_EQ(peak[3], 217);  // full opacity 0.85
     // The top of turbo is a dark red: red dominates.
@@ -152,7 +154,9 @@ TEST_F(BakedGltf, BakedModelsAreValidGltf) {
         for (const GazeHit& hit : lookup.lookup(queries, draws)) attention.add(hit, 0.01);
         ASSERT_GT(attention.attributed(), 1.0);
         const std::string path = folder + "/" + name + ".glb";
-        write_glb(bake_attention(*model, attention, 5, {0, 2.0}), path);
+        HeatmapStyle style;
+        style.blur_texels = 2;
+        write_glb(bake_attention(*model, attention, 5, style), path);
         const SceneData loaded = load_gltf(path);
         EXPECT_EQ(loaded.triangle_count, model->triangle_count) << path;
         files.push_back(path);

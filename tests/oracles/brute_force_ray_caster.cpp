@@ -5,14 +5,6 @@
 
 namespace a4d::oracle {
 
-std::uint32_t texel_of(const TexelPage& page, const Eigen::Vector2d& uv) {
-    const double u = uv.x() - std::floor(uv.x());
-    const double v = uv.y() - std::floor(uv.y());
-    const auto column = std::min<std::uint32_t>(static_cast<std::uint32_t>(u * page.width), page.width - 1);
-    const auto row = std::min<std::uint32_t>(static_cast<std::uint32_t>(v * page.height), page.height - 1);
-    return page.base + row * page.width + column;
-}
-
 std::optional<ExactHit> cast_exact(const SceneData& model, const Eigen::Isometry3d& world_from_model,
                                    const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
     const Eigen::Vector3d d = direction.normalized();
@@ -48,7 +40,7 @@ std::optional<ExactHit> cast_exact(const SceneData& model, const Eigen::Isometry
         }
         hit.uv = (1 - b1 - b2) * uv[0] + b1 * uv[1] + b2 * uv[2];
         const TexelPage& page = model.texel_pages[part->texel_page];
-        hit.texel = page.per_triangle ? page.base + local : texel_of(page, hit.uv);
+        hit.texel = page.per_triangle ? page.base + local : page.texel_at(hit.uv);
         best = hit;
     }
     return best;

@@ -32,13 +32,21 @@ struct Material {
     int base_color_texture = -1;  // index into SceneData::textures
 };
 
-// One page of a model's ID texture. Texel ids of the page are base + v * width + u; a page of a
-// part without UVs numbers its triangles instead (width = triangle count, height = 1).
+// One page of a model's ID texture. Texel ids of the page are base + row * width + column; a
+// page of a part without UVs numbers its triangles instead (width = triangle count, height = 1).
+// The page's grid spans the whole UV range its parts use, [uv_origin, uv_origin + uv_extent]
+// (whole numbers), not just [0, 1]: a texture repeated across a floor then gets distinct texels
+// on every repeat, so attention on one tile does not appear on all of them.
 struct TexelPage {
     std::uint32_t base = 0;
     std::uint32_t width = 0, height = 0;
     int material = -1;
     bool per_triangle = false;
+    Eigen::Vector2f uv_origin = Eigen::Vector2f::Zero();
+    Eigen::Vector2f uv_extent = Eigen::Vector2f::Ones();
+
+    // The texel id at a UV of one of the page's parts (what the ID pass writes there).
+    std::uint32_t texel_at(const Eigen::Vector2d& uv) const;
 };
 
 // A run of a part's triangles with its own bounds, so the renderer can cull pieces of a large
@@ -107,8 +115,9 @@ struct SceneData {
 };
 
 // Lays out the ID-texture pages of a model once its parts and materials are known: one page per
-// material used with UVs (sized as the material's base-colour texture, or `default_page_size`
-// when it has none, capped at `max_page_size`), and one per-triangle page for each part without
+// part with UVs (its UV range, whole tiles, at the density of its material's base-colour
+// texture, or of `default_page_size` when it has none; each side capped at `max_page_size`;
+// halved until the model's ids fit in 32 bits), and one per-triangle page for each part without
 // UVs. Sets Part::texel_page, SceneData::texel_pages and texel_count; throws a4d::Error when the
 // ids would not fit in 32 bits.
 void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size = 512, std::uint32_t max_page_size = 4096);

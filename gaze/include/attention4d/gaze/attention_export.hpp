@@ -13,10 +13,15 @@
 namespace a4d {
 
 struct HeatmapStyle {
-    double max_seconds = 0;   // attention at the top of the colour map; 0: the object's largest texel
-    double blur_texels = 0;   // Gaussian σ (texels) before colour mapping, for pictures of sparse hit counts
-    double opacity = 0.85;    // of the heat colour over the base colour at the top of the scale
-    double min_opacity = 0.35;  // at the bottom (any attention at all stays visible)
+    // Attention at the top of the colour map (more saturates); 0: the `top_percentile` of the
+    // object's attended texels, so a handful of extreme texels do not wash the rest out.
+    double max_seconds = 0;
+    double top_percentile = 99;
+    // Gaussian σ (texels) before colour mapping, for pictures: one ID sample per window pixel
+    // leaves gaps between texels finer than the pixels, and hit counts are sparse.
+    double blur_texels = 0;
+    double opacity = 0.85;      // of the heat colour over the base colour at the top of the scale
+    double min_opacity = 0.25;  // at the bottom (any attention at all stays visible)
 };
 
 // One page of attention as a float image, seconds per texel, row-major from the top.

@@ -68,8 +68,9 @@ public:
     // shader reads.
     RenderStats record(VkCommandBuffer cmd, IdTargets& targets, const RenderView& view, const DrawList& draws,
                        GpuProfiler* profiler = nullptr);
-    // Records many views, each into its own window of the targets, in one pass per view between
-    // one pair of layout transitions. The windows must not overlap.
+    // Records many views, each into its own window of the targets, in one rendering pass (each
+    // view sets its viewport, scissor and projection; the bounding rectangle of the windows is
+    // cleared). The windows must not overlap.
     RenderStats record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views, const DrawList& draws,
                              GpuProfiler* profiler = nullptr);
 

@@ -1,6 +1,7 @@
 add_subdirectory(engine)
 add_subdirectory(localization)
 add_subdirectory(gaze)
+add_subdirectory(objects)
 add_subdirectory(recordings)
 
 # The installed CMake package works for an application outside this tree.

@@ -1,0 +1,120 @@
+#include "attention4d/objects/tag_pose.hpp"
+
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "attention4d/engine/error.hpp"
+
+namespace a4d {
+
+namespace {
+
+cv::Mat camera_matrix(const CalibratedCamera& camera) {
+    const PinholeIntrinsics& k = camera.intrinsics;
+    return (cv::Mat_<double>(3, 3) << k.fx, k.skew, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+}
+
+cv::Mat distortion(const CalibratedCamera& camera) {
+    cv::Mat d(1, static_cast<int>(camera.distortion.size()), CV_64F);
+    for (std::size_t i = 0; i < camera.distortion.size(); ++i) d.at<double>(0, static_cast<int>(i)) = camera.distortion[i];
+    return d;
+}
+
+Pose to_pose(const cv::Mat& rvec, const cv::Mat& tvec) {
+    cv::Mat r;
+    cv::Rodrigues(rvec, r);
+    Eigen::Matrix3d rotation;
+    cv::cv2eigen(r, rotation);
+    Pose pose = Pose::Identity();
+    pose.linear() = rotation;
+    pose.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    return pose;
+}
+
+void to_vectors(const Pose& pose, cv::Mat& rvec, cv::Mat& tvec) {
+    cv::Mat r;
+    cv::eigen2cv(Eigen::Matrix3d(pose.linear()), r);
+    cv::Rodrigues(r, rvec);
+    tvec = (cv::Mat_<double>(3, 1) << pose.translation().x(), pose.translation().y(), pose.translation().z());
+}
+
+double rms(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const cv::Mat& rvec,
+           const cv::Mat& tvec, const CalibratedCamera& camera) {
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(object, rvec, tvec, camera_matrix(camera), distortion(camera), projected);
+    double sum = 0;
+    for (std::size_t i = 0; i < image.size(); ++i) {
+        const cv::Point2d d = projected[i] - image[i];
+        sum += d.dot(d);
+    }
+    return std::sqrt(sum / double(image.size()));
+}
+
+// Initial pose of one square tag (IPPE: the exact solution for a planar square, both of its
+// ambiguous solutions considered), in the tag's own frame.
+bool square_pose(const TagDetection& detection, const CalibratedCamera& camera, double tag_size, cv::Mat& rvec, cv::Mat& tvec) {
+    std::vector<cv::Point3d> object;
+    for (const Eigen::Vector3d& c : tag_corners(tag_size)) object.emplace_back(c.x(), c.y(), c.z());
+    std::vector<cv::Point2d> image;
+    for (const Eigen::Vector2d& c : detection.corners) image.emplace_back(c.x(), c.y());
+    // IPPE_SQUARE wants the corners as (-s/2, s/2), (s/2, s/2), (s/2, -s/2), (-s/2, -s/2): our order.
+    return cv::solvePnP(object, image, camera_matrix(camera), distortion(camera), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
+}
+
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> tag_corners(double tag_size) {
+    const double h = 0.5 * tag_size;
+    return {Eigen::Vector3d(-h, h, 0), Eigen::Vector3d(h, h, 0), Eigen::Vector3d(h, -h, 0), Eigen::Vector3d(-h, -h, 0)};
+}
+
+TagPose estimate_tag_pose(const TagDetection& detection, const CalibratedCamera& camera, double tag_size) {
+    if (!(tag_size > 0)) throw Error("tag pose: the tag size must be a positive length in metres");
+    TagBoard board;
+    board.tag_size = tag_size;
+    board.board_from_tag[detection.id] = Pose::Identity();
+    return *estimate_board_pose({detection}, board, camera);
+}
+
+std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& detections, const TagBoard& board,
+                                           const CalibratedCamera& camera) {
+    if (!(board.tag_size > 0)) throw Error("tag pose: the tag size must be a positive length in metres");
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> image;
+    const TagDetection* seed = nullptr;
+    int used = 0;
+    for (const TagDetection& detection : detections) {
+        const auto placed = board.board_from_tag.find(detection.id);
+        if (placed == board.board_from_tag.end()) continue;
+        for (std::size_t c = 0; c < 4; ++c) {
+            const Eigen::Vector3d p = placed->second * tag_corners(board.tag_size)[c];
+            object.emplace_back(p.x(), p.y(), p.z());
+            image.emplace_back(detection.corners[c].x(), detection.corners[c].y());
+        }
+        // The seed: the tag that looks largest in the image (best conditioned).
+        auto area = [](const TagDetection& d) {
+            const Eigen::Vector2d a = d.corners[2] - d.corners[0], b = d.corners[3] - d.corners[1];
+            return std::abs(a.x() * b.y() - a.y() * b.x());
+        };
+        if (!seed || area(detection) > area(*seed)) seed = &detection;
+        ++used;
+    }
+    if (!seed) return std::nullopt;
+    cv::Mat rvec, tvec;
+    if (!square_pose(*seed, camera, board.tag_size, rvec, tvec)) return std::nullopt;
+    // The seed tag's pose, moved to the board's frame.
+    const Pose camera_from_board = to_pose(rvec, tvec) * board.board_from_tag.at(seed->id).inverse();
+    to_vectors(camera_from_board, rvec, tvec);
+    // Levenberg–Marquardt on all corners of all the board's tags seen.
+    cv::solvePnPRefineLM(object, image, camera_matrix(camera), distortion(camera), rvec, tvec,
+                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
+    TagPose pose;
+    pose.camera_from_tag = to_pose(rvec, tvec);
+    pose.reprojection_rms_px = rms(object, image, rvec, tvec, camera);
+    pose.tags_used = used;
+    return pose;
+}
+
+}  // namespace a4d

@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(tag_test tag_test.cpp)
+target_link_libraries(tag_test PRIVATE attention4d::objects a4d_test_support GTest::gtest_main opencv_core opencv_imgcodecs opencv_imgproc)
+gtest_discover_tests(tag_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -9,5 +9,6 @@ void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_tags_command(CLI::App& app);
 
 }  // namespace a4d::app

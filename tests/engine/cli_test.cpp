@@ -1,6 +1,7 @@
 // The a4d command line as a user runs it, with the validation layer on (A4D_VALIDATION=1):
 // info, render, bench, and bad input that must end in a clear error, never a crash.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +92,31 @@ TEST(Cli, BadInputEndsInAClearError) {
 }
 
 // The harness itself, on small cases (timing is never asserted: machines here are noisy).
+// `a4d tags` on a real multi-tag image with its camera matrix (test_info.yaml), and on bad input.
+TEST(Cli, TagsPrintsEveryTagWithItsPose) {
+    A4D_REQUIRE_DATA("apriltag-duckietown/test_image_multiple_01.png", image);
+    const CliRun r = run_a4d("tags --image '" + image + "' --intrinsics \"338.563 338.939 336.455 230.487\" --tag-size 0.065 --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json tags = json_of(r.output, '[', ']');
+    ASSERT_EQ(tags.size(), 6u) << r.output;
+    for (const auto& tag : tags) {
+        EXPECT_EQ(tag["family"], "tag36h11");
+        EXPECT_EQ(tag["corners_px"].size(), 4u);
+        EXPECT_GT(tag["translation_m"][2].get<double>(), 0.1);
+        const auto& q = tag["quaternion_xyzw"];
+        EXPECT_NEAR(std::hypot(std::hypot(q[0].get<double>(), q[1].get<double>()), std::hypot(q[2].get<double>(), q[3].get<double>())), 1.0, 1e-9);
+    }
+    CliRun bad = run_a4d("tags --image /nonexistent.png --intrinsics \"300 300 320 240\" --tag-size 0.065");
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.output.find("/nonexistent.png: no such image file"), std::string::npos) << bad.output;
+    bad = run_a4d("tags --image '" + image + "' --intrinsics \"300 300 320 240\" --tag-size 0.065 --family tag99");
+    EXPECT_NE(bad.output.find("unknown AprilTag family 'tag99' (known: tag36h11"), std::string::npos) << bad.output;
+    bad = run_a4d("tags --image '" + image + "' --intrinsics \"300 300 320 240\" --tag-size -1");
+    EXPECT_NE(bad.output.find("--tag-size must be"), std::string::npos) << bad.output;
+    bad = run_a4d("tags --image '" + image + "' --intrinsics \"300 300 320 240\" --tag-size 0.065 --distortion \"0.1 0.2\"");
+    EXPECT_NE(bad.output.find("distortion must be 4, 5 or 8"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, BenchRenderReportsItsRecords) {
     const CliRun r = run_a4d("bench render --json --quick --iterations 1");
     ASSERT_EQ(r.exit_code, 0) << r.output;

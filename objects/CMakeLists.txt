@@ -1,8 +1,12 @@
 # Objects that move in the map: AprilTag-tracked rigid objects, pose streams, skinned people.
 a4d_module(objects
   SOURCES
+    src/object_config.cpp
+    src/object_scene.cpp
+    src/pose_stream.cpp
+    src/pose_track.cpp
     src/tag_detector.cpp
     src/tag_family.cpp
     src/tag_pose.cpp
-  PUBLIC attention4d::engine Eigen3::Eigen opencv_core
-  PRIVATE apriltag::apriltag apriltag::apriltag-utils opencv_calib3d)
+  PUBLIC attention4d::engine attention4d::gaze attention4d::recordings Eigen3::Eigen opencv_core
+  PRIVATE apriltag::apriltag apriltag::apriltag-utils opencv_calib3d nlohmann_json::nlohmann_json)

@@ -524,7 +524,7 @@ RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, st
         check_view(targets, placed.view, placed.x, placed.y);
         clip_from_world.push_back(clip_from_camera(placed.view.intrinsics, placed.view.near) *
                                   placed.view.world_from_camera.inverse().matrix());
-        frames.push_back(collect_draws(scene_, placed.view, clip_from_world.back(), draws));
+        frames.push_back(collect_draws(scene_, placed.view, clip_from_world.back(), placed.draws ? *placed.draws : draws));
         first_draw_base.push_back(static_cast<std::uint32_t>(draw_data.size()));
         draw_data.insert(draw_data.end(), frames.back().draw_data.begin(), frames.back().draw_data.end());
         x0 = std::min(x0, placed.x);

@@ -132,6 +132,7 @@ std::vector<std::vector<AttentionShare>> FovealSplatter::shares(std::span<const 
         placed.view.world_from_camera = window_pose(queries[i].world_from_camera, hits[i].ray);
         placed.view.near = near_;
         placed.view.colour = false;
+        placed.draws = queries[i].draws;
         const auto slot = static_cast<std::uint32_t>(views.size());
         placed.x = (slot % columns) * n;
         placed.y = (slot / columns) * n;

@@ -64,8 +64,9 @@ std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, c
         const IdPatch& strip = result.patches.front();
         for (std::size_t j = 0; j < pending.size(); ++j) {
             if (strip.object[j] == gpu::kNoId) continue;  // miss
-            intersect(queries[pending[j]], draws, strip.object[j], strip.primitive[j], strip.texel[j], strip.category[j],
-                      hits[pending[j]]);
+            const GazeQuery& query = queries[pending[j]];
+            intersect(query, query.draws ? *query.draws : draws, strip.object[j], strip.primitive[j], strip.texel[j],
+                      strip.category[j], hits[pending[j]]);
         }
         views.clear();
         pending.clear();
@@ -79,6 +80,7 @@ std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, c
         placed.view.world_from_camera = queries[i].world_from_camera;
         placed.view.near = near_;
         placed.view.colour = false;
+        placed.draws = queries[i].draws;
         placed.x = static_cast<std::uint32_t>(views.size());
         views.push_back(placed);
         pending.push_back(i);

@@ -16,6 +16,7 @@
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/objects/tag_detector.hpp"
 #include "attention4d/objects/tag_pose.hpp"
+#include "tag_board.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -132,46 +133,11 @@ TEST_P(DuckietownImages, AllTagsFoundWithPlausibleRepeatablePoses) {
 
 INSTANTIATE_TEST_SUITE_P(SharedData, DuckietownImages, ::testing::Values(1, 2, 3));
 
-// A 0.24 m board of four tag36h11 tags (ids 0–3, 2 × 2), printed as a texture of 20 × 20 cells.
-struct Board {
-    std::shared_ptr<SceneData> model;
-    TagBoard layout;
-};
-
-Board make_board(const TagFamily& family) {
-    const int cell = 12;  // texture pixels a cell
-    const int cells = family.total_cells();
-    Board board;
-    board.model = std::make_shared<SceneData>(make_textured_quad(0.12, 64));
-    TextureImage texture;
-    texture.name = "board";
-    texture.width = texture.height = static_cast<std::uint32_t>(2 * cells * cell);
-    texture.rgba.assign(std::size_t(texture.width) * texture.height * 4, 255);
-    const double cell_m = 0.24 / (2 * cells);
-    board.layout.tag_size = family.border_cells() * cell_m;
-    for (int id = 0; id < 4; ++id) {
-        const int column = id % 2, row = id / 2;
-        const TextureImage tag = family.image(id, cell);
-        for (std::uint32_t y = 0; y < tag.height; ++y)
-            for (std::uint32_t x = 0; x < tag.width; ++x)
-                for (int c = 0; c < 4; ++c)
-                    texture.rgba[((std::size_t(row) * tag.height + y) * texture.width + std::size_t(column) * tag.width + x) * 4 + c] =
-                        tag.rgba[(std::size_t(y) * tag.width + x) * 4 + c];
-        // The quad's x and y follow the texture's columns and rows, z points away from the
-        // printed side: the tag frame's axes.
-        Pose board_from_tag = Pose::Identity();
-        board_from_tag.translation() = Eigen::Vector3d((column - 0.5) * 0.12, (row - 0.5) * 0.12, 0);
-        board.layout.board_from_tag[id] = board_from_tag;
-    }
-    board.model->textures[0] = std::move(texture);
-    return board;
-}
-
 using RenderedBoard = test::RenderingTest;
 
 TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
     const TagFamily family("tag36h11");
-    const Board board = make_board(family);
+    const test::Board board = test::make_board(family);
     DrawInstance instance;
     instance.model = renderer_->add_model(board.model);
     const CalibratedCamera camera{{900, 900, 639.5, 359.5, 0, 1280, 720}, {}};
@@ -188,12 +154,7 @@ TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
         RenderView view;
         view.intrinsics = camera.intrinsics;
         const IdPatch image = renderer_->render_full(view, {instance}, true);
-        cv::Mat grey(static_cast<int>(image.rect.height), static_cast<int>(image.rect.width), CV_8UC1);
-        for (std::size_t i = 0; i < image.colour.size(); ++i) {
-            // Nothing drawn (alpha 0) is a white background, as a poster on a wall would be.
-            const std::uint32_t rgba = image.colour[i];
-            grey.data[i] = (rgba >> 24) == 0 ? 255 : static_cast<std::uint8_t>(rgba & 0xFF);
-        }
+        const cv::Mat grey = test::grey_image(image);
         const auto detections = detector.detect(grey);
         ASSERT_EQ(detections.size(), 4u) << "pose " << pose_index;
         // Corners where the tag's corners project.

@@ -41,6 +41,9 @@ struct RenderView {
 struct PlacedView {
     RenderView view;
     std::uint32_t x = 0, y = 0;
+    // The scene as it is at this view's time (objects move between gaze samples); null: the
+    // draw list the batch is recorded with.
+    const DrawList* draws = nullptr;
 };
 
 struct RenderStats {

@@ -42,6 +42,8 @@ struct GazeQuery {
     bool valid_gaze = true;
     bool has_pose = true;
     Pose world_from_camera = Pose::Identity();
+    // The scene at this sample's time (objects where they were then); null: the lookup's list.
+    const DrawList* draws = nullptr;
 };
 
 struct GazeHit {

@@ -1,0 +1,63 @@
+// objects.json: the objects that are not part of the static map — what each looks like (a glTF
+// model), what it is (a category: "object", "human", or any label of the user's), where it is over
+// time (its pose source), when it is there, and its AOI definitions. Documented in the README.
+//
+//   {"objects": [
+//     {"name": "mug", "model": "models/mug.glb", "category": "object",
+//      "visible": [0.0, 95.5],                      // optional: seconds on the recording's clock
+//      "aoi": "mug_aoi.json",                       // optional: an AOI file (gaze/aoi_labels.hpp)
+//      "pose": {"source": "apriltag", "family": "tag36h11", "tag_size": 0.05,
+//               "tags": [{"id": 3, "object_from_tag": [tx, ty, tz, qx, qy, qz, qw]}],
+//               "smoothing_s": 0.1, "max_gap_s": 0.5}},
+//     {"name": "robot", "model": "robot.glb", "category": "robot",
+//      "pose": {"source": "stream", "file": "robot_poses.jsonl", "object": "robot", "max_gap_s": 0.2}},
+//     {"name": "sign", "model": "sign.glb", "pose": {"source": "fixed", "world_from_object": [...]}}]}
+//
+// Paths are relative to the objects file. Poses are TUM order: translation, then quaternion x y z w.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace a4d {
+
+enum class PoseSource { fixed, stream, apriltag };
+
+struct TagMount {
+    int id = 0;
+    Eigen::Isometry3d object_from_tag = Eigen::Isometry3d::Identity();
+};
+
+struct PoseSourceSpec {
+    PoseSource source = PoseSource::fixed;
+    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // fixed
+    std::string stream_file;    // stream: the JSON-lines file
+    std::string stream_object;  // stream: the name its lines use (default: the object's name)
+    std::string family = "tag36h11";  // apriltag
+    double tag_size = 0;              // apriltag: black square edge, metres
+    std::vector<TagMount> tags;       // apriltag: the tags on the object (a board when several)
+    double smoothing_s = 0;           // apriltag and stream: centred averaging window
+    double max_gap_s = 0.5;           // longest gap interpolated across
+};
+
+struct ObjectSpec {
+    std::string name;
+    std::string model;          // glTF file, resolved against the objects file's folder
+    std::string category_name = "object";
+    std::uint8_t category = 2;  // the category target's value (Category::object, human, or a user label's)
+    std::optional<std::pair<double, double>> visible;  // [from, to] seconds; none: always
+    std::string aoi_file;       // resolved; empty: none
+    PoseSourceSpec pose;
+};
+
+// Reads objects.json; throws a4d::Error naming the file, the object and what is wrong. Category
+// names "map", "object" and "human" take the engine's values 1–3; other labels get 4, 5, … in
+// order of first appearance.
+std::vector<ObjectSpec> read_objects_file(const std::string& path);
+
+}  // namespace a4d

@@ -1,0 +1,70 @@
+// The world at any moment: the static map and every object where its pose source puts it, as
+// the draw list the ID pass renders (so gaze lookups, key frames and pictures all see the same
+// scene). Objects come and go: one is drawn only inside its visible interval and while its
+// source vouches for a pose.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "attention4d/engine/draw_list.hpp"
+#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/gaze/aoi_labels.hpp"
+#include "attention4d/objects/object_config.hpp"
+#include "attention4d/objects/pose_stream.hpp"
+#include "attention4d/objects/pose_track.hpp"
+#include "attention4d/objects/tag_detector.hpp"
+
+namespace a4d {
+
+class OffscreenRenderer;
+
+class ObjectScene {
+public:
+    struct Object {
+        ObjectSpec spec;
+        ModelHandle model = 0;
+        std::shared_ptr<const SceneData> data;
+        std::uint32_t object_id = 0;  // 32-bit: any number of objects
+        PoseTrack track;
+        std::map<std::string, AoiLabels> aois;  // from its AOI file, by model name
+    };
+
+    // The map is instance 0 (object id 0, category map); `map` must have been added to `renderer`.
+    ObjectScene(OffscreenRenderer& renderer, ModelHandle map);
+
+    // Loads the object's model into the renderer and sets up its pose source: a fixed pose, a
+    // pose stream (camera-frame lines through `camera_pose_at`), or AprilTags (observe_frame).
+    // Returns its object id.
+    std::uint32_t add(const ObjectSpec& spec, const CameraPoseAt& camera_pose_at = {});
+
+    // AprilTag sources: detects the tags in a scene-camera frame taken at `time` from
+    // `world_from_camera`, and adds each tag-tracked object's pose seen there to its track.
+    // Returns how many objects were seen.
+    int observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera, const CalibratedCamera& camera);
+
+    // Replaces each track by its smoothed copy where the spec asks for smoothing (after all
+    // frames were observed).
+    void smooth_tracks();
+
+    // Map and objects as they are at `time`.
+    DrawList draws_at(double time) const;
+    // One object's pose at `time`, or nullopt when it is absent then.
+    std::optional<Eigen::Isometry3d> pose_at(const Object& object, double time) const;
+
+    const std::vector<Object>& objects() const { return objects_; }
+    const Object* find(std::uint32_t object_id) const;
+
+private:
+    OffscreenRenderer& renderer_;
+    DrawInstance map_;
+    std::vector<Object> objects_;
+    std::map<std::string, std::unique_ptr<TagDetector>> detectors_;  // by family
+};
+
+}  // namespace a4d

@@ -1,0 +1,155 @@
+#include "attention4d/objects/object_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "attention4d/engine/error.hpp"
+
+namespace a4d {
+
+namespace {
+
+Eigen::Isometry3d pose_of(const nlohmann::json& j, const std::string& where) {
+    if (!j.is_array() || j.size() != 7) throw Error(where + " must be [tx, ty, tz, qx, qy, qz, qw]");
+    double v[7];
+    for (std::size_t i = 0; i < 7; ++i) {
+        if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) throw Error(where + " must hold 7 finite numbers");
+        v[i] = j[i].get<double>();
+    }
+    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+    if (std::abs(q.norm() - 1.0) > 1e-3) throw Error(where + ": its quaternion has norm " + std::to_string(q.norm()) + ", not 1");
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = q.normalized().toRotationMatrix();
+    pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    return pose;
+}
+
+double number_of(const nlohmann::json& j, const char* key, double fallback, const std::string& where) {
+    if (!j.contains(key)) return fallback;
+    if (!j[key].is_number() || !std::isfinite(j[key].get<double>())) throw Error(where + ": \"" + key + "\" must be a number");
+    return j[key].get<double>();
+}
+
+std::string string_of(const nlohmann::json& j, const char* key, const std::string& where, bool required) {
+    if (!j.contains(key)) {
+        if (required) throw Error(where + ": \"" + key + "\" is missing");
+        return "";
+    }
+    if (!j[key].is_string() || j[key].get<std::string>().empty()) throw Error(where + ": \"" + key + "\" must be a non-empty string");
+    return j[key].get<std::string>();
+}
+
+void check_keys(const nlohmann::json& j, const std::set<std::string>& known, const std::string& where) {
+    for (const auto& [key, value] : j.items()) {
+        if (!known.count(key)) {
+            std::string list;
+            for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+            throw Error(where + ": unknown key \"" + key + "\" (known: " + list + ")");
+        }
+    }
+}
+
+PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::path& folder, const std::string& name,
+                                const std::string& where) {
+    if (!j.is_object()) throw Error(where + " must be an object with \"source\"");
+    PoseSourceSpec spec;
+    const std::string source = string_of(j, "source", where, true);
+    spec.max_gap_s = number_of(j, "max_gap_s", spec.max_gap_s, where);
+    spec.smoothing_s = number_of(j, "smoothing_s", 0, where);
+    if (!(spec.max_gap_s > 0) || spec.smoothing_s < 0) throw Error(where + ": \"max_gap_s\" must be positive, \"smoothing_s\" not negative");
+    if (source == "fixed") {
+        check_keys(j, {"source", "world_from_object"}, where);
+        spec.source = PoseSource::fixed;
+        if (!j.contains("world_from_object")) throw Error(where + ": a fixed pose needs \"world_from_object\"");
+        spec.world_from_object = pose_of(j["world_from_object"], where + ".world_from_object");
+    } else if (source == "stream") {
+        check_keys(j, {"source", "file", "object", "max_gap_s", "smoothing_s"}, where);
+        spec.source = PoseSource::stream;
+        spec.stream_file = (folder / string_of(j, "file", where, true)).string();
+        spec.stream_object = j.contains("object") ? string_of(j, "object", where, true) : name;
+    } else if (source == "apriltag") {
+        check_keys(j, {"source", "family", "tag_size", "tags", "max_gap_s", "smoothing_s"}, where);
+        spec.source = PoseSource::apriltag;
+        if (j.contains("family")) spec.family = string_of(j, "family", where, true);
+        spec.tag_size = number_of(j, "tag_size", 0, where);
+        if (!(spec.tag_size > 0)) throw Error(where + ": \"tag_size\" (the black square's edge, metres) must be positive");
+        if (!j.contains("tags") || !j["tags"].is_array() || j["tags"].empty()) {
+            throw Error(where + ": \"tags\" must list the tags on the object: [{\"id\": N, \"object_from_tag\": [...]}]");
+        }
+        std::set<int> ids;
+        for (std::size_t t = 0; t < j["tags"].size(); ++t) {
+            const nlohmann::json& tag = j["tags"][t];
+            const std::string at = where + ".tags[" + std::to_string(t) + "]";
+            if (!tag.is_object() || !tag.contains("id") || !tag["id"].is_number_integer()) throw Error(at + " needs an integer \"id\"");
+            TagMount mount;
+            mount.id = tag["id"].get<int>();
+            if (!ids.insert(mount.id).second) throw Error(at + ": tag " + std::to_string(mount.id) + " is listed twice");
+            if (tag.contains("object_from_tag")) mount.object_from_tag = pose_of(tag["object_from_tag"], at + ".object_from_tag");
+            spec.tags.push_back(mount);
+        }
+    } else {
+        throw Error(where + ": unknown pose source \"" + source + "\" (known: fixed, stream, apriltag)");
+    }
+    return spec;
+}
+
+}  // namespace
+
+std::vector<ObjectSpec> read_objects_file(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open the objects file");
+    nlohmann::json root;
+    try {
+        root = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error(path + ": not valid JSON (" + e.what() + ")");
+    }
+    if (!root.is_object() || !root.contains("objects") || !root["objects"].is_array()) {
+        throw Error(path + ": an objects file is an object with \"objects\", an array");
+    }
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    std::map<std::string, std::uint8_t> categories{{"map", 1}, {"object", 2}, {"human", 3}};
+    std::set<std::string> names;
+    std::vector<ObjectSpec> out;
+    for (std::size_t i = 0; i < root["objects"].size(); ++i) {
+        const nlohmann::json& j = root["objects"][i];
+        std::string where = path + ": objects[" + std::to_string(i) + "]";
+        if (!j.is_object()) throw Error(where + " must be an object");
+        ObjectSpec spec;
+        spec.name = string_of(j, "name", where, true);
+        where += " ('" + spec.name + "')";
+        check_keys(j, {"name", "model", "category", "visible", "aoi", "pose"}, where);
+        if (!names.insert(spec.name).second) throw Error(where + ": the name is used twice");
+        spec.model = (folder / string_of(j, "model", where, true)).string();
+        if (!std::filesystem::exists(spec.model)) throw Error(where + ": model file " + spec.model + " does not exist");
+        if (j.contains("category")) spec.category_name = string_of(j, "category", where, true);
+        auto category = categories.find(spec.category_name);
+        if (category == categories.end()) {
+            if (categories.size() >= 255) throw Error(where + ": more than 255 categories");
+            category = categories.emplace(spec.category_name, static_cast<std::uint8_t>(categories.size() + 1)).first;
+        }
+        spec.category = category->second;
+        if (j.contains("visible")) {
+            const nlohmann::json& v = j["visible"];
+            if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() || v[0].get<double>() > v[1].get<double>()) {
+                throw Error(where + ": \"visible\" must be [from, to] in seconds, from ≤ to");
+            }
+            spec.visible = std::make_pair(v[0].get<double>(), v[1].get<double>());
+        }
+        if (j.contains("aoi")) {
+            spec.aoi_file = (folder / string_of(j, "aoi", where, true)).string();
+            if (!std::filesystem::exists(spec.aoi_file)) throw Error(where + ": AOI file " + spec.aoi_file + " does not exist");
+        }
+        if (!j.contains("pose")) throw Error(where + ": \"pose\" (its pose source) is missing");
+        spec.pose = read_pose_source(j["pose"], folder, spec.name, where + ".pose");
+        out.push_back(std::move(spec));
+    }
+    return out;
+}
+
+}  // namespace a4d

@@ -26,6 +26,7 @@ a4d_module(engine
     src/procedural_scenes.cpp
     src/scene_data.cpp
     src/shader_module.cpp
+    src/skinning.cpp
     src/upload.cpp
     src/validation_log.cpp
     src/vulkan_functions.cpp
@@ -34,5 +35,6 @@ a4d_module(engine
 target_include_directories(attention4d_engine PRIVATE ${A4D_STB_INCLUDE_DIR})
 a4d_embed_shaders(attention4d_engine
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.vert
+  ${PROJECT_SOURCE_DIR}/shaders/id_pass_skinned.vert
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.frag
   ${PROJECT_SOURCE_DIR}/shaders/depth_to_z.comp)

@@ -176,6 +176,101 @@ std::vector<std::uint32_t> triangle_list(const tinygltf::Primitive& primitive, s
     }
 }
 
+void read_skins(const tinygltf::Model& model, const std::string& path, SceneData& scene) {
+    for (std::size_t s = 0; s < model.skins.size(); ++s) {
+        const tinygltf::Skin& source = model.skins[s];
+        const std::string what = "skin " + std::to_string(s) + " ('" + source.name + "')";
+        Skin skin;
+        skin.name = source.name;
+        for (int joint : source.joints) {
+            if (joint < 0 || joint >= static_cast<int>(scene.nodes.size())) {
+                throw SceneLoadError(path, what + " names joint node " + std::to_string(joint) + ", which does not exist");
+            }
+            skin.joints.push_back(joint);
+        }
+        skin.inverse_bind.assign(skin.joints.size(), Eigen::Matrix4d::Identity());
+        if (source.inverseBindMatrices >= 0) {
+            AccessorReader matrices(model, source.inverseBindMatrices, path, what + " inverseBindMatrices");
+            if (matrices.count() != skin.joints.size() || matrices.components() != 16) {
+                matrices.fail("must hold one 4x4 matrix per joint");
+            }
+            for (std::size_t j = 0; j < skin.joints.size(); ++j)
+                for (int c = 0; c < 16; ++c) skin.inverse_bind[j](c % 4, c / 4) = matrices.component(j, c);
+        }
+        scene.skins.push_back(std::move(skin));
+    }
+    // Joint indices must name joints of the part's skin.
+    for (const Part& part : scene.parts) {
+        if (part.skin < 0) continue;
+        const std::size_t joints = scene.skins[static_cast<std::size_t>(part.skin)].joints.size();
+        for (std::uint32_t v = 0; v < part.vertex_count; ++v) {
+            const VertexSkin& skin = scene.vertex_skins[static_cast<std::size_t>(part.vertex_offset) + v];
+            for (int c = 0; c < 4; ++c) {
+                if (skin.weights[c] > 0 && skin.joints[c] >= joints) {
+                    throw SceneLoadError(path, "a vertex of node '" + scene.nodes[static_cast<std::size_t>(part.node)].name +
+                                                   "' uses joint " + std::to_string(skin.joints[c]) + " of a skin with " +
+                                                   std::to_string(joints) + " joints");
+                }
+            }
+        }
+    }
+}
+
+void read_animations(const tinygltf::Model& model, const std::string& path, SceneData& scene) {
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        const tinygltf::Animation& source = model.animations[a];
+        const std::string what = "animation " + std::to_string(a) + " ('" + source.name + "')";
+        Animation animation;
+        animation.name = source.name.empty() ? "animation " + std::to_string(a) : source.name;
+        for (std::size_t s = 0; s < source.samplers.size(); ++s) {
+            const tinygltf::AnimationSampler& sampler = source.samplers[s];
+            AnimationSampler out;
+            if (sampler.interpolation == "STEP") out.interpolation = AnimationSampler::Interpolation::step;
+            if (sampler.interpolation == "CUBICSPLINE") out.interpolation = AnimationSampler::Interpolation::cubic_spline;
+            AccessorReader input(model, sampler.input, path, what + " sampler " + std::to_string(s) + " input");
+            AccessorReader output(model, sampler.output, path, what + " sampler " + std::to_string(s) + " output");
+            output.assume_normalized();
+            for (std::size_t k = 0; k < input.count(); ++k) {
+                out.times.push_back(input.component(k, 0));
+                if (k > 0 && out.times[k] < out.times[k - 1]) input.fail("has keyframe times that go backwards");
+            }
+            for (std::size_t k = 0; k < output.count(); ++k) {
+                Eigen::Vector4d v = Eigen::Vector4d::Zero();
+                for (int c = 0; c < std::min(4, output.components()); ++c) v[c] = output.component(k, c);
+                out.values.push_back(v);
+            }
+            const std::size_t per_key = out.interpolation == AnimationSampler::Interpolation::cubic_spline ? 3 : 1;
+            // (Morph-target weights have several values a key; those samplers are skipped below.)
+            if (output.components() > 1 && out.values.size() != out.times.size() * per_key) {
+                output.fail("holds " + std::to_string(out.values.size()) + " values for " + std::to_string(out.times.size()) + " keyframes");
+            }
+            if (!out.times.empty()) animation.duration = std::max(animation.duration, out.times.back());
+            animation.samplers.push_back(std::move(out));
+        }
+        for (const tinygltf::AnimationChannel& channel : source.channels) {
+            AnimationChannel out;
+            if (channel.target_path == "translation") {
+                out.path = AnimationChannel::Path::translation;
+            } else if (channel.target_path == "rotation") {
+                out.path = AnimationChannel::Path::rotation;
+            } else if (channel.target_path == "scale") {
+                out.path = AnimationChannel::Path::scale;
+            } else {
+                scene.warnings.push_back(what + ": " + channel.target_path + " channel skipped (morph targets are not rendered)");
+                continue;
+            }
+            if (channel.target_node < 0 || channel.target_node >= static_cast<int>(scene.nodes.size()) || channel.sampler < 0 ||
+                channel.sampler >= static_cast<int>(animation.samplers.size())) {
+                throw SceneLoadError(path, what + " has a channel with a missing node or sampler");
+            }
+            out.node = channel.target_node;
+            out.sampler = channel.sampler;
+            animation.channels.push_back(out);
+        }
+        scene.animations.push_back(std::move(animation));
+    }
+}
+
 }  // namespace
 
 SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
@@ -245,7 +340,18 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
 
     // Nodes: names and model-space transforms, walked from the scene's roots.
     scene.nodes.resize(model.nodes.size());
-    for (std::size_t i = 0; i < model.nodes.size(); ++i) scene.nodes[i].name = model.nodes[i].name;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+        const tinygltf::Node& source = model.nodes[i];
+        Node& node = scene.nodes[i];
+        node.name = source.name;
+        node.has_matrix = source.matrix.size() == 16;
+        node.local = node_local_matrix(source);
+        if (source.translation.size() == 3) node.translation = Eigen::Vector3d(source.translation[0], source.translation[1], source.translation[2]);
+        if (source.rotation.size() == 4) {
+            node.rotation = Eigen::Quaterniond(source.rotation[3], source.rotation[0], source.rotation[1], source.rotation[2]).normalized();
+        }
+        if (source.scale.size() == 3) node.scale = Eigen::Vector3d(source.scale[0], source.scale[1], source.scale[2]);
+    }
     for (const tinygltf::Mesh& mesh : model.meshes) scene.mesh_names.push_back(mesh.name);
     std::vector<int> roots;
     if (!model.scenes.empty()) {
@@ -335,6 +441,34 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
                                 pack_rgba(colors.component(v, 0), colors.component(v, 1), colors.component(v, 2), a);
                         }
                     }
+                    if (node.skin >= 0 && primitive.attributes.count("JOINTS_0") && primitive.attributes.count("WEIGHTS_0")) {
+                        AccessorReader joints(model, primitive.attributes.at("JOINTS_0"), path, what + " JOINTS_0");
+                        AccessorReader weights(model, primitive.attributes.at("WEIGHTS_0"), path, what + " WEIGHTS_0");
+                        weights.assume_normalized();
+                        if (joints.count() != vertex_count || joints.components() != 4 || weights.count() != vertex_count ||
+                            weights.components() != 4) {
+                            joints.fail("and WEIGHTS_0 must hold four values per vertex");
+                        }
+                        scene.vertex_skins.resize(scene.vertices.size());
+                        for (std::size_t v = 0; v < vertex_count; ++v) {
+                            VertexSkin& skin = scene.vertex_skins[vertex_offset + v];
+                            float sum = 0;
+                            for (int c = 0; c < 4; ++c) {
+                                const float joint = joints.component(v, c);
+                                if (joint < 0 || joint > 65535) joints.fail("has a joint index out of range");
+                                skin.joints[c] = static_cast<std::uint16_t>(joint);
+                                skin.weights[c] = std::max(0.0f, weights.component(v, c));
+                                sum += skin.weights[c];
+                            }
+                            // Weights should sum to 1; exporters round. Renormalize (a vertex with
+                            // none follows joint 0).
+                            if (sum > 0) {
+                                for (float& w : skin.weights) w /= sum;
+                            } else {
+                                skin.weights[0] = 1;
+                            }
+                        }
+                    }
                     std::vector<std::uint32_t> indices;
                     if (primitive.indices >= 0) {
                         AccessorReader index_reader(model, primitive.indices, path, what + " indices");
@@ -370,12 +504,24 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
                 part.mesh = node.mesh;
                 part.has_uv = has_uv;
                 part.model_from_part = world;
+                if (node.skin >= 0 && !scene.vertex_skins.empty() && primitive.attributes.count("JOINTS_0") &&
+                    primitive.attributes.count("WEIGHTS_0")) {
+                    if (node.skin >= static_cast<int>(model.skins.size())) {
+                        throw SceneLoadError(path, "node '" + node.name + "' refers to skin " + std::to_string(node.skin) + ", which does not exist");
+                    }
+                    // glTF: a skinned mesh's own node transform is ignored; its joints place it.
+                    part.skin = node.skin;
+                    part.model_from_part = Eigen::Matrix4d::Identity();
+                }
                 scene.parts.push_back(part);
             }
         }
         for (int child : node.children) visit(child, index, world);
     };
     for (int root : roots) visit(root, -1, Eigen::Matrix4d::Identity());
+    if (!scene.vertex_skins.empty()) scene.vertex_skins.resize(scene.vertices.size());
+    read_skins(model, path, scene);
+    read_animations(model, path, scene);
 
     if (scene.parts.empty()) throw SceneLoadError(path, "has no triangles to render");
     finalize_parts(scene);

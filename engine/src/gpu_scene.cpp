@@ -1,5 +1,7 @@
 #include "attention4d/engine/gpu_scene.hpp"
 
+#include "attention4d/engine/skinning.hpp"
+
 #include <algorithm>
 
 #include "attention4d/engine/command_runner.hpp"
@@ -65,6 +67,11 @@ ModelHandle GpuScene::add_model(std::shared_ptr<const SceneData> data) {
                                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     model->indices = create_device_buffer(runner_, data->indices.data(), data->indices.size() * sizeof(std::uint32_t),
                                           VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    if (!data->vertex_skins.empty()) {
+        model->vertex_skins = create_device_buffer(runner_, data->vertex_skins.data(), data->vertex_skins.size() * sizeof(VertexSkin),
+                                                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+        model->rest_pose = pose_model(*data, rest_locals(*data));
+    }
     model->first_texture = static_cast<std::uint32_t>(textures_.size());
     for (const TextureImage& texture : data->textures) {
         textures_.push_back(create_texture_rgba8(runner_, texture.rgba.data(), texture.width, texture.height));

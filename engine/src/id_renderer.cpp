@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include "attention4d/engine/barriers.hpp"
 #include "attention4d/engine/context.hpp"
@@ -11,13 +12,15 @@
 #include "attention4d/engine/gpu_profiler.hpp"
 #include "attention4d/engine/gpu_scene.hpp"
 #include "attention4d/engine/shader_module.hpp"
+#include "attention4d/engine/skinning.hpp"
 #include "id_pass.h"
 #include "id_pass_frag_spv.h"
+#include "id_pass_skinned_vert_spv.h"
 #include "id_pass_vert_spv.h"
 
 namespace a4d {
 
-static_assert(sizeof(gpu::DrawData) == 128, "DrawData must match its std430 layout in id_pass.h");
+static_assert(sizeof(gpu::DrawData) == 144, "DrawData must match its std430 layout in id_pass.h");
 static_assert(sizeof(gpu::IdPassPush) == 80);
 
 namespace {
@@ -111,12 +114,29 @@ void merge_runs(std::vector<ClusterRun>& runs) {
 // One draw: a run of consecutive clusters of a part, instanced over its visible instances.
 struct Batch {
     ModelHandle model;
+    bool skinned;  // drawn with the skinning pipeline
     std::uint32_t part;
     std::uint32_t first_cluster;
     std::uint32_t cluster_count;
     std::uint32_t first_draw;
     std::uint32_t instance_count;
     std::uint32_t texture_index;
+};
+
+// The joint matrices of every posed instance a submission draws, each pose's skin once.
+struct JointTable {
+    std::map<std::pair<const SkinPose*, int>, std::uint32_t> base;
+    std::vector<gpu::mat4> matrices;
+
+    std::uint32_t base_of(const SkinPose& pose, int skin) {
+        const auto key = std::make_pair(&pose, skin);
+        const auto found = base.find(key);
+        if (found != base.end()) return found->second;
+        const auto first = static_cast<std::uint32_t>(matrices.size());
+        for (const Eigen::Matrix4f& m : pose.joint_matrices[static_cast<std::size_t>(skin)]) matrices.push_back(to_gpu(m.cast<double>()));
+        base.emplace(key, first);
+        return first;
+    }
 };
 
 struct FrameDraws {
@@ -126,7 +146,7 @@ struct FrameDraws {
 };
 
 FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world,
-                         const DrawList& draws) {
+                         const DrawList& draws, JointTable& joints) {
     // One draw per run of visible clusters of each part, instanced over the part's visible
     // instances: a cluster is drawn when it is in view for any of them (conservative for instancing).
     FrameDraws frame;
@@ -145,11 +165,16 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                                                     : gpu::kNoTexture;
             const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
             visible_instances.clear();
+            // A skinned part is drawn with its instances' poses; its rest-pose clusters say nothing
+            // about where a pose puts them, so it is culled as a whole, by its posed bounds.
+            const bool skinned = part.skin >= 0 && model.vertex_skins.valid();
             for (const DrawInstance& instance : draws) {
                 if (instance.model != handle) continue;
                 const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
                 PartPlanes planes(clip_from_world * world_from_part);
-                if (view.cull && classify(planes, part.bounds) == BoxInView::outside) {
+                const SkinPose* pose = instance.pose ? instance.pose.get() : model.rest_pose.get();
+                const Eigen::AlignedBox3d& bounds = skinned ? pose->part_bounds[p] : part.bounds;
+                if (view.cull && classify(planes, bounds) == BoxInView::outside) {
                     ++stats.parts_culled;
                     continue;
                 }
@@ -168,6 +193,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                 d.texel_uv_origin = {page.uv_origin.x(), page.uv_origin.y()};
                 d.texel_uv_extent = {page.uv_extent.x(), page.uv_extent.y()};
                 d.flags = (page.per_triangle ? gpu::kDrawPerTriangleTexels : 0u) | (part.has_uv ? gpu::kDrawHasUv : 0u);
+                if (skinned) d.joint_base = joints.base_of(*pose, part.skin);
                 draw_data.push_back(d);
                 visible_instances.push_back(planes);
                 ++stats.parts_drawn;
@@ -177,7 +203,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
             const auto clusters = static_cast<std::uint32_t>(part.clusters.size());
             // A part of one cluster was already tested through the part's bounds.
             runs.clear();
-            if (view.cull && clusters > 1) {
+            if (view.cull && clusters > 1 && !skinned) {
                 const int top = static_cast<int>(part.cluster_levels.size()) - 1;
                 for (const PartPlanes& planes : visible_instances) {
                     collect_visible_clusters(part, planes, top, 0, runs, stats.cluster_tests);
@@ -190,7 +216,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
             for (const ClusterRun& run : runs) {
                 const Cluster& last = part.clusters[run.end - 1];
                 const std::uint64_t triangles = last.first_triangle + last.triangle_count - part.clusters[run.first].first_triangle;
-                frame.batches.push_back({handle, p, run.first, run.end - run.first, first_draw, instance_count, texture_index});
+                frame.batches.push_back({handle, skinned, p, run.first, run.end - run.first, first_draw, instance_count, texture_index});
                 stats.triangles_drawn += triangles * instance_count;
                 drawn += run.end - run.first;
             }
@@ -204,6 +230,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
 // What the command buffer has bound inside the pass, so views after the first re-bind nothing
 // they share: on a CPU driver each state change is work at execution time, per view.
 struct BoundState {
+    bool skinned = false;  // which pipeline is bound
     ModelHandle model = ~0u;
     std::uint32_t texture_index = gpu::kNoTexture;
     std::uint32_t first_triangle = 0;
@@ -223,8 +250,8 @@ void begin_pass_state(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipeline
 }
 
 // One view's draws inside an open rendering pass, into its window at (x, y).
-void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelineLayout layout, const GpuScene& scene,
-                       const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
+void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipeline rigid, VkPipeline skinned, VkPipelineLayout layout,
+                       const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
                        std::uint32_t first_draw_base, std::uint32_t x, std::uint32_t y, BoundState& bound, RenderStats& stats) {
     if (frame.batches.empty()) return;  // the window keeps its clear values
     VkViewport viewport{float(x), float(y), float(view.intrinsics.width), float(view.intrinsics.height), 0.0f, 1.0f};
@@ -236,10 +263,16 @@ void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelin
 
     for (const Batch& batch : frame.batches) {
         const GpuModel& model = scene.model(batch.model);
+        if (batch.skinned != bound.skinned) {
+            // Both pipelines share the layout: bound sets and push constants stay valid.
+            vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, batch.skinned ? skinned : rigid);
+            bound.skinned = batch.skinned;
+            bound.model = ~0u;  // the skinned pipeline reads a second vertex buffer
+        }
         if (batch.model != bound.model) {
-            const VkBuffer vertex_buffer = model.vertices.handle();
-            const VkDeviceSize zero = 0;
-            vk.vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_buffer, &zero);
+            const VkDeviceSize zero[2] = {0, 0};
+            const VkBuffer buffers[2] = {model.vertices.handle(), model.vertex_skins.valid() ? model.vertex_skins.handle() : VK_NULL_HANDLE};
+            vk.vkCmdBindVertexBuffers(cmd, 0, batch.skinned ? 2 : 1, buffers, zero);
             vk.vkCmdBindIndexBuffer(cmd, model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             bound.model = batch.model;
         }
@@ -270,8 +303,9 @@ void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelin
 IdRenderer::IdRenderer(Context& context, GpuScene& scene)
     : context_(context), scene_(scene), frame_sets_(context, kFrameDescriptorSets) {
     const auto& vk = context.vk();
-    const DescriptorBinding binding{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-    draw_layout_ = create_descriptor_set_layout(context, {&binding, 1}, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+    // Binding 0: the draws; binding 1: the joint matrices of posed skinned instances.
+    const DescriptorBinding bindings[2] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}};
+    draw_layout_ = create_descriptor_set_layout(context, {bindings, 2}, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                                                 "draws");
 
     const VkDescriptorSetLayout sets[2] = {draw_layout_, scene.texture_set_layout()};
@@ -283,33 +317,38 @@ IdRenderer::IdRenderer(Context& context, GpuScene& scene)
     pipeline_layout_info.pPushConstantRanges = &push;
     vk_check(vk.vkCreatePipelineLayout(context.device(), &pipeline_layout_info, nullptr, &pipeline_layout_),
              "vkCreatePipelineLayout (ID pass)");
-    create_pipeline();
+    pipeline_ = create_pipeline(false);
+    skinned_pipeline_ = create_pipeline(true);
 }
 
 IdRenderer::~IdRenderer() {
     const auto& vk = context_.vk();
     vk.vkDestroyPipeline(context_.device(), pipeline_, nullptr);
+    vk.vkDestroyPipeline(context_.device(), skinned_pipeline_, nullptr);
     vk.vkDestroyPipelineLayout(context_.device(), pipeline_layout_, nullptr);
     vk.vkDestroyDescriptorSetLayout(context_.device(), draw_layout_, nullptr);
 }
 
-void IdRenderer::create_pipeline() {
-    ShaderModule vertex(context_, id_pass_vert_spv);
+VkPipeline IdRenderer::create_pipeline(bool skinned) {
+    ShaderModule vertex(context_, skinned ? std::span<const std::uint32_t>(id_pass_skinned_vert_spv) : std::span<const std::uint32_t>(id_pass_vert_spv));
     ShaderModule fragment(context_, id_pass_frag_spv);
     VkPipelineShaderStageCreateInfo stages[2]{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vertex.handle(), "main", nullptr};
     stages[1] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fragment.handle(), "main", nullptr};
 
-    VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription attributes[3] = {
+    const VkVertexInputBindingDescription bindings[2] = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX},
+                                                         {1, sizeof(VertexSkin), VK_VERTEX_INPUT_RATE_VERTEX}};
+    const VkVertexInputAttributeDescription attributes[5] = {
         {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
         {1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
         {2, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(Vertex, color)},
+        {3, 1, VK_FORMAT_R16G16B16A16_UINT, offsetof(VertexSkin, joints)},
+        {4, 1, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(VertexSkin, weights)},
     };
     VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertex_input.vertexBindingDescriptionCount = 1;
-    vertex_input.pVertexBindingDescriptions = &binding;
-    vertex_input.vertexAttributeDescriptionCount = 3;
+    vertex_input.vertexBindingDescriptionCount = skinned ? 2 : 1;
+    vertex_input.pVertexBindingDescriptions = bindings;
+    vertex_input.vertexAttributeDescriptionCount = skinned ? 5 : 3;
     vertex_input.pVertexAttributeDescriptions = attributes;
 
     VkPipelineInputAssemblyStateCreateInfo input_assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -364,21 +403,16 @@ void IdRenderer::create_pipeline() {
     info.pColorBlendState = &blend_state;
     info.pDynamicState = &dynamic;
     info.layout = pipeline_layout_;
-    vk_check(context_.vk().vkCreateGraphicsPipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_),
-             "vkCreateGraphicsPipelines (ID pass)");
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    vk_check(context_.vk().vkCreateGraphicsPipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
+             skinned ? "vkCreateGraphicsPipelines (ID pass, skinned)" : "vkCreateGraphicsPipelines (ID pass)");
+    return pipeline;
 }
 
 void IdRenderer::begin_frame() {
     frame_sets_.reset();
     retired_draw_data_.clear();
     draw_data_used_ = 0;
-}
-
-VkDescriptorSet IdRenderer::allocate_draw_set(VkDeviceSize offset, VkDeviceSize range) {
-    // The arena's error says when a frame records more passes than it has sets (begin_frame resets it).
-    const VkDescriptorSet set = frame_sets_.allocate(draw_layout_);
-    DescriptorWriter(set).buffer(0, draw_data_.handle(), offset, range).update(context_);
-    return set;
 }
 
 std::array<Image*, 5> IdRenderer::attachment_images(IdTargets& targets, bool colour) {
@@ -445,23 +479,40 @@ void IdRenderer::check_view(const IdTargets& targets, const RenderView& view, st
     }
 }
 
-VkDescriptorSet IdRenderer::upload_draw_data(const std::vector<gpu::DrawData>& draw_data) {
-    // Per-frame draw data: append to the upload buffer (grow it when full).
-    const VkDeviceSize alignment = std::max<VkDeviceSize>(16, context_.properties().limits.minStorageBufferOffsetAlignment);
-    const VkDeviceSize bytes = std::max<VkDeviceSize>(sizeof(gpu::DrawData), draw_data.size() * sizeof(gpu::DrawData));
-    VkDeviceSize offset = (draw_data_used_ + alignment - 1) / alignment * alignment;
-    if (!draw_data_.valid() || offset + bytes > draw_data_.size()) {
-        if (draw_data_.valid()) retired_draw_data_.push_back(std::move(draw_data_));
-        const VkDeviceSize capacity = std::max<VkDeviceSize>(64 * 1024, (offset + bytes) * 2);
-        draw_data_ = Buffer(context_, capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
-        offset = 0;
-    }
-    if (!draw_data.empty()) {
-        std::memcpy(static_cast<char*>(draw_data_.mapped()) + offset, draw_data.data(), draw_data.size() * sizeof(gpu::DrawData));
-        draw_data_.flush();
-    }
+VkDeviceSize IdRenderer::frame_alignment() const {
+    return std::max<VkDeviceSize>(16, context_.properties().limits.minStorageBufferOffsetAlignment);
+}
+
+void IdRenderer::reserve_frame_data(VkDeviceSize bytes) {
+    // The frame's upload buffer grows when full; buffers it outgrows stay alive until the frame
+    // ends (recorded passes still read them).
+    if (draw_data_.valid() && draw_data_used_ + bytes <= draw_data_.size()) return;
+    if (draw_data_.valid()) retired_draw_data_.push_back(std::move(draw_data_));
+    draw_data_ = Buffer(context_, std::max<VkDeviceSize>(64 * 1024, bytes * 2), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+    draw_data_used_ = 0;
+}
+
+VkDeviceSize IdRenderer::append_frame_data(const void* data, VkDeviceSize bytes) {
+    const VkDeviceSize alignment = frame_alignment();
+    const VkDeviceSize offset = (draw_data_used_ + alignment - 1) / alignment * alignment;
+    if (data) std::memcpy(static_cast<char*>(draw_data_.mapped()) + offset, data, bytes);
     draw_data_used_ = offset + bytes;
-    return allocate_draw_set(offset, bytes);
+    return offset;
+}
+
+VkDescriptorSet IdRenderer::upload_draw_data(const std::vector<gpu::DrawData>& draw_data, const std::vector<gpu::mat4>& joints) {
+    const VkDeviceSize draw_bytes = std::max<VkDeviceSize>(sizeof(gpu::DrawData), draw_data.size() * sizeof(gpu::DrawData));
+    const VkDeviceSize joint_bytes = std::max<VkDeviceSize>(sizeof(gpu::mat4), joints.size() * sizeof(gpu::mat4));
+    reserve_frame_data(draw_bytes + joint_bytes + 2 * frame_alignment());
+    const VkDeviceSize draw_offset = append_frame_data(draw_data.empty() ? nullptr : draw_data.data(), draw_bytes);
+    const VkDeviceSize joint_offset = append_frame_data(joints.empty() ? nullptr : joints.data(), joint_bytes);
+    draw_data_.flush();
+    const VkDescriptorSet set = frame_sets_.allocate(draw_layout_);
+    DescriptorWriter(set)
+        .buffer(0, draw_data_.handle(), draw_offset, draw_bytes)
+        .buffer(1, draw_data_.handle(), joint_offset, joint_bytes)
+        .update(context_);
+    return set;
 }
 
 void IdRenderer::begin_rendering(VkCommandBuffer cmd, IdTargets& targets, bool colour, const VkRect2D& area) {
@@ -520,11 +571,12 @@ RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, st
     std::vector<gpu::DrawData> draw_data;
     std::vector<std::uint32_t> first_draw_base;
     std::uint32_t x0 = ~0u, y0 = ~0u, x1 = 0, y1 = 0;
+    JointTable joints;
     for (const PlacedView& placed : views) {
         check_view(targets, placed.view, placed.x, placed.y);
         clip_from_world.push_back(clip_from_camera(placed.view.intrinsics, placed.view.near) *
                                   placed.view.world_from_camera.inverse().matrix());
-        frames.push_back(collect_draws(scene_, placed.view, clip_from_world.back(), placed.draws ? *placed.draws : draws));
+        frames.push_back(collect_draws(scene_, placed.view, clip_from_world.back(), placed.draws ? *placed.draws : draws, joints));
         first_draw_base.push_back(static_cast<std::uint32_t>(draw_data.size()));
         draw_data.insert(draw_data.end(), frames.back().draw_data.begin(), frames.back().draw_data.end());
         x0 = std::min(x0, placed.x);
@@ -536,14 +588,14 @@ RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, st
     begin_targets(cmd, targets, colour);
     RenderStats total;
     if (!views.empty()) {
-        const VkDescriptorSet draw_set = upload_draw_data(draw_data);
+        const VkDescriptorSet draw_set = upload_draw_data(draw_data, joints.matrices);
         begin_rendering(cmd, targets, colour, {{std::int32_t(x0), std::int32_t(y0)}, {x1 - x0, y1 - y0}});
         BoundState bound;
         begin_pass_state(context_.vk(), cmd, pipeline_, pipeline_layout_, scene_, draw_set, bound);
         for (std::size_t v = 0; v < views.size(); ++v) {
             RenderStats stats = frames[v].stats;
-            record_view_draws(context_.vk(), cmd, pipeline_layout_, scene_, views[v].view, clip_from_world[v], frames[v],
-                              first_draw_base[v], views[v].x, views[v].y, bound, stats);
+            record_view_draws(context_.vk(), cmd, pipeline_, skinned_pipeline_, pipeline_layout_, scene_, views[v].view,
+                              clip_from_world[v], frames[v], first_draw_base[v], views[v].x, views[v].y, bound, stats);
             total.draw_calls += stats.draw_calls;
             total.parts_drawn += stats.parts_drawn;
             total.parts_culled += stats.parts_culled;

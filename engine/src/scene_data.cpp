@@ -104,6 +104,19 @@ std::uint32_t SceneData::source_triangle(std::uint32_t primitive_id) const {
     return slot < source_triangle_of_slot.size() ? source_triangle_of_slot[slot] : local;
 }
 
+void build_cluster_tree(Part& part) {
+    part.cluster_levels.clear();
+    std::size_t below = part.clusters.size();
+    while (below > 1) {
+        std::vector<Eigen::AlignedBox3d> level((below + kClusterFanout - 1) / kClusterFanout);
+        for (std::size_t i = 0; i < below; ++i) {
+            level[i / kClusterFanout].extend(part.cluster_levels.empty() ? part.clusters[i].bounds : part.cluster_levels.back()[i]);
+        }
+        below = level.size();
+        part.cluster_levels.push_back(std::move(level));
+    }
+}
+
 void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles) {
     cluster_triangles = std::max<std::uint32_t>(1, cluster_triangles);
     // Parts large enough to be split into clusters are sorted spatially first, so each cluster's
@@ -136,17 +149,7 @@ void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles) {
             part.bounds.extend(cluster.bounds);
             part.clusters.push_back(cluster);
         }
-        part.cluster_levels.clear();
-        std::size_t below = part.clusters.size();
-        while (below > 1) {
-            std::vector<Eigen::AlignedBox3d> level((below + kClusterFanout - 1) / kClusterFanout);
-            for (std::size_t i = 0; i < below; ++i) {
-                level[i / kClusterFanout].extend(part.cluster_levels.empty() ? part.clusters[i].bounds
-                                                                             : part.cluster_levels.back()[i]);
-            }
-            below = level.size();
-            part.cluster_levels.push_back(std::move(level));
-        }
+        build_cluster_tree(part);
     }
     if (triangles > std::numeric_limits<std::uint32_t>::max()) {
         throw Error(scene.source + ": more than 2^32 triangles in one model");

@@ -5,6 +5,7 @@
 
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/skinning.hpp"
 #include "id_pass.h"
 
 namespace a4d {
@@ -102,9 +103,11 @@ void GazeHitLookup::intersect(const GazeQuery& query, const DrawList& draws, std
     if (d == draws.size()) throw Error("gaze lookup: object id " + std::to_string(object) + " is not in the draw list");
     hit.draw = static_cast<std::uint32_t>(d);
     const SceneData& model = *renderer_.scene().model(draws[d].model).data;
+    // A skinned instance: the triangle where its pose put it, skinned as the vertex shader did.
+    const SkinPose* pose = draws[d].pose ? draws[d].pose.get() : renderer_.scene().model(draws[d].model).rest_pose.get();
     Eigen::Vector3d corners[3];
     const Part* part = nullptr;
-    if (!model.triangle(primitive, corners, &part)) throw Error("gaze lookup: the render named a triangle the model lacks");
+    if (!posed_triangle(model, pose, primitive, corners, &part)) throw Error("gaze lookup: the render named a triangle the model lacks");
 
     // Exact intersection with the triangle's plane (Möller–Trumbore, in the world frame). At a
     // silhouette pixel the ray may pass just outside the triangle; the barycentrics say so.

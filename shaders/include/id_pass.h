@@ -35,6 +35,10 @@ struct DrawData {
     uint flags;
     vec2 texel_uv_origin;    // the page's grid spans [origin, origin + extent] in UV (whole tiles)
     vec2 texel_uv_extent;
+    uint joint_base;         // skinned parts: this instance's first joint matrix in the Joints buffer
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
 
 struct IdPassPush {

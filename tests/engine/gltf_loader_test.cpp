@@ -11,6 +11,7 @@
 #include "attention4d/engine/camera.hpp"
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
+#include "attention4d/engine/skinning.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -161,7 +162,10 @@ TEST_P(RealModels, LoadAndRenderLikeEmbreeSeesThem) {
     A4D_REQUIRE_DATA(std::string("models/") + GetParam(), path);
     auto model = std::make_shared<SceneData>(load_gltf(path));
     ASSERT_GT(model->triangle_count, 0u);
-    const Eigen::AlignedBox3d box = model->bounds();
+    // Skinned models (CesiumMan, Fox) are drawn in their rest pose when the instance has none:
+    // the camera frames, and the oracle casts on, the same posed triangles.
+    const SceneData shown = model->skins.empty() ? *model : posed_copy(*model, *pose_model(*model, rest_locals(*model)));
+    const Eigen::AlignedBox3d box = shown.bounds();
     const Eigen::Vector3d centre = box.center();
     const double radius = 0.5 * box.diagonal().norm();
     const PinholeIntrinsics k{300, 300, 159.5, 119.5, 0, 320, 240};
@@ -179,7 +183,7 @@ TEST_P(RealModels, LoadAndRenderLikeEmbreeSeesThem) {
     const IdPatch image = renderer.render_full(view, {instance}, true);
 
     oracle::EmbreeScene embree;
-    embree.add(*model, Eigen::Isometry3d::Identity());
+    embree.add(shown, Eigen::Isometry3d::Identity());
     embree.commit();
     std::size_t covered = 0, agree = 0, both = 0;
     std::set<std::uint32_t> colours;

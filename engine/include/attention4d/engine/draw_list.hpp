@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -11,6 +12,8 @@
 #include "attention4d/engine/gpu_scene.hpp"
 
 namespace a4d {
+
+struct SkinPose;
 
 // Values of the R8_UINT category target. 0 means nothing was drawn; labels above `human` are
 // free for users (any category name maps to one of them).
@@ -21,6 +24,8 @@ struct DrawInstance {
     Eigen::Isometry3d world_from_model = Eigen::Isometry3d::Identity();
     std::uint32_t object_id = 0;  // any 32-bit value except 0xFFFFFFFF (the "nothing" marker)
     std::uint8_t category = static_cast<std::uint8_t>(Category::map);
+    // Skinned models: the pose to draw (skinning.hpp); null draws the rest pose.
+    std::shared_ptr<const SkinPose> pose;
 };
 
 using DrawList = std::vector<DrawInstance>;

@@ -17,6 +17,8 @@
 
 namespace a4d {
 
+struct SkinPose;
+
 class Context;
 class CommandRunner;
 
@@ -26,6 +28,8 @@ struct GpuModel {
     std::shared_ptr<const SceneData> data;
     Buffer vertices;
     Buffer indices;
+    Buffer vertex_skins;  // VertexSkin per vertex, when the model has skinned parts
+    std::shared_ptr<const SkinPose> rest_pose;  // drawn for instances that carry no pose
     std::uint32_t first_texture = 0;  // scene-wide index of the model's texture 0
 };
 

@@ -20,6 +20,7 @@
 
 namespace a4d::gpu {
 struct DrawData;  // shaders/include/id_pass.h
+struct mat4;      // shaders/include/shared_types.h
 }
 
 namespace a4d {
@@ -84,17 +85,23 @@ private:
     RenderStats record_batch(VkCommandBuffer cmd, IdTargets& targets, std::span<const PlacedView> views, const DrawList& draws,
                              GpuProfiler* profiler, const char* stage_name);
     void check_view(const IdTargets& targets, const RenderView& view, std::uint32_t x, std::uint32_t y) const;
-    // Copies this frame's draw data to the GPU and returns the descriptor set that reads it.
-    VkDescriptorSet upload_draw_data(const std::vector<gpu::DrawData>& draw_data);
+    // Copies this frame's draw data and joint matrices to the GPU and returns the descriptor set
+    // that reads them.
+    VkDescriptorSet upload_draw_data(const std::vector<gpu::DrawData>& draw_data, const std::vector<gpu::mat4>& joints);
+    // The frame's upload buffer: room for `bytes` more (plus alignment), then aligned appends
+    // (null data: leave the bytes as they are); append returns the offset.
+    void reserve_frame_data(VkDeviceSize bytes);
+    VkDeviceSize append_frame_data(const void* data, VkDeviceSize bytes);
+    VkDeviceSize frame_alignment() const;
     void begin_rendering(VkCommandBuffer cmd, IdTargets& targets, bool colour, const VkRect2D& area);
-    void create_pipeline();
-    VkDescriptorSet allocate_draw_set(VkDeviceSize offset, VkDeviceSize range);
+    VkPipeline create_pipeline(bool skinned);
 
     Context& context_;
     GpuScene& scene_;
     VkDescriptorSetLayout draw_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkPipeline skinned_pipeline_ = VK_NULL_HANDLE;
     DescriptorArena frame_sets_;  // draw-data sets of the current frame
     Buffer draw_data_;
     std::vector<Buffer> retired_draw_data_;  // outgrown this frame, still used by recorded passes

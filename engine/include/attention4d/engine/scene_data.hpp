@@ -66,6 +66,7 @@ struct Part {
     int material = -1;
     int node = -1;
     int mesh = -1;  // index into SceneData::mesh_names (-1: a generated part)
+    int skin = -1;  // index into SceneData::skins: the part deforms with that skin's joints
     std::uint32_t texel_page = 0;
     bool has_uv = false;
     Eigen::Matrix4d model_from_part = Eigen::Matrix4d::Identity();  // the node's world transform
@@ -84,7 +85,52 @@ inline constexpr std::uint32_t kDefaultClusterTriangles = 16;
 struct Node {
     std::string name;
     int parent = -1;
-    Eigen::Matrix4d model_from_node = Eigen::Matrix4d::Identity();
+    Eigen::Matrix4d model_from_node = Eigen::Matrix4d::Identity();  // in the rest pose
+    // The local transform, parent_from_node = T · R · S, which animations drive (glTF's TRS; a
+    // node given as a matrix keeps it in `local` and is not animated).
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+    bool has_matrix = false;
+    Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
+};
+
+// Per vertex of a skinned part: up to four joints (indices into its skin's joint list) and
+// their weights (summing to 1).
+struct VertexSkin {
+    std::uint16_t joints[4] = {0, 0, 0, 0};
+    float weights[4] = {0, 0, 0, 0};
+};
+static_assert(sizeof(VertexSkin) == 24);
+
+struct Skin {
+    std::string name;
+    std::vector<int> joints;                     // node indices
+    std::vector<Eigen::Matrix4d> inverse_bind;   // per joint: joint_from_model in the bind pose
+};
+
+// A glTF animation clip: keyframed node translations, rotations and scales.
+struct AnimationSampler {
+    enum class Interpolation { linear, step, cubic_spline };
+    Interpolation interpolation = Interpolation::linear;
+    std::vector<double> times;
+    // Per keyframe one value (xyz or quaternion xyzw); cubic splines store in-tangent, value,
+    // out-tangent for each keyframe.
+    std::vector<Eigen::Vector4d> values;
+};
+
+struct AnimationChannel {
+    enum class Path { translation, rotation, scale };
+    int node = -1;
+    Path path = Path::translation;
+    int sampler = -1;
+};
+
+struct Animation {
+    std::string name;
+    std::vector<AnimationSampler> samplers;
+    std::vector<AnimationChannel> channels;
+    double duration = 0;  // the last keyframe's time
 };
 
 struct SceneData {
@@ -96,6 +142,9 @@ struct SceneData {
     std::vector<TextureImage> textures;
     std::vector<Node> nodes;
     std::vector<std::string> mesh_names;  // of the glTF meshes, by index
+    std::vector<Skin> skins;
+    std::vector<VertexSkin> vertex_skins;  // parallel to `vertices` when any part is skinned, else empty
+    std::vector<Animation> animations;
     std::vector<TexelPage> texel_pages;
     std::uint32_t triangle_count = 0;
     std::uint32_t texel_count = 0;  // total over all pages
@@ -129,5 +178,8 @@ void assign_texel_pages(SceneData& scene, std::uint32_t default_page_size = 512,
 // Small clusters let a one-pixel gaze window draw few triangles; the renderer merges runs of
 // consecutive visible clusters into one draw, so a full view still costs a few draws per part.
 void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles = kDefaultClusterTriangles);
+
+// Rebuilds Part::cluster_levels from the clusters' bounds (after they change, as when posed).
+void build_cluster_tree(Part& part);
 
 }  // namespace a4d

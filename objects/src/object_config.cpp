@@ -92,8 +92,30 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
             if (tag.contains("object_from_tag")) mount.object_from_tag = pose_of(tag["object_from_tag"], at + ".object_from_tag");
             spec.tags.push_back(mount);
         }
+    } else if (source == "animation") {
+        check_keys(j, {"source", "clip", "world_from_object", "start_s", "speed", "loop"}, where);
+        spec.source = PoseSource::animation;
+        if (j.contains("clip")) {
+            if (j["clip"].is_number_integer()) {
+                spec.clip = std::to_string(j["clip"].get<int>());
+            } else {
+                spec.clip = string_of(j, "clip", where, true);
+            }
+        }
+        if (j.contains("world_from_object")) spec.world_from_object = pose_of(j["world_from_object"], where + ".world_from_object");
+        spec.start_s = number_of(j, "start_s", 0, where);
+        spec.speed = number_of(j, "speed", 1, where);
+        if (j.contains("loop")) {
+            if (!j["loop"].is_boolean()) throw Error(where + ": \"loop\" must be true or false");
+            spec.loop = j["loop"].get<bool>();
+        }
+    } else if (source == "joints") {
+        check_keys(j, {"source", "file", "object", "max_gap_s"}, where);
+        spec.source = PoseSource::joints;
+        spec.stream_file = (folder / string_of(j, "file", where, true)).string();
+        spec.stream_object = j.contains("object") ? string_of(j, "object", where, true) : name;
     } else {
-        throw Error(where + ": unknown pose source \"" + source + "\" (known: fixed, stream, apriltag)");
+        throw Error(where + ": unknown pose source \"" + source + "\" (known: fixed, stream, apriltag, animation, joints)");
     }
     return spec;
 }

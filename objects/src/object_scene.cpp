@@ -1,8 +1,12 @@
 #include "attention4d/objects/object_scene.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/skinning.hpp"
 #include "attention4d/objects/tag_pose.hpp"
 
 namespace a4d {
@@ -34,6 +38,34 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
             throw Error(spec.pose.stream_file + ": no pose of object '" + spec.pose.stream_object + "' (for object '" + spec.name + "')");
         }
         object.track = spec.pose.smoothing_s > 0 ? found->second.smoothed(spec.pose.smoothing_s) : found->second;
+        break;
+    }
+    case PoseSource::animation: {
+        if (object.data->animations.empty()) throw Error(spec.name + ": " + spec.model + " has no animation clips");
+        if (spec.pose.clip.empty()) break;
+        bool found = false;
+        for (std::size_t a = 0; a < object.data->animations.size(); ++a) {
+            if (object.data->animations[a].name == spec.pose.clip || std::to_string(a) == spec.pose.clip) {
+                object.clip = a;
+                found = true;
+                break;
+            }
+        }
+        if (!found) {
+            std::string known;
+            for (const Animation& a : object.data->animations) known += (known.empty() ? "" : ", ") + ("'" + a.name + "'");
+            throw Error(spec.name + ": " + spec.model + " has no clip '" + spec.pose.clip + "' (its clips: " + known + ")");
+        }
+        break;
+    }
+    case PoseSource::joints: {
+        auto streams = read_joint_stream(spec.pose.stream_file);
+        const auto found = streams.find(spec.pose.stream_object);
+        if (found == streams.end()) {
+            throw Error(spec.pose.stream_file + ": no body of object '" + spec.pose.stream_object + "' (for object '" + spec.name + "')");
+        }
+        object.joints = std::make_shared<JointTrack>(std::move(found->second), *object.data, camera_pose_at, spec.pose.max_gap_s,
+                                                     spec.pose.stream_file);
         break;
     }
     case PoseSource::apriltag:
@@ -78,9 +110,32 @@ void ObjectScene::smooth_tracks() {
 
 std::optional<Eigen::Isometry3d> ObjectScene::pose_at(const Object& object, double time) const {
     if (object.spec.visible && (time < object.spec.visible->first || time > object.spec.visible->second)) return std::nullopt;
-    if (object.spec.pose.source == PoseSource::fixed) return object.spec.pose.world_from_object;
+    switch (object.spec.pose.source) {
+    case PoseSource::fixed:
+    case PoseSource::animation:
+        return object.spec.pose.world_from_object;
+    case PoseSource::joints: {
+        const auto body = object.joints->at(time);
+        if (!body) return std::nullopt;
+        return body->world_from_object;
+    }
+    case PoseSource::stream:
+    case PoseSource::apriltag:
+        break;
+    }
     return object.track.at(time);
 }
+
+namespace {
+
+// The clip time of an animation source at a recording time.
+double clip_time(const PoseSourceSpec& pose, double duration, double time) {
+    const double t = (time - pose.start_s) * pose.speed;
+    if (!pose.loop || duration <= 0) return std::clamp(t, 0.0, duration);
+    return t - duration * std::floor(t / duration);
+}
+
+}  // namespace
 
 DrawList ObjectScene::draws_at(double time) const {
     DrawList draws{map_};
@@ -92,9 +147,29 @@ DrawList ObjectScene::draws_at(double time) const {
         instance.world_from_model = *pose;
         instance.object_id = object.object_id;
         instance.category = object.spec.category;
+        if (object.spec.pose.source == PoseSource::animation) {
+            const double duration = object.data->animations[object.clip].duration;
+            instance.pose = pose_model(*object.data, animated_locals(*object.data, object.clip, clip_time(object.spec.pose, duration, time)));
+        } else if (object.spec.pose.source == PoseSource::joints) {
+            instance.pose = pose_model(*object.data, object.joints->at(time)->locals);
+        }
         draws.push_back(instance);
     }
     return draws;
+}
+
+void ObjectScene::apply_aois(GazeHitLookup& lookup) const {
+    for (const Object& object : objects_) {
+        if (object.aois.empty()) continue;
+        const auto named = object.aois.find(object.spec.name);
+        if (named != object.aois.end()) {
+            lookup.set_aois(object.model, named->second);
+        } else if (object.aois.size() == 1) {
+            lookup.set_aois(object.model, object.aois.begin()->second);
+        } else {
+            throw Error(object.spec.aoi_file + ": has no entry for '" + object.spec.name + "' among several models");
+        }
+    }
 }
 
 const ObjectScene::Object* ObjectScene::find(std::uint32_t object_id) const {

@@ -13,6 +13,6 @@ target_link_libraries(object_scene_test PRIVATE attention4d::objects a4d_tag_boa
 gtest_discover_tests(object_scene_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(skinning_test skinning_test.cpp)
-target_link_libraries(skinning_test PRIVATE attention4d::gaze a4d_oracles a4d_test_support GTest::gtest_main)
+target_link_libraries(skinning_test PRIVATE attention4d::objects a4d_oracles a4d_test_support GTest::gtest_main)
 target_include_directories(skinning_test PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
 gtest_discover_tests(skinning_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,15 +1,20 @@
 // Skinned people: glTF skins and animation clips posed on the CPU, drawn by the GPU's skinning
-// vertex stage, and gaze hits on them — checked against Embree casting on the CPU-posed mesh.
+// vertex stage, and gaze hits on them — checked against Embree casting on the CPU-posed mesh;
+// people driven by objects.json (their own clip, or a joint stream).
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "attention4d/engine/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/objects/object_scene.hpp"
 #include "embree_scene.hpp"
 #include "id_pass.h"
 #include "test_support.hpp"
@@ -55,6 +60,9 @@ struct Clip {
 void PrintTo(const Clip& clip, std::ostream* out) { *out << clip.file << " clip " << clip.animation; }
 
 class SkinnedModels : public test::RenderingTest, public ::testing::WithParamInterface<Clip> {};
+using ObjectsInMotion = test::RenderingTest;
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 // The mean ratio of posed to bind-pose edge lengths: a rig bends a mesh, it does not tear it
 // (a wrong matrix order or a missing inverse bind matrix scatters the vertices).
@@ -163,6 +171,117 @@ INSTANTIATE_TEST_SUITE_P(SharedData, SkinnedModels, ::testing::Values(Clip{"Cesi
                          [](const ::testing::TestParamInfo<Clip>& info) {
                              return std::string(info.param.file).substr(0, std::string(info.param.file).find('.'));
                          });
+
+// A walking person from objects.json (CesiumMan's own clip, looped): each gaze sample at 100 Hz
+// is looked up with the person in that sample's pose, and hits the triangle Embree finds on the
+// mesh posed at that time.
+TEST_F(ObjectsInMotion, AnAnimatedPersonIsHitWhereItsPoseAtTheSampleTimePutsIt) {
+    A4D_REQUIRE_DATA("models/CesiumMan.glb", path);
+    const std::string folder = test::temporary_folder("animated_person");
+    write_text(folder + "/objects.json", R"({"objects": [{"name": "walker", "model": ")" + path + R"(", "category": "human",
+        "pose": {"source": "animation", "clip": 0, "world_from_object": [0, 0, 2.5, 0, 0, 0, 1], "speed": 1.0, "loop": true}}]})");
+    const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));
+    ObjectScene scene(*renderer_, map);
+    const std::uint32_t walker = scene.add(read_objects_file(folder + "/objects.json")[0]);
+    const ObjectScene::Object& object = *scene.find(walker);
+    const double duration = object.data->animations[0].duration;
+    const CalibratedCamera camera{{600, 600, 319.5, 239.5, 0, 640, 480}, {}};
+    const Pose eye = look_at({0.0, 0.9, 0.0}, {0.0, 0.8, 2.5}, {0, -1, 0});
+    GazeHitLookup lookup(*renderer_, camera);
+    std::vector<DrawList> scenes;
+    std::vector<GazeQuery> queries;
+    std::vector<double> times;
+    std::mt19937 rng(2);
+    std::uniform_int_distribution<std::uint32_t> triangle(0, object.data->triangle_count - 1);
+    for (int i = 0; i < 250; ++i) times.push_back(0.01 * i);
+    scenes.reserve(times.size());
+    for (double t : times) scenes.push_back(scene.draws_at(t));
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        // Aim at the middle of a triangle of the posed body (the gaze follows the person; a
+        // vertex or an edge would be shared by several triangles).
+        const DrawInstance& person = scenes[i].at(1);
+        Eigen::Vector3d corners[3];
+        ASSERT_TRUE(posed_triangle(*object.data, person.pose.get(), triangle(rng), corners));
+        const Eigen::Vector3d target = person.world_from_model * ((corners[0] + corners[1] + corners[2]) / 3);
+        queries.push_back({project(camera.intrinsics, eye.inverse() * target), true, true, eye, &scenes[i]});
+    }
+    const auto hits = lookup.lookup(queries, scenes[0]);
+    int on_person = 0, agree = 0;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        const DrawInstance& person = scenes[i].at(1);
+        // Its pose is the clip's at this time, wrapped (2.49 s is 0.49 s into a 2 s clip).
+        const auto expected = pose_model(*object.data, animated_locals(*object.data, 0, std::fmod(times[i], duration)));
+        ASSERT_EQ(expected->positions[0], person.pose->positions[0]) << "t = " << times[i];
+        if (hits[i].status != GazeStatus::hit || hits[i].object_id != walker) continue;
+        ++on_person;
+        EXPECT_EQ(hits[i].category, static_cast<std::uint8_t>(Category::human));
+        oracle::EmbreeScene embree;
+        embree.add(posed_copy(*object.data, *person.pose), person.world_from_model);
+        embree.commit();
+        const auto ray = embree.cast(eye.translation(), hits[i].ray);
+        agree += ray.hit && ray.primitive == hits[i].primitive && std::abs(ray.distance - hits[i].distance) < 1e-4 * ray.distance;
+    }
+    std::printf("walking person: %d of %zu gaze samples on it, %d the oracle's triangle and point\n", on_person, hits.size(), agree);
+    EXPECT_GT(on_person, 200);  // a triangle on the far side of the body is hidden: the gaze meets the near side
+    EXPECT_GE(agree, on_person * 99 / 100);
+}
+
+// A body from a joint stream: the root moves, one joint turns; between lines both interpolate,
+// unknown joint names are refused with the model's node names.
+TEST_F(ObjectsInMotion, AJointStreamDrivesASkinnedPerson) {
+    A4D_REQUIRE_DATA("models/CesiumMan.glb", path);
+    const std::string folder = test::temporary_folder("joint_stream");
+    auto model = std::make_shared<SceneData>(load_gltf(path));
+    const std::string joint = model->nodes[static_cast<std::size_t>(model->skins[0].joints[3])].name;
+    const Eigen::Quaterniond bent(Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitX()));
+    char lines[1024];
+    std::snprintf(lines, sizeof lines,
+                  "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {}}\n"
+                  "{\"t\": 2.0, \"object\": \"person\", \"root\": [1, 0, 2, 0, 0, 0, 1], \"joints\": {\"%s\": [%.17g, %.17g, %.17g, %.17g]}}\n",
+                  joint.c_str(), bent.x(), bent.y(), bent.z(), bent.w());
+    write_text(folder + "/body.jsonl", lines);
+    write_text(folder + "/objects.json", R"({"objects": [{"name": "person", "model": ")" + path + R"(", "category": "human",
+        "pose": {"source": "joints", "file": "body.jsonl", "max_gap_s": 2}}]})");
+    const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));
+    ObjectScene scene(*renderer_, map);
+    const std::uint32_t id = scene.add(read_objects_file(folder + "/objects.json")[0]);
+    EXPECT_EQ(scene.draws_at(0.5).size(), 1u) << "before the stream starts the person is absent";
+    const DrawList mid = scene.draws_at(1.5);
+    ASSERT_EQ(mid.size(), 2u);
+    EXPECT_EQ(mid[1].object_id, id);
+    EXPECT_NEAR((mid[1].world_from_model.translation() - Eigen::Vector3d(0.5, 0, 2)).norm(), 0, 1e-12);
+    // Halfway, the joint has turned halfway from its rest rotation.
+    const Node& node = model->nodes[static_cast<std::size_t>(model->skins[0].joints[3])];
+    std::vector<Eigen::Matrix4d> locals = rest_locals(*model);
+    Eigen::Matrix4d half = locals[static_cast<std::size_t>(model->skins[0].joints[3])];
+    half.topLeftCorner<3, 3>() = node.rotation.slerp(0.5, bent).toRotationMatrix() * node.scale.asDiagonal();
+    locals[static_cast<std::size_t>(model->skins[0].joints[3])] = half;
+    const auto expected = pose_model(*model, locals);
+    double worst = 0;
+    for (std::size_t v = 0; v < expected->positions.size(); ++v) worst = std::max(worst, double((expected->positions[v] - mid[1].pose->positions[v]).norm()));
+    EXPECT_LT(worst, 1e-6);
+    const auto rest = pose_model(*model, rest_locals(*model));
+    double moved = 0;
+    for (std::size_t v = 0; v < rest->positions.size(); ++v) moved = std::max(moved, double((rest->positions[v] - mid[1].pose->positions[v]).norm()));
+    EXPECT_GT(moved, 0.01) << "the turned joint moves part of the body";
+
+    write_text(folder + "/bad.jsonl", "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {\"Elbo\": [0, 0, 0, 1]}}\n");
+    auto samples = read_joint_stream(folder + "/bad.jsonl");
+    try {
+        JointTrack track(samples.at("person"), *model, {}, 1.0, folder + "/bad.jsonl");
+        FAIL() << "an unknown joint was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("joint 'Elbo' is not a node"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("'" + joint + "'"), std::string::npos) << e.what();
+    }
+    write_text(folder + "/bad.jsonl", "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {\"a\": [0, 0, 1]}}\n");
+    try {
+        read_joint_stream(folder + "/bad.jsonl");
+        FAIL() << "a three-number rotation was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("bad.jsonl:1: joint 'a' must be [qx, qy, qz, qw]"), std::string::npos) << e.what();
+    }
+}
 
 }  // namespace
 }  // namespace a4d

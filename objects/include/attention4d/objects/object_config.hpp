@@ -11,7 +11,11 @@
 //               "smoothing_s": 0.1, "max_gap_s": 0.5}},
 //     {"name": "robot", "model": "robot.glb", "category": "robot",
 //      "pose": {"source": "stream", "file": "robot_poses.jsonl", "object": "robot", "max_gap_s": 0.2}},
-//     {"name": "sign", "model": "sign.glb", "pose": {"source": "fixed", "world_from_object": [...]}}]}
+//     {"name": "sign", "model": "sign.glb", "pose": {"source": "fixed", "world_from_object": [...]}},
+//     {"name": "walker", "model": "CesiumMan.glb", "category": "human",
+//      "pose": {"source": "animation", "clip": "Walk", "world_from_object": [...], "start_s": 0, "speed": 1, "loop": true}},
+//     {"name": "person", "model": "person.glb", "category": "human",
+//      "pose": {"source": "joints", "file": "body.jsonl", "object": "person", "max_gap_s": 0.2}}]}
 //
 // Paths are relative to the objects file. Poses are TUM order: translation, then quaternion x y z w.
 #pragma once
@@ -26,7 +30,7 @@
 
 namespace a4d {
 
-enum class PoseSource { fixed, stream, apriltag };
+enum class PoseSource { fixed, stream, apriltag, animation, joints };
 
 struct TagMount {
     int id = 0;
@@ -35,9 +39,13 @@ struct TagMount {
 
 struct PoseSourceSpec {
     PoseSource source = PoseSource::fixed;
-    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // fixed
-    std::string stream_file;    // stream: the JSON-lines file
-    std::string stream_object;  // stream: the name its lines use (default: the object's name)
+    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // fixed, animation
+    std::string stream_file;    // stream, joints: the JSON-lines file
+    std::string stream_object;  // stream, joints: the name its lines use (default: the object's name)
+    std::string clip;           // animation: the glTF clip's name, or its index as a number; empty: the first
+    double start_s = 0;         // animation: recording time of the clip's time 0
+    double speed = 1;           // animation: clip seconds per recording second
+    bool loop = true;           // animation: repeat the clip (else hold its last pose)
     std::string family = "tag36h11";  // apriltag
     double tag_size = 0;              // apriltag: black square edge, metres
     std::vector<TagMount> tags;       // apriltag: the tags on the object (a board when several)

@@ -15,6 +15,8 @@
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/engine/lens_distortion.hpp"
 #include "attention4d/gaze/aoi_labels.hpp"
+#include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/objects/joint_stream.hpp"
 #include "attention4d/objects/object_config.hpp"
 #include "attention4d/objects/pose_stream.hpp"
 #include "attention4d/objects/pose_track.hpp"
@@ -32,6 +34,8 @@ public:
         std::shared_ptr<const SceneData> data;
         std::uint32_t object_id = 0;  // 32-bit: any number of objects
         PoseTrack track;
+        std::shared_ptr<JointTrack> joints;      // joints source
+        std::size_t clip = 0;                    // animation source
         std::map<std::string, AoiLabels> aois;  // from its AOI file, by model name
     };
 
@@ -39,7 +43,8 @@ public:
     ObjectScene(OffscreenRenderer& renderer, ModelHandle map);
 
     // Loads the object's model into the renderer and sets up its pose source: a fixed pose, a
-    // pose stream (camera-frame lines through `camera_pose_at`), or AprilTags (observe_frame).
+    // pose stream (camera-frame lines through `camera_pose_at`), AprilTags (observe_frame), the
+    // model's own animation clip, or a joint stream.
     // Returns its object id.
     std::uint32_t add(const ObjectSpec& spec, const CameraPoseAt& camera_pose_at = {});
 
@@ -52,8 +57,11 @@ public:
     // frames were observed).
     void smooth_tracks();
 
-    // Map and objects as they are at `time`.
+    // Map and objects as they are at `time` (skinned people in their pose of that time).
     DrawList draws_at(double time) const;
+    // Gives `lookup` the AOI definitions of every object that has them (the entry named after
+    // the object, else the file's only entry).
+    void apply_aois(GazeHitLookup& lookup) const;
     // One object's pose at `time`, or nullopt when it is absent then.
     std::optional<Eigen::Isometry3d> pose_at(const Object& object, double time) const;
 

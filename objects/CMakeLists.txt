@@ -3,6 +3,7 @@ a4d_module(objects
   SOURCES
     src/object_config.cpp
     src/joint_stream.cpp
+    src/json_fields.cpp
     src/object_scene.cpp
     src/pose_stream.cpp
     src/pose_track.cpp

@@ -9,13 +9,6 @@ namespace a4d {
 
 namespace {
 
-Eigen::Matrix4d trs(const Eigen::Vector3d& t, const Eigen::Quaterniond& r, const Eigen::Vector3d& s) {
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.topLeftCorner<3, 3>() = r.normalized().toRotationMatrix() * s.asDiagonal();
-    m.topRightCorner<3, 1>() = t;
-    return m;
-}
-
 // The sampler's value at `time`: keyframe index and blend, as glTF defines each interpolation.
 Eigen::Vector4d sample(const AnimationSampler& sampler, double time, bool rotation) {
     const std::size_t keys = sampler.times.size();
@@ -54,10 +47,17 @@ Eigen::Vector4d sample(const AnimationSampler& sampler, double time, bool rotati
 
 }  // namespace
 
+Eigen::Matrix4d compose_trs(const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation, const Eigen::Vector3d& scale) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = rotation.normalized().toRotationMatrix() * scale.asDiagonal();
+    m.topRightCorner<3, 1>() = translation;
+    return m;
+}
+
 std::vector<Eigen::Matrix4d> rest_locals(const SceneData& model) {
     std::vector<Eigen::Matrix4d> locals;
     locals.reserve(model.nodes.size());
-    for (const Node& node : model.nodes) locals.push_back(node.has_matrix ? node.local : trs(node.translation, node.rotation, node.scale));
+    for (const Node& node : model.nodes) locals.push_back(node.has_matrix ? node.local : compose_trs(node.translation, node.rotation, node.scale));
     return locals;
 }
 
@@ -87,7 +87,7 @@ std::vector<Eigen::Matrix4d> animated_locals(const SceneData& model, std::size_t
     }
     std::vector<Eigen::Matrix4d> locals = rest_locals(model);
     for (std::size_t n = 0; n < model.nodes.size(); ++n) {
-        if (!model.nodes[n].has_matrix) locals[n] = trs(t[n], r[n], s[n]);
+        if (!model.nodes[n].has_matrix) locals[n] = compose_trs(t[n], r[n], s[n]);
     }
     return locals;
 }

@@ -2,63 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-
-#include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/skinning.hpp"
+#include "json_fields.hpp"
 
 namespace a4d {
 
-namespace {
-
-Eigen::Quaterniond quaternion_of(const nlohmann::json& j, const std::string& where) {
-    if (!j.is_array() || j.size() != 4) throw Error(where + " must be [qx, qy, qz, qw]");
-    double v[4];
-    for (std::size_t i = 0; i < 4; ++i) {
-        if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) throw Error(where + " must hold 4 finite numbers");
-        v[i] = j[i].get<double>();
-    }
-    const Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);
-    if (std::abs(q.norm() - 1.0) > 1e-3) throw Error(where + ": quaternion of norm " + std::to_string(q.norm()) + ", not 1");
-    return q.normalized();
-}
-
-Eigen::Matrix4d trs(const Eigen::Vector3d& t, const Eigen::Quaterniond& r, const Eigen::Vector3d& s) {
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.topLeftCorner<3, 3>() = r.toRotationMatrix() * s.asDiagonal();
-    m.topRightCorner<3, 1>() = t;
-    return m;
-}
-
-}  // namespace
-
 std::map<std::string, std::vector<JointSample>> read_joint_stream(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the joint stream");
     std::map<std::string, std::vector<JointSample>> out;
-    std::string line;
-    for (std::size_t number = 1; std::getline(in, line); ++number) {
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        const std::string where = path + ":" + std::to_string(number);
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(line);
-        } catch (const nlohmann::json::parse_error& e) {
-            throw Error(where + ": not a JSON object (" + e.what() + ")");
-        }
-        if (!j.is_object()) throw Error(where + ": each line must be a JSON object");
+    json_fields::for_each_line(path, "joint stream", [&](const nlohmann::json& j, const std::string& where) {
         JointSample s;
         if (!j.contains("t") || !j["t"].is_number() || !std::isfinite(j["t"].get<double>())) throw Error(where + ": \"t\" is missing or not a number");
         s.time = j["t"].get<double>();
         if (!j.contains("object") || !j["object"].is_string()) throw Error(where + ": \"object\" is missing");
-        if (!j.contains("root") || !j["root"].is_array() || j["root"].size() != 7) throw Error(where + ": \"root\" must be [tx, ty, tz, qx, qy, qz, qw]");
-        for (std::size_t i = 0; i < 3; ++i) {
-            if (!j["root"][i].is_number()) throw Error(where + ": \"root\" must hold numbers");
-        }
-        s.root.translation() = Eigen::Vector3d(j["root"][0].get<double>(), j["root"][1].get<double>(), j["root"][2].get<double>());
-        s.root.linear() = quaternion_of(nlohmann::json::array({j["root"][3], j["root"][4], j["root"][5], j["root"][6]}), where + ": \"root\" rotation")
-                              .toRotationMatrix();
+        if (!j.contains("root")) throw Error(where + ": \"root\" must be [tx, ty, tz, qx, qy, qz, qw]");
+        s.root = json_fields::pose(j["root"], where + ": \"root\"");
         if (j.contains("frame")) {
             const std::string frame = j["frame"].is_string() ? j["frame"].get<std::string>() : "";
             if (frame != "world" && frame != "camera") throw Error(where + ": \"frame\" must be \"world\" or \"camera\"");
@@ -66,10 +25,12 @@ std::map<std::string, std::vector<JointSample>> read_joint_stream(const std::str
         }
         if (j.contains("joints")) {
             if (!j["joints"].is_object()) throw Error(where + ": \"joints\" must map joint names to [qx, qy, qz, qw]");
-            for (const auto& [name, rotation] : j["joints"].items()) s.rotations[name] = quaternion_of(rotation, where + ": joint '" + name + "'");
+            for (const auto& [name, rotation] : j["joints"].items()) {
+                s.rotations[name] = json_fields::quaternion(rotation, where + ": joint '" + name + "'");
+            }
         }
         out[j["object"].get<std::string>()].push_back(std::move(s));
-    }
+    });
     for (auto& [object, samples] : out) {
         std::stable_sort(samples.begin(), samples.end(), [](const JointSample& a, const JointSample& b) { return a.time < b.time; });
     }
@@ -120,7 +81,7 @@ std::optional<JointTrack::Body> JointTrack::at(double time) const {
     body.locals.resize(model_.nodes.size());
     for (std::size_t n = 0; n < model_.nodes.size(); ++n) {
         const Node& node = model_.nodes[n];
-        body.locals[n] = node.has_matrix ? node.local : trs(node.translation, rotation[n], node.scale);
+        body.locals[n] = node.has_matrix ? node.local : compose_trs(node.translation, rotation[n], node.scale);
     }
     return body;
 }

@@ -9,25 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "json_fields.hpp"
 
 namespace a4d {
 
 namespace {
-
-Eigen::Isometry3d pose_of(const nlohmann::json& j, const std::string& where) {
-    if (!j.is_array() || j.size() != 7) throw Error(where + " must be [tx, ty, tz, qx, qy, qz, qw]");
-    double v[7];
-    for (std::size_t i = 0; i < 7; ++i) {
-        if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) throw Error(where + " must hold 7 finite numbers");
-        v[i] = j[i].get<double>();
-    }
-    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-    if (std::abs(q.norm() - 1.0) > 1e-3) throw Error(where + ": its quaternion has norm " + std::to_string(q.norm()) + ", not 1");
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = q.normalized().toRotationMatrix();
-    pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-    return pose;
-}
 
 double number_of(const nlohmann::json& j, const char* key, double fallback, const std::string& where) {
     if (!j.contains(key)) return fallback;
@@ -66,7 +52,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
         check_keys(j, {"source", "world_from_object"}, where);
         spec.source = PoseSource::fixed;
         if (!j.contains("world_from_object")) throw Error(where + ": a fixed pose needs \"world_from_object\"");
-        spec.world_from_object = pose_of(j["world_from_object"], where + ".world_from_object");
+        spec.world_from_object = json_fields::pose(j["world_from_object"], where + ".world_from_object");
     } else if (source == "stream") {
         check_keys(j, {"source", "file", "object", "max_gap_s", "smoothing_s"}, where);
         spec.source = PoseSource::stream;
@@ -89,7 +75,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
             TagMount mount;
             mount.id = tag["id"].get<int>();
             if (!ids.insert(mount.id).second) throw Error(at + ": tag " + std::to_string(mount.id) + " is listed twice");
-            if (tag.contains("object_from_tag")) mount.object_from_tag = pose_of(tag["object_from_tag"], at + ".object_from_tag");
+            if (tag.contains("object_from_tag")) mount.object_from_tag = json_fields::pose(tag["object_from_tag"], at + ".object_from_tag");
             spec.tags.push_back(mount);
         }
     } else if (source == "animation") {
@@ -102,7 +88,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
                 spec.clip = string_of(j, "clip", where, true);
             }
         }
-        if (j.contains("world_from_object")) spec.world_from_object = pose_of(j["world_from_object"], where + ".world_from_object");
+        if (j.contains("world_from_object")) spec.world_from_object = json_fields::pose(j["world_from_object"], where + ".world_from_object");
         spec.start_s = number_of(j, "start_s", 0, where);
         spec.speed = number_of(j, "speed", 1, where);
         if (j.contains("loop")) {

@@ -1,29 +1,17 @@
 #include "attention4d/objects/pose_stream.hpp"
 
 #include <cmath>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "json_fields.hpp"
 
 namespace a4d {
 
 std::vector<PoseStreamSample> read_pose_stream(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the pose stream");
     std::vector<PoseStreamSample> samples;
-    std::string line;
-    for (std::size_t number = 1; std::getline(in, line); ++number) {
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        const std::string where = path + ":" + std::to_string(number);
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(line);
-        } catch (const nlohmann::json::parse_error& e) {
-            throw Error(where + ": not a JSON object (" + e.what() + ")");
-        }
-        if (!j.is_object()) throw Error(where + ": each line must be a JSON object");
+    json_fields::for_each_line(path, "pose stream", [&](const nlohmann::json& j, const std::string& where) {
         PoseStreamSample s;
         if (!j.contains("t") || !j["t"].is_number() || !std::isfinite(j["t"].get<double>())) {
             throw Error(where + ": \"t\" (seconds) is missing or not a finite number");
@@ -33,21 +21,8 @@ std::vector<PoseStreamSample> read_pose_stream(const std::string& path) {
             throw Error(where + ": \"object\" (the object's name) is missing");
         }
         s.object = j["object"].get<std::string>();
-        if (!j.contains("pose") || !j["pose"].is_array() || j["pose"].size() != 7) {
-            throw Error(where + ": \"pose\" must be [tx, ty, tz, qx, qy, qz, qw]");
-        }
-        double v[7];
-        for (int i = 0; i < 7; ++i) {
-            if (!j["pose"][static_cast<std::size_t>(i)].is_number()) throw Error(where + ": \"pose\" must hold 7 numbers");
-            v[i] = j["pose"][static_cast<std::size_t>(i)].get<double>();
-            if (!std::isfinite(v[i])) throw Error(where + ": \"pose\" holds a non-finite number");
-        }
-        const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-        if (std::abs(q.norm() - 1.0) > 1e-3) {
-            throw Error(where + ": the pose's quaternion has norm " + std::to_string(q.norm()) + ", not 1");
-        }
-        s.pose.linear() = q.normalized().toRotationMatrix();
-        s.pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+        if (!j.contains("pose")) throw Error(where + ": \"pose\" must be [tx, ty, tz, qx, qy, qz, qw]");
+        s.pose = json_fields::pose(j["pose"], where + ": \"pose\"");
         if (j.contains("frame")) {
             const std::string frame = j["frame"].is_string() ? j["frame"].get<std::string>() : "";
             if (frame != "world" && frame != "camera") throw Error(where + ": \"frame\" must be \"world\" or \"camera\"");
@@ -60,7 +35,7 @@ std::vector<PoseStreamSample> read_pose_stream(const std::string& path) {
             s.confidence = j["confidence"].get<double>();
         }
         samples.push_back(std::move(s));
-    }
+    });
     return samples;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,5 +55,11 @@ std::optional<std::string> data_dir();
 
 // A fresh, empty temporary folder for one test.
 std::string temporary_folder(const std::string& name);
+
+// Writes `text` to a file (test inputs: JSON, JSON lines).
+void write_text_file(const std::string& path, const std::string& text);
+
+// The message of the a4d::Error that `f` throws; "" when it throws none.
+std::string error_message(const std::function<void()>& f);
 
 }  // namespace a4d::test

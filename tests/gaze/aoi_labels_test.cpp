@@ -25,26 +25,13 @@ using AoiHits = test::RenderingTest;
 
 const CalibratedCamera kPinhole{{800, 800, 639.5, 359.5, 0, 1280, 720}, {}};
 
-void write_text(const std::string& path, const std::string& text) {
-    std::ofstream(path) << text;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 // The demo room written to a .glb and loaded back (so it has glTF mesh names), labelled by node
 // and by mesh; hits are checked against the furniture's boxes in the world.
 TEST_F(AoiHits, NodeAndMeshNamesLabelTheHits) {
     const std::string folder = test::temporary_folder("aoi_room");
     write_glb(make_demo_room(), folder + "/room.glb");
     auto room = std::make_shared<SceneData>(load_gltf(folder + "/room.glb"));
-    write_text(folder + "/aoi.json", R"({"models": [{"model": "map", "default": "room",
+    test::write_text_file(folder + "/aoi.json", R"({"models": [{"model": "map", "default": "room",
         "nodes": {"table": "furniture", "shelf": "furniture"}, "meshes": {"cups": "cups", "poster": "poster"}}]})");
     const auto aois = read_aoi_file(folder + "/aoi.json");
     ASSERT_EQ(aois.count("map"), 1u);
@@ -96,7 +83,7 @@ TEST_F(AoiHits, LabelTexturesFollowTheUvs) {
     labels(cv::Rect(64, 0, 64, 64)).setTo(cv::Scalar(255, 0, 0));          // blue right half
     labels(cv::Rect(16, 16, 16, 16)).setTo(cv::Scalar(128, 128, 128));     // an unlisted colour
     ASSERT_TRUE(cv::imwrite(folder + "/labels.png", labels));
-    write_text(folder + "/aoi.json", R"({"models": [{"model": "board", "nodes": {"group": "board"},
+    test::write_text_file(folder + "/aoi.json", R"({"models": [{"model": "board", "nodes": {"group": "board"},
         "label_textures": [{"image": "labels.png", "labels": {"#ff0000": "left", "#0000ff": "right"}}]}]})");
     const auto aois = read_aoi_file(folder + "/aoi.json");
 
@@ -130,11 +117,11 @@ TEST_F(AoiHits, LabelTexturesFollowTheUvs) {
 TEST(AoiFiles, MalformedFilesAndUnknownNamesAreRefusedWithTheReason) {
     const std::string folder = test::temporary_folder("aoi_errors");
     auto read_error = [&](const std::string& text) {
-        write_text(folder + "/aoi.json", text);
-        return error_of([&] { read_aoi_file(folder + "/aoi.json"); });
+        test::write_text_file(folder + "/aoi.json", text);
+        return test::error_message([&] { read_aoi_file(folder + "/aoi.json"); });
     };
     const std::string file = folder + "/aoi.json";
-    EXPECT_NE(error_of([&] { read_aoi_file(folder + "/missing.json"); }).find("missing.json: cannot open"), std::string::npos);
+    EXPECT_NE(test::error_message([&] { read_aoi_file(folder + "/missing.json"); }).find("missing.json: cannot open"), std::string::npos);
     EXPECT_NE(read_error("{").find(file + ": not valid JSON"), std::string::npos);
     EXPECT_NE(read_error(R"({"aois": []})").find("\"models\""), std::string::npos);
     EXPECT_NE(read_error(R"({"models": [{"nodes": {}}]})").find("models[0] needs \"model\""), std::string::npos);
@@ -153,7 +140,7 @@ TEST(AoiFiles, MalformedFilesAndUnknownNamesAreRefusedWithTheReason) {
                   .find("neither"),
               std::string::npos);
     // A grey-level label texture reads.
-    write_text(file, R"({"models": [{"model": "a", "label_textures": [{"image": "grey.png", "labels": {"7": "seven"}}]}]})");
+    test::write_text_file(file, R"({"models": [{"model": "a", "label_textures": [{"image": "grey.png", "labels": {"7": "seven"}}]}]})");
     const auto ok = read_aoi_file(file);
     EXPECT_EQ(ok.at("a").textures.at(0).value_at({0.3, 0.9}), 7u);
     EXPECT_EQ(ok.at("a").textures.at(0).labels.at(7), "seven");
@@ -161,7 +148,7 @@ TEST(AoiFiles, MalformedFilesAndUnknownNamesAreRefusedWithTheReason) {
     // A typo in a node name is caught against the model, with the names it has.
     AoiLabels labels;
     labels.nodes["tabel"] = "furniture";
-    const std::string message = error_of([&] { labels.check_against(make_demo_room(), "aoi.json"); });
+    const std::string message = test::error_message([&] { labels.check_against(make_demo_room(), "aoi.json"); });
     EXPECT_NE(message.find("node 'tabel'"), std::string::npos) << message;
     EXPECT_NE(message.find("'table'"), std::string::npos) << message;
 }

@@ -28,17 +28,6 @@ Eigen::Isometry3d translation(double x, double y, double z) {
     return pose;
 }
 
-void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 TEST(PoseTracks, InterpolateInsideNeverAcrossGapsNeverBeyond) {
     PoseTrack track(0.25);
     // A turn about y and a straight line, sampled at 10 Hz, added out of order, then a gap.
@@ -86,7 +75,7 @@ TEST(PoseTracks, SmoothingRemovesJitterButNotMotion) {
 
 TEST(PoseStreams, WorldAndCameraFrameLinesBecomeWorldTracks) {
     const std::string folder = test::temporary_folder("pose_stream");
-    write_text(folder + "/poses.jsonl",
+    test::write_text_file(folder + "/poses.jsonl",
                "{\"t\": 0.0, \"object\": \"mug\", \"pose\": [1, 0, 2, 0, 0, 0, 1]}\n"
                "\n"
                "{\"t\": 0.1, \"object\": \"mug\", \"pose\": [1.1, 0, 2, 0, 0, 0, 1], \"frame\": \"world\", \"confidence\": 0.5}\n"
@@ -106,15 +95,15 @@ TEST(PoseStreams, WorldAndCameraFrameLinesBecomeWorldTracks) {
     EXPECT_NEAR(tracks.tracks.at("mug").at(0.05)->translation().x(), 1.05, 1e-12);
 
     auto line_error = [&](const std::string& line) {
-        write_text(folder + "/bad.jsonl", "{\"t\": 0, \"object\": \"a\", \"pose\": [0, 0, 0, 0, 0, 0, 1]}\n" + line + "\n");
-        return error_of([&] { read_pose_stream(folder + "/bad.jsonl"); });
+        test::write_text_file(folder + "/bad.jsonl", "{\"t\": 0, \"object\": \"a\", \"pose\": [0, 0, 0, 0, 0, 0, 1]}\n" + line + "\n");
+        return test::error_message([&] { read_pose_stream(folder + "/bad.jsonl"); });
     };
     const std::string at = folder + "/bad.jsonl:2: ";
     EXPECT_EQ(line_error("{oops").find(at + "not a JSON object"), 0u);
     EXPECT_EQ(line_error(R"({"object": "a", "pose": [0,0,0,0,0,0,1]})").find(at + "\"t\""), 0u);
     EXPECT_EQ(line_error(R"({"t": 1, "pose": [0,0,0,0,0,0,1]})").find(at + "\"object\""), 0u);
     EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0]})").find(at + "\"pose\" must be"), 0u);
-    EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,2]})").find(at + "the pose's quaternion has norm 2"), 0u);
+    EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,2]})").find(at + "\"pose\": its quaternion has norm 2"), 0u);
     EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,1], "frame": "map"})").find(at + "\"frame\""), 0u);
     EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,1], "confidence": 3})").find(at + "\"confidence\""), 0u);
 }
@@ -122,7 +111,7 @@ TEST(PoseStreams, WorldAndCameraFrameLinesBecomeWorldTracks) {
 TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
     const std::string folder = test::temporary_folder("objects_file");
     write_glb(make_cube(0.1, true), folder + "/cube.glb");
-    write_text(folder + "/objects.json", R"({"objects": [
+    test::write_text_file(folder + "/objects.json", R"({"objects": [
         {"name": "box", "model": "cube.glb", "pose": {"source": "fixed", "world_from_object": [1, 2, 3, 0, 0, 0, 1]}},
         {"name": "bot", "model": "cube.glb", "category": "robot", "visible": [1, 2],
          "pose": {"source": "stream", "file": "bot.jsonl", "max_gap_s": 0.2}},
@@ -142,8 +131,8 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
     EXPECT_NEAR(specs[2].pose.tags[1].object_from_tag.translation().x(), 0.1, 1e-15);
 
     auto file_error = [&](const std::string& objects) {
-        write_text(folder + "/bad.json", "{\"objects\": [" + objects + "]}");
-        return error_of([&] { read_objects_file(folder + "/bad.json"); });
+        test::write_text_file(folder + "/bad.json", "{\"objects\": [" + objects + "]}");
+        return test::error_message([&] { read_objects_file(folder + "/bad.json"); });
     };
     const std::string fixed = R"("pose": {"source": "fixed", "world_from_object": [0, 0, 0, 0, 0, 0, 1]})";
     EXPECT_NE(file_error(R"({"model": "cube.glb", )" + fixed + "}").find("\"name\" is missing"), std::string::npos);
@@ -178,7 +167,7 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
         tags += std::string(tags.empty() ? "" : ", ") + "{\"id\": " + std::to_string(id) + ", \"object_from_tag\": [" +
                 std::to_string(t.x()) + ", " + std::to_string(t.y()) + ", " + std::to_string(t.z()) + ", 0, 0, 0, 1]}";
     }
-    write_text(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "tag_size": )" +
+    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "tag_size": )" +
                                              std::to_string(board.layout.tag_size) + ", \"tags\": [" + tags + "]}}]}");
     const auto specs = read_objects_file(folder + "/objects.json");
     const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));  // a speck of map far away
@@ -231,8 +220,8 @@ TEST_F(ObjectsInTheScene, GazeOnAMovingObjectUsesItsPoseAtTheSampleTime) {
         lines += "{\"t\": " + std::to_string(0.1 * frame) + ", \"object\": \"cube\", \"pose\": [" + std::to_string(c.x()) + ", " +
                  std::to_string(c.y()) + ", " + std::to_string(c.z()) + ", 0, 0, 0, 1]}\n";
     }
-    write_text(folder + "/cube.jsonl", lines);
-    write_text(folder + "/objects.json", R"({"objects": [{"name": "cube", "model": "cube.glb", "category": "toy", "visible": [0.0, 0.8],
+    test::write_text_file(folder + "/cube.jsonl", lines);
+    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "cube", "model": "cube.glb", "category": "toy", "visible": [0.0, 0.8],
         "pose": {"source": "stream", "file": "cube.jsonl", "max_gap_s": 0.15}}]})");
     // The map: a wall 3 m ahead, behind the cube (the map's frame is the world's).
     auto wall = std::make_shared<SceneData>(make_textured_quad(3.0, 64));

@@ -62,8 +62,6 @@ void PrintTo(const Clip& clip, std::ostream* out) { *out << clip.file << " clip 
 class SkinnedModels : public test::RenderingTest, public ::testing::WithParamInterface<Clip> {};
 using ObjectsInMotion = test::RenderingTest;
 
-void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
 // The mean ratio of posed to bind-pose edge lengths: a rig bends a mesh, it does not tear it
 // (a wrong matrix order or a missing inverse bind matrix scatters the vertices).
 double mean_edge_ratio(const SceneData& model, const SkinPose& pose) {
@@ -178,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(SharedData, SkinnedModels, ::testing::Values(Clip{"Cesi
 TEST_F(ObjectsInMotion, AnAnimatedPersonIsHitWhereItsPoseAtTheSampleTimePutsIt) {
     A4D_REQUIRE_DATA("models/CesiumMan.glb", path);
     const std::string folder = test::temporary_folder("animated_person");
-    write_text(folder + "/objects.json", R"({"objects": [{"name": "walker", "model": ")" + path + R"(", "category": "human",
+    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "walker", "model": ")" + path + R"(", "category": "human",
         "pose": {"source": "animation", "clip": 0, "world_from_object": [0, 0, 2.5, 0, 0, 0, 1], "speed": 1.0, "loop": true}}]})");
     const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));
     ObjectScene scene(*renderer_, map);
@@ -239,8 +237,8 @@ TEST_F(ObjectsInMotion, AJointStreamDrivesASkinnedPerson) {
                   "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {}}\n"
                   "{\"t\": 2.0, \"object\": \"person\", \"root\": [1, 0, 2, 0, 0, 0, 1], \"joints\": {\"%s\": [%.17g, %.17g, %.17g, %.17g]}}\n",
                   joint.c_str(), bent.x(), bent.y(), bent.z(), bent.w());
-    write_text(folder + "/body.jsonl", lines);
-    write_text(folder + "/objects.json", R"({"objects": [{"name": "person", "model": ")" + path + R"(", "category": "human",
+    test::write_text_file(folder + "/body.jsonl", lines);
+    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "person", "model": ")" + path + R"(", "category": "human",
         "pose": {"source": "joints", "file": "body.jsonl", "max_gap_s": 2}}]})");
     const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));
     ObjectScene scene(*renderer_, map);
@@ -265,7 +263,7 @@ TEST_F(ObjectsInMotion, AJointStreamDrivesASkinnedPerson) {
     for (std::size_t v = 0; v < rest->positions.size(); ++v) moved = std::max(moved, double((rest->positions[v] - mid[1].pose->positions[v]).norm()));
     EXPECT_GT(moved, 0.01) << "the turned joint moves part of the body";
 
-    write_text(folder + "/bad.jsonl", "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {\"Elbo\": [0, 0, 0, 1]}}\n");
+    test::write_text_file(folder + "/bad.jsonl", "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {\"Elbo\": [0, 0, 0, 1]}}\n");
     auto samples = read_joint_stream(folder + "/bad.jsonl");
     try {
         JointTrack track(samples.at("person"), *model, {}, 1.0, folder + "/bad.jsonl");
@@ -274,7 +272,7 @@ TEST_F(ObjectsInMotion, AJointStreamDrivesASkinnedPerson) {
         EXPECT_NE(std::string(e.what()).find("joint 'Elbo' is not a node"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("'" + joint + "'"), std::string::npos) << e.what();
     }
-    write_text(folder + "/bad.jsonl", "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {\"a\": [0, 0, 1]}}\n");
+    test::write_text_file(folder + "/bad.jsonl", "{\"t\": 1.0, \"object\": \"person\", \"root\": [0, 0, 2, 0, 0, 0, 1], \"joints\": {\"a\": [0, 0, 1]}}\n");
     try {
         read_joint_stream(folder + "/bad.jsonl");
         FAIL() << "a three-number rotation was accepted";

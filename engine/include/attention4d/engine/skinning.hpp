@@ -13,6 +13,9 @@
 
 namespace a4d {
 
+// parent_from_node = T · R · S, glTF's composition of a node's translation, rotation and scale.
+Eigen::Matrix4d compose_trs(const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation, const Eigen::Vector3d& scale);
+
 // Each node's parent_from_node in the rest pose.
 std::vector<Eigen::Matrix4d> rest_locals(const SceneData& model);
 

@@ -10,5 +10,6 @@ void add_render_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_tags_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
 
 }  // namespace a4d::app

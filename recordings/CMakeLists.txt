@@ -2,7 +2,10 @@
 # for a4d::Error only, and localization for the sensor sample types it converts into.
 a4d_module(recordings
   SOURCES
+    src/csv_rows.cpp
+    src/gaze_readers.cpp
     src/gzip_lines.cpp
+    src/recording_folder.cpp
     src/imu_readers.cpp
     src/tum_trajectory.cpp
   PUBLIC attention4d::localization attention4d::engine

@@ -117,6 +117,38 @@ TEST(Cli, TagsPrintsEveryTagWithItsPose) {
     EXPECT_NE(bad.output.find("distortion must be 4, 5 or 8"), std::string::npos) << bad.output;
 }
 
+// `a4d inspect` on the real Tobii and Pupil data: the keys a user scripts against, with the counts.
+TEST(Cli, InspectSaysWhatARecordingHolds) {
+    A4D_REQUIRE_DATA("tobii-g3-real", tobii);
+    A4D_REQUIRE_DATA("pupil-cloud-export", pupil);
+    CliRun r = run_a4d("inspect '" + tobii + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json j = json_of(r.output, '{', '}');
+    EXPECT_EQ(j["format"], "tobii_g3");
+    EXPECT_EQ(j["gaze_samples"], 6547);
+    EXPECT_EQ(j["valid_gaze_samples"], 6135);
+    EXPECT_EQ(j["imu_samples"], 7476);
+    EXPECT_EQ(j["frames"], 0);  // this folder has no video
+    EXPECT_NEAR(j["duration_s"].get<double>(), 65.5786, 1e-3);
+    EXPECT_FALSE(j["camera"]["calibrated"].get<bool>());
+    EXPECT_FALSE(j["warnings"].empty());
+    r = run_a4d("inspect '" + pupil + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    j = json_of(r.output, '{', '}');
+    EXPECT_EQ(j["format"], "pupil_cloud");
+    EXPECT_EQ(j["frames"], 3617);
+    EXPECT_EQ(j["gaze_samples"], 23958);
+    EXPECT_EQ(j["valid_gaze_samples"], 19490);
+    EXPECT_EQ(j["imu_samples"], 0);
+    EXPECT_NEAR(j["duration_s"].get<double>(), 121.747, 1e-9);
+    EXPECT_EQ(j["camera"]["model"], "opencv_rational_8");
+    r = run_a4d("inspect /nonexistent");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.output.find("a4d: error: /nonexistent: not a folder"), std::string::npos) << r.output;
+    r = run_a4d("inspect '" + tobii + "'");
+    EXPECT_NE(r.output.find("6547: 6135 valid (788 from one eye only), 412 empty"), std::string::npos) << r.output;
+}
+
 TEST(Cli, BenchRenderReportsItsRecords) {
     const CliRun r = run_a4d("bench render --json --quick --iterations 1");
     ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -1,0 +1,113 @@
+#include "attention4d/recordings/gaze_readers.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "attention4d/engine/error.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
+#include "attention4d/recordings/gzip_lines.hpp"
+
+namespace a4d {
+
+namespace {
+
+[[noreturn]] void fail(const GzipLines& lines, const std::string& problem) {
+    throw Error(lines.path() + ":" + std::to_string(lines.line_number()) + ": " + problem);
+}
+
+double pupil_of(const nlohmann::json& eye) {
+    if (!eye.is_object() || !eye.contains("pupildiameter") || !eye["pupildiameter"].is_number()) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
+    return eye["pupildiameter"].get<double>();
+}
+
+bool eye_present(const nlohmann::json& data, const char* eye) {
+    return data.contains(eye) && data[eye].is_object() && !data[eye].empty();
+}
+
+}  // namespace
+
+GazeReadStatistics read_tobii_gaze(const std::string& path, std::uint32_t width, std::uint32_t height, const GazeCallback& callback) {
+    if (width == 0 || height == 0) throw Error(path + ": the scene video size is needed to place Tobii gaze2d in pixels");
+    GzipLines lines(path);
+    GazeReadStatistics stats;
+    std::string line;
+    while (lines.next(line)) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        ++stats.lines;
+        const nlohmann::json entry = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+        if (entry.is_discarded()) {
+            if (lines.last_line_unterminated()) {
+                stats.truncated_last_line = true;
+                break;
+            }
+            fail(lines, "not a JSON object");
+        }
+        if (!entry.is_object() || !entry.contains("timestamp") || !entry["timestamp"].is_number() ||
+            !std::isfinite(entry["timestamp"].get<double>())) {
+            fail(lines, "no numeric \"timestamp\"");
+        }
+        if (entry.value("type", std::string()) != "gaze") {
+            ++stats.other_lines;
+            continue;
+        }
+        if (!entry.contains("data") || !entry["data"].is_object()) fail(lines, "\"data\" is not an object");
+        const nlohmann::json& data = entry["data"];
+        GazeSample sample;
+        sample.time = entry["timestamp"].get<double>();
+        sample.source_line = lines.line_number();
+        if (data.contains("gaze2d")) {
+            const nlohmann::json& g = data["gaze2d"];
+            if (!g.is_array() || g.size() != 2 || !g[0].is_number() || !g[1].is_number()) fail(lines, "\"gaze2d\" is not [x, y]");
+            // Normalized (0, 0) is the image's top-left corner; pixel centres sit half a pixel in.
+            sample.pixel = {g[0].get<double>() * width - 0.5, g[1].get<double>() * height - 0.5};
+            sample.valid = sample.pixel.allFinite();
+            const bool left = eye_present(data, "eyeleft"), right = eye_present(data, "eyeright");
+            sample.one_eye = left != right;
+            sample.pupil_left_mm = left ? pupil_of(data["eyeleft"]) : sample.pupil_left_mm;
+            sample.pupil_right_mm = right ? pupil_of(data["eyeright"]) : sample.pupil_right_mm;
+        }
+        ++stats.samples;
+        if (sample.valid) {
+            ++stats.valid;
+            stats.one_eye += sample.one_eye;
+        } else {
+            ++stats.empty;
+        }
+        callback(sample);
+    }
+    return stats;
+}
+
+GazeReadStatistics read_pupil_gaze(const std::string& path, std::int64_t start_time_ns, const GazeCallback& callback) {
+    CsvRows rows(path);
+    const std::size_t time = rows.column("timestamp [ns]"), x = rows.column("gaze x [px]"), y = rows.column("gaze y [px]");
+    const std::size_t worn = rows.column("worn", /*required=*/false), blink = rows.column("blink id", /*required=*/false);
+    GazeReadStatistics stats;
+    std::vector<std::string> fields;
+    while (rows.next(fields)) {
+        ++stats.lines;
+        GazeSample sample;
+        sample.source_line = rows.line_number();
+        sample.time = double(rows.integer(fields, time) - start_time_ns) * 1e-9;
+        sample.pixel = {rows.number(fields, x), rows.number(fields, y)};
+        const bool is_worn = worn == CsvRows::kMissing || fields[worn].empty() || rows.number(fields, worn) > 0.5;
+        const bool in_blink = blink != CsvRows::kMissing && !fields[blink].empty();
+        sample.valid = is_worn && !in_blink && sample.pixel.allFinite();
+        ++stats.samples;
+        if (sample.valid) {
+            ++stats.valid;
+        } else {
+            ++stats.empty;
+        }
+        callback(sample);
+    }
+    return stats;
+}
+
+}  // namespace a4d

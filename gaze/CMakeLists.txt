@@ -4,6 +4,7 @@ a4d_module(gaze
     src/aoi_labels.cpp
     src/attention_export.cpp
     src/attention_texture.cpp
+    src/fixation_filter.cpp
     src/foveal_attention.cpp
     src/gaze_hit.cpp
   PUBLIC attention4d::engine Eigen3::Eigen

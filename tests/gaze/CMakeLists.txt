@@ -21,3 +21,7 @@ target_compile_definitions(attention_export_test PRIVATE A4D_NODE="${A4D_NODE}"
   A4D_GLTF_VALIDATOR_MODULES="${A4D_GLTF_VALIDATOR_MODULES}"
   A4D_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/tests/tools/validate_gltf.js")
 gtest_discover_tests(attention_export_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(fixation_filter_test fixation_filter_test.cpp)
+target_link_libraries(fixation_filter_test PRIVATE attention4d::gaze attention4d::recordings a4d_test_support GTest::gtest_main)
+gtest_discover_tests(fixation_filter_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -2,6 +2,7 @@
 a4d_module(gaze
   SOURCES
     src/aoi_labels.cpp
+    src/aoi_metrics.cpp
     src/attention_export.cpp
     src/attention_texture.cpp
     src/fixation_filter.cpp

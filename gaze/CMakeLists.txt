@@ -8,6 +8,7 @@ a4d_module(gaze
     src/fixation_filter.cpp
     src/foveal_attention.cpp
     src/gaze_hit.cpp
+    src/gaze_hits_writer.cpp
   PUBLIC attention4d::engine Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc TIFF::TIFF)
 target_include_directories(attention4d_gaze PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)

@@ -1,0 +1,43 @@
+// gaze_hits.csv: one row for every input gaze sample, streamed as samples are answered (an hour
+// at 200 Hz is 720,000 rows; none is held back). Units are in the header names:
+//   time_s, gaze_x_px, gaze_y_px      the sample (pixel in the distorted scene image; empty when invalid)
+//   status                            hit, miss, invalid_gaze, no_pose, outside_image
+//   pose_source                       what gave the camera pose at the sample's time (e.g. tracked, imu, none)
+//   object_id, object, category, aoi  what was hit (empty unless hit)
+//   part, primitive, source_triangle, texel   the triangle (model numbering, glTF file order) and ID texel
+//   world_x_m … world_z_m, model_x_m … model_z_m, distance_m   the exact hit point
+// Rows are whole lines written and flushed in order, so a run that stops leaves a valid file.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "attention4d/gaze/gaze_hit.hpp"
+
+namespace a4d {
+
+class GazeHitsWriter {
+public:
+    // Names an object id and a category value (the objects file's names); empty: the number.
+    using Namer = std::function<std::string(std::uint32_t)>;
+
+    // Throws a4d::Error naming the file when it cannot be created.
+    GazeHitsWriter(const std::string& path, Namer object_name = {}, Namer category_name = {});
+
+    // One row. Throws a4d::Error naming the file when the disk refuses the write.
+    void write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source);
+    void flush();
+
+    std::uint64_t rows() const { return rows_; }
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+    std::ofstream out_;
+    Namer object_name_, category_name_;
+    std::uint64_t rows_ = 0;
+};
+
+}  // namespace a4d

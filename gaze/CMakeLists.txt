@@ -6,6 +6,7 @@ a4d_module(gaze
     src/attention_export.cpp
     src/attention_texture.cpp
     src/fixation_filter.cpp
+    src/event_tables.cpp
     src/foveal_attention.cpp
     src/gaze_hit.cpp
     src/gaze_hits_writer.cpp

@@ -27,7 +27,7 @@ target_link_libraries(fixation_filter_test PRIVATE attention4d::gaze attention4d
 gtest_discover_tests(fixation_filter_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(aoi_metrics_test aoi_metrics_test.cpp)
-target_link_libraries(aoi_metrics_test PRIVATE attention4d::gaze GTest::gtest_main)
+target_link_libraries(aoi_metrics_test PRIVATE attention4d::gaze attention4d::recordings a4d_test_support GTest::gtest_main)
 gtest_discover_tests(aoi_metrics_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(gaze_hits_writer_test gaze_hits_writer_test.cpp)

@@ -1,10 +1,14 @@
 // AOI metrics on a hand-made session whose every figure is worked out in the comments.
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
 #include "attention4d/engine/error.hpp"
 #include "attention4d/gaze/aoi_metrics.hpp"
+#include "attention4d/gaze/event_tables.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
+#include "test_support.hpp"
 
 namespace a4d {
 namespace {
@@ -107,6 +111,49 @@ TEST(AoiMetrics, AFixationTakesTheTargetMostOfItsSamplesHit) {
     EXPECT_TRUE(std::isnan(row(rows, 3, "*").time_to_first_fixation_s));
     EXPECT_NEAR(row(rows, 3, "*").percent_time_seen, 6.0, 1e-9);
     EXPECT_THROW(aoi_metrics(s.fixations, targets, s.samples, s.durations, 0.0, 0.0), Error);
+}
+
+// The tables as files: one row per fixation and per AOI, the figures above in milliseconds.
+TEST(AoiMetrics, AreWrittenAsTablesWithUnitsInTheHeader) {
+    const Session s = make_session();
+    const auto targets = fixation_targets(s.fixations, s.samples);
+    const std::string folder = test::temporary_folder("event_tables");
+    std::vector<Eigen::Vector3d> points(targets.size(), Eigen::Vector3d(1.5, 0.25, 3));
+    points[2] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    auto name = [](std::uint32_t id) { return id == 1 ? std::string("wall") : std::string("cup"); };
+    write_fixations_csv(folder + "/fixations.csv", s.fixations, targets, points, name);
+    write_aoi_metrics_csv(folder + "/aoi_metrics.csv", aoi_metrics(s.fixations, targets, s.samples, s.durations, 0.0, 2.0), name);
+    CsvRows fixations(folder + "/fixations.csv");
+    std::vector<std::string> f;
+    int count = 0;
+    while (fixations.next(f)) {
+        ++count;
+        EXPECT_EQ(f.size(), 15u);
+        if (count == 1) {
+            EXPECT_EQ(f[fixations.column("object")], "wall");
+            EXPECT_EQ(f[fixations.column("aoi")], "poster");
+            EXPECT_NEAR(fixations.number(f, fixations.column("duration_ms")), 300, 1e-9);
+            EXPECT_EQ(fixations.number(f, fixations.column("point_x_m")), 1.5);
+        }
+        if (count == 3) EXPECT_TRUE(f[fixations.column("point_x_m")].empty());
+    }
+    EXPECT_EQ(count, 5);
+    CsvRows metrics(folder + "/aoi_metrics.csv");
+    std::vector<std::string> m;
+    bool poster = false;
+    while (metrics.next(m)) {
+        EXPECT_EQ(m.size(), 12u);
+        if (m[metrics.column("aoi")] != "poster") continue;
+        poster = true;
+        EXPECT_EQ(m[metrics.column("object")], "wall");
+        EXPECT_NEAR(metrics.number(m, metrics.column("time_to_first_fixation_ms")), 100, 1e-9);
+        EXPECT_NEAR(metrics.number(m, metrics.column("total_fixation_duration_ms")), 700, 1e-9);
+        EXPECT_EQ(metrics.integer(m, metrics.column("revisits")), 1);
+        EXPECT_NEAR(metrics.number(m, metrics.column("percent_time_seen")), 35, 1e-9);
+    }
+    EXPECT_TRUE(poster);
+    EXPECT_NE(test::error_message([&] { write_aoi_metrics_csv("/nonexistent/aoi_metrics.csv", {}, name); }).find("/nonexistent/aoi_metrics.csv"),
+              std::string::npos);
 }
 
 }  // namespace

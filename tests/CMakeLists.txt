@@ -3,6 +3,7 @@ add_subdirectory(localization)
 add_subdirectory(gaze)
 add_subdirectory(objects)
 add_subdirectory(recordings)
+add_subdirectory(apps)
 
 # The installed CMake package works for an application outside this tree.
 add_test(NAME InstalledPackage.FindPackageAndRender

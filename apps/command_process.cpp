@@ -1,0 +1,43 @@
+#include <atomic>
+#include <csignal>
+#include <memory>
+
+#include "attention4d/engine/camera.hpp"
+#include "commands.hpp"
+#include "process_pipeline.hpp"
+
+namespace a4d::app {
+
+namespace {
+
+std::atomic<bool> interrupted{false};
+
+// Ctrl-C: the pipeline stops reading, writes what it has, and summary.json says so.
+void on_interrupt(int) { interrupted.store(true); }
+
+}  // namespace
+
+void add_process_command(CLI::App& app) {
+    auto o = std::make_shared<ProcessOptions>();
+    auto pose = std::make_shared<std::string>();
+    auto* command = app.add_subcommand("process", "The main job: a recording and a map in; gaze hits, trajectory, fixations, AOI metrics and attention out");
+    command->add_option("--recording", o->recording, "Tobii Pro Glasses 3 folder or Pupil Cloud export")->required();
+    command->add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room")->required();
+    command->add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
+    command->add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format)");
+    command->add_option("--initial-pose", *pose, "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\"")->required();
+    command->add_option("--out", o->out, "output folder")->required();
+    command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
+    command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
+    command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
+    command->add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
+    command->add_flag("--quiet", o->quiet, "print nothing but errors");
+    command->callback([o, pose] {
+        o->initial_pose = parse_pose(*pose);
+        o->stop = &interrupted;
+        std::signal(SIGINT, on_interrupt);
+        run_process(*o);
+    });
+}
+
+}  // namespace a4d::app

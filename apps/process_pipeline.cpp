@@ -1,0 +1,323 @@
+#include "process_pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "attention4d/engine/chrome_trace.hpp"
+#include "attention4d/engine/context.hpp"
+#include "attention4d/engine/error.hpp"
+#include "attention4d/engine/gltf_writer.hpp"
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/gaze/aoi_metrics.hpp"
+#include "attention4d/gaze/attention_export.hpp"
+#include "attention4d/gaze/event_tables.hpp"
+#include "attention4d/gaze/fixation_filter.hpp"
+#include "attention4d/gaze/foveal_attention.hpp"
+#include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/gaze/gaze_hits_writer.hpp"
+#include "attention4d/localization/live_frame.hpp"
+#include "attention4d/localization/nid_tracker.hpp"
+#include "attention4d/objects/object_scene.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
+#include "attention4d/recordings/gaze_readers.hpp"
+#include "attention4d/recordings/recording_folder.hpp"
+#include "attention4d/recordings/tum_trajectory.hpp"
+#include "scene_loading.hpp"
+
+namespace fs = std::filesystem;
+
+namespace a4d::app {
+
+namespace {
+
+// The frame times of a Pupil export (world_timestamps.csv), seconds on the recording's clock.
+std::vector<double> pupil_frame_times(const RecordingFolder& r) {
+    std::vector<double> times;
+    if (r.frame_times_file.empty()) return times;
+    CsvRows rows(r.frame_times_file);
+    const std::size_t column = rows.column("timestamp [ns]");
+    std::vector<std::string> fields;
+    while (rows.next(fields)) times.push_back(double(rows.integer(fields, column) - r.start_time_ns) * 1e-9);
+    return times;
+}
+
+// The tracker's camera: the calibrated one undistorted and scaled to `width` pixels across.
+PinholeIntrinsics tracking_intrinsics(const CalibratedCamera& camera, std::uint32_t width) {
+    const PinholeIntrinsics& k = camera.intrinsics;
+    const double s = std::min(1.0, double(width) / k.width);
+    const auto w = static_cast<std::uint32_t>(std::lround(k.width * s)), h = static_cast<std::uint32_t>(std::lround(k.height * s));
+    // Pixel centres at integers: c' = (c + 0.5) · s − 0.5.
+    return {k.fx * s, k.fy * s, (k.cx + 0.5) * s - 0.5, (k.cy + 0.5) * s - 0.5, 0, w, h};
+}
+
+// The camera pose at a gaze sample's time: interpolated between the two tracked frames around
+// it when they are close enough; exactly a frame's when the sample falls on one.
+struct PoseLookup {
+    const Trajectory& tracked;
+    double max_gap;
+    std::optional<Eigen::Isometry3d> at(double t) const {
+        if (tracked.empty() || t < tracked.front().time || t > tracked.back().time) return std::nullopt;
+        const auto after = std::lower_bound(tracked.begin(), tracked.end(), t, [](const StampedPose& p, double x) { return p.time < x; });
+        if (after->time == t) return after->pose;
+        const auto before = std::prev(after);
+        if (after->time - before->time > max_gap) return std::nullopt;
+        Eigen::Isometry3d pose;
+        if (!interpolate_pose(Trajectory{*before, *after}, t, pose)) return std::nullopt;
+        return pose;
+    }
+};
+
+void progress(const ProcessOptions& o, const char* stage, std::uint64_t done, std::uint64_t total, double elapsed_s) {
+    if (o.quiet) return;
+    const double rate = elapsed_s > 0 ? done / elapsed_s : 0;
+    const double eta = rate > 0 && total > done ? (total - done) / rate : 0;
+    std::printf("%s: %llu/%llu (%.1f/s, ETA %.0f s)\n", stage, static_cast<unsigned long long>(done),
+                static_cast<unsigned long long>(total), rate, eta);
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+ProcessSummary run_process(const ProcessOptions& o) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    auto stopped = [&] { return o.stop && o.stop->load(); };
+    ChromeTrace trace;
+    ProcessSummary summary;
+    fs::create_directories(o.out);
+
+    const RecordingFolder recording = open_recording(o.recording);
+    if (recording.video_file.empty()) throw Error(o.recording + ": no scene video: nothing to track the head with");
+    if (!o.initial_pose) throw Error("--initial-pose is needed (the camera's pose in the map at the first frame)");
+    std::shared_ptr<const SceneData> map;
+    {
+        TraceScope span(&trace, "load map");
+        map = load_map(o.map);
+    }
+    auto context = Context::create();
+    OffscreenRenderer renderer(*context);
+    renderer.set_trace(&trace);
+    const ModelHandle map_model = renderer.add_model(map);
+    ObjectScene scene(renderer, map_model);
+    std::map<std::uint32_t, std::string> names{{0, "map"}};
+    if (!o.objects.empty()) {
+        for (const ObjectSpec& spec : read_objects_file(o.objects)) names[scene.add(spec)] = spec.name;
+    }
+    const auto object_name = [&](std::uint32_t id) {
+        const auto found = names.find(id);
+        return found == names.end() ? std::to_string(id) : found->second;
+    };
+
+    // Frames → tracked camera poses.
+    const PinholeIntrinsics tracking = tracking_intrinsics(recording.camera, o.tracking_width);
+    LiveFrameUndistorter undistorter(recording.camera, tracking);
+    DrawInstance map_instance;
+    map_instance.model = map_model;
+    NidTracker tracker(*context, renderer, {map_instance}, tracking);
+    cv::VideoCapture video(recording.video_file, cv::CAP_FFMPEG);
+    if (!video.isOpened()) throw Error(recording.video_file + ": cannot open the scene video (FFmpeg)");
+    const std::vector<double> pupil_times = recording.format == RecordingFormat::pupil_cloud ? pupil_frame_times(recording) : std::vector<double>{};
+    const auto frame_total = static_cast<std::uint64_t>(std::max(0.0, video.get(cv::CAP_PROP_FRAME_COUNT)));
+    Trajectory tracked;
+    std::ofstream tracking_csv(o.out + "/tracking.csv");
+    if (!tracking_csv) throw Error(o.out + "/tracking.csv: cannot create");
+    tracking_csv << "frame,time_s,status,recovered,new_key_frame,final_nid,overlap,iterations,evaluations\n";
+    Pose before = *o.initial_pose, previous = *o.initial_pose;
+    bool have_previous = false, have_two = false;
+    cv::Mat frame;
+    const auto frames_start = std::chrono::steady_clock::now();
+    while (!stopped() && video.read(frame)) {
+        TraceScope span(&trace, "frame");
+        const std::uint64_t index = summary.frames++;
+        double time = video.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
+        if (!pupil_times.empty()) {
+            if (index >= pupil_times.size()) throw Error(recording.frame_times_file + ": fewer rows than the video has frames");
+            time = pupil_times[index];
+        }
+        const GreyImage grey = undistorter.undistort(frame.data, static_cast<std::uint32_t>(frame.cols), static_cast<std::uint32_t>(frame.rows),
+                                                     frame.channels(), frame.step[0]);
+        // Constant velocity from the last two tracked frames; the given pose at the start.
+        const Pose guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
+        const TrackingResult result = tracker.track(grey, time, guess);
+        tracking_csv << index << ',' << time << ',' << (result.status == TrackingStatus::tracked ? "tracked" : "lost") << ','
+                     << result.recovered << ',' << result.new_key_frame << ',' << result.quality.final_nid << ',' << result.quality.overlap
+                     << ',' << result.quality.iterations << ',' << result.evaluations << '\n';
+        if (result.status == TrackingStatus::tracked) {
+            ++summary.tracked_frames;
+            tracked.push_back({time, result.world_from_camera});
+            before = have_previous ? previous : result.world_from_camera;
+            previous = result.world_from_camera;
+            have_two = have_previous;
+            have_previous = true;
+        } else {
+            have_two = false;  // after a loss the velocity is unknown
+        }
+        if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
+    }
+    tracking_csv.flush();
+    if (!tracking_csv) throw Error(o.out + "/tracking.csv: could not write");
+    write_tum(tracked, o.out + "/trajectory.tum");
+
+    // Gaze samples → hits, attention, rows.
+    const PoseLookup poses{tracked, o.max_pose_gap_s};
+    GazeHitLookup lookup(renderer, recording.camera);
+    scene.apply_aois(lookup);
+    if (!o.map_aoi.empty()) {
+        const auto definitions = read_aoi_file(o.map_aoi);
+        const auto named = definitions.find("map");
+        if (named == definitions.end() && definitions.size() != 1) throw Error(o.map_aoi + ": no entry for model \"map\"");
+        lookup.set_aois(map_model, named != definitions.end() ? named->second : definitions.begin()->second);
+    }
+    FovealWeighting weighting;
+    weighting.sigma_deg = o.foveal_sigma_deg;
+    FovealSplatter splatter(renderer, weighting);
+    AttentionAccumulator attention;
+    GazeHitsWriter rows(o.out + "/gaze_hits.csv", object_name, [](std::uint32_t c) {
+        switch (c) {
+        case 1: return std::string("map");
+        case 2: return std::string("object");
+        case 3: return std::string("human");
+        default: return std::to_string(c);
+        }
+    });
+    std::vector<FixationInput> fixation_inputs;
+    std::vector<Target> sample_targets;
+    std::vector<Eigen::Vector3d> sample_points;
+    std::vector<double> sample_times;
+    std::map<std::string, std::uint64_t> statuses;
+    std::vector<GazeSample> batch;
+    const auto gaze_start = std::chrono::steady_clock::now();
+    auto flush = [&] {
+        if (batch.empty()) return;
+        TraceScope span(&trace, "gaze batch");
+        std::vector<DrawList> scenes(batch.size());
+        std::vector<GazeQuery> queries(batch.size());
+        std::vector<std::string> sources(batch.size());
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            const double t = batch[i].time;
+            const auto pose = poses.at(t);
+            queries[i].pixel = batch[i].pixel;
+            queries[i].valid_gaze = batch[i].valid;
+            queries[i].has_pose = pose.has_value();
+            if (pose) queries[i].world_from_camera = *pose;
+            sources[i] = pose ? "tracked" : "none";
+            scenes[i] = scene.draws_at(t);
+            queries[i].draws = &scenes[i];
+        }
+        const std::vector<GazeHit> hits = lookup.lookup(queries, scenes.front());
+        std::vector<double> durations(batch.size());
+        for (std::size_t i = 0; i < batch.size(); ++i) durations[i] = i + 1 < batch.size() ? batch[i + 1].time - batch[i].time : 0.0;
+        // The last sample's duration: the typical interval (the next batch starts after it).
+        if (batch.size() > 1) durations.back() = durations[batch.size() - 2];
+        splatter.accumulate(queries, hits, durations, scenes.front(), attention);
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            rows.write(batch[i].time, queries[i], hits[i], sources[i]);
+            ++statuses[to_string(hits[i].status)];
+            const bool usable = hits[i].status == GazeStatus::hit || hits[i].status == GazeStatus::miss;
+            fixation_inputs.push_back({batch[i].time, usable, hits[i].ray});  // world frame: head motion compensated
+            sample_targets.push_back({hits[i].status == GazeStatus::hit, hits[i].object_id, hits[i].aoi});
+            sample_points.push_back(hits[i].world_point);
+            sample_times.push_back(durations[i]);
+        }
+        summary.rows = rows.rows();
+        batch.clear();
+    };
+    const GazeCallback collect = [&](const GazeSample& s) {
+        if (stopped()) return;
+        GazeSample shifted = s;
+        shifted.time += o.clock_offset_s;
+        batch.push_back(shifted);
+        ++summary.gaze_samples;
+        if (batch.size() == 2048) {
+            flush();
+            progress(o, "gaze", summary.gaze_samples, 0, seconds_since(gaze_start));
+        }
+    };
+    if (recording.format == RecordingFormat::tobii_g3) {
+        read_tobii_gaze(recording.gaze_file, recording.camera.intrinsics.width, recording.camera.intrinsics.height, collect);
+    } else {
+        read_pupil_gaze(recording.gaze_file, recording.start_time_ns, collect);
+    }
+    flush();
+    rows.flush();
+    summary.interrupted = stopped();
+
+    // Fixations (world frame) and the tables.
+    IvtSettings ivt;
+    ivt.threshold_deg_s = o.ivt_threshold_deg_s;
+    const IvtResult fixations = detect_fixations(fixation_inputs, ivt);
+    const std::vector<Target> targets = fixation_targets(fixations, sample_targets);
+    std::vector<Eigen::Vector3d> mean_points;
+    for (const Fixation& f : fixations.fixations) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        int n = 0;
+        for (std::size_t k = f.first; k <= f.last; ++k)
+            if (sample_targets[k].hit) sum += sample_points[k], ++n;
+        mean_points.push_back(n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Constant(std::nan("")));
+    }
+    write_fixations_csv(o.out + "/fixations.csv", fixations, targets, mean_points, object_name);
+    const double duration = recording.duration_s.value_or(fixation_inputs.empty() ? 1.0 : fixation_inputs.back().time);
+    write_aoi_metrics_csv(o.out + "/aoi_metrics.csv",
+                          aoi_metrics(fixations, targets, sample_targets, sample_times, 0.0, std::max(duration, 1e-3)), object_name);
+
+    // Attention: float pages, heatmaps and baked models, the map's and each object's.
+    HeatmapStyle style;
+    style.blur_texels = 2;
+    const std::string folder = o.out + "/attention";
+    write_attention_images(attention, 0, *map, folder, "map", style);
+    write_glb(bake_attention(*map, attention, 0, style), folder + "/map_attention.glb");
+    for (const auto& object : scene.objects()) {
+        write_attention_images(attention, object.object_id, *object.data, folder, object.spec.name, style);
+        write_glb(bake_attention(*object.data, attention, object.object_id, style), folder + "/" + object.spec.name + "_attention.glb");
+    }
+
+    // The books: every sample that went in came out with a status.
+    std::uint64_t accounted = 0;
+    for (const auto& [status, count] : statuses) accounted += count;
+    const double wall = seconds_since(wall_start);
+    nlohmann::json out;
+    out["recording"] = o.recording;
+    out["format"] = to_string(recording.format);
+    out["frames"] = summary.frames;
+    out["tracked_frames"] = summary.tracked_frames;
+    out["tracking_success_rate"] = summary.frames ? double(summary.tracked_frames) / double(summary.frames) : 0.0;
+    out["gaze_samples"] = summary.gaze_samples;
+    out["gaze_rows"] = summary.rows;
+    out["gaze_rows_by_status"] = statuses;
+    out["accounted"] = accounted == summary.gaze_samples && summary.rows == summary.gaze_samples;
+    out["fixations"] = fixations.fixations.size();
+    out["attention_attributed_s"] = attention.attributed();
+    out["attention_unattributed_s"] = attention.unattributed();
+    out["wall_time_s"] = wall;
+    out["recording_duration_s"] = duration;
+    out["real_time_factor"] = wall > 0 ? duration / wall : 0.0;
+    out["interrupted"] = summary.interrupted;
+    out["warnings"] = recording.warnings;
+    std::ofstream summary_file(o.out + "/summary.json");
+    summary_file << out.dump(2) << '\n';
+    if (!summary_file) throw Error(o.out + "/summary.json: could not write");
+    trace.write(o.out + "/profile.json");
+    if (!o.quiet) {
+        std::printf("%llu frames (%llu tracked), %llu gaze samples → %s/gaze_hits.csv; %zu fixations; %.1f s wall, real-time factor %.2f\n",
+                    static_cast<unsigned long long>(summary.frames), static_cast<unsigned long long>(summary.tracked_frames),
+                    static_cast<unsigned long long>(summary.gaze_samples), o.out.c_str(), fixations.fixations.size(), wall,
+                    out["real_time_factor"].get<double>());
+    }
+    if (accounted != summary.gaze_samples || summary.rows != summary.gaze_samples) {
+        throw Error("accounting: " + std::to_string(summary.gaze_samples) + " gaze samples in, " + std::to_string(summary.rows) +
+                    " rows out (summary.json has the counts)");
+    }
+    return summary;
+}
+
+}  // namespace a4d::app

@@ -1,0 +1,38 @@
+// The main job, `a4d process`: a recording folder and a map in, researcher-ready outputs out.
+// Per scene frame: the NID tracker against key frames rendered from the map (guess: constant
+// velocity from the last two tracked frames). Per gaze sample: the camera pose at the sample's
+// own time (interpolated between tracked frames, never across a lost stretch), the scene with
+// every object where it was then, the exact hit, foveal attention. Then fixations in the world
+// frame, their targets, the AOI metrics, and the attention outputs.
+#pragma once
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace a4d::app {
+
+struct ProcessOptions {
+    std::string recording, map, objects, out;
+    std::string map_aoi;  // AOI file for the map (its entry "map", else its only entry)
+    std::optional<Eigen::Isometry3d> initial_pose;  // camera → world at the first frame
+    double clock_offset_s = 0;                      // added to gaze times to put them on the video's clock
+    std::uint32_t tracking_width = 640;             // frames are tracked at this width (aspect kept)
+    double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose
+    double foveal_sigma_deg = 1.0;
+    double ivt_threshold_deg_s = 30.0;
+    bool quiet = false;
+    const std::atomic<bool>* stop = nullptr;        // set (Ctrl-C): finish the outputs and end
+};
+
+struct ProcessSummary {
+    std::uint64_t frames = 0, tracked_frames = 0, gaze_samples = 0, rows = 0;
+    bool interrupted = false;
+};
+
+// Throws a4d::Error naming the file or option when something cannot be done.
+ProcessSummary run_process(const ProcessOptions& options);
+
+}  // namespace a4d::app

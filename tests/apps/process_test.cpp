@@ -1,0 +1,176 @@
+// `a4d process` end to end on a recording made here: the demo room rendered along a known head
+// path into a Tobii Pro Glasses 3 folder (recording.g3 with its calibration, an MP4 scene video,
+// gazedata.gz with fixations on known points and a blink). The outputs are checked against the
+// truth: the trajectory, every gaze row, the hit points, the fixations, the books.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <zlib.h>
+
+#include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
+#include "attention4d/recordings/tum_trajectory.hpp"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+const PinholeIntrinsics kCamera{500, 500, 319.5, 239.5, 0, 640, 480};
+
+Pose truth_at(double t) {
+    const Eigen::Vector3d eye(0.8 + 0.25 * t, 1.6, 1.0 + 0.12 * t);
+    const Eigen::Vector3d target(2.0 + 0.3 * std::sin(0.8 * t), 1.1, 4.5);
+    return look_at(eye, target, {0, -1, 0});
+}
+
+// What the wearer looks at: the poster, the table top, a spot of the north wall.
+Eigen::Vector3d fixated_at(double t) {
+    if (t < 1.0) return {1.9, 1.4, 5.99};
+    if (t < 2.0) return {2.0, 0.76, 3.0};
+    return {3.2, 2.0, 6.0};
+}
+
+class ProcessCommand : public test::RenderingTest {
+protected:
+    // Writes the recording; returns its folder.
+    std::string make_recording() {
+        const std::string folder = test::temporary_folder("synthetic_tobii");
+        DrawInstance room;
+        room.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
+        cv::VideoWriter video(folder + "/scenevideo.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25.0,
+                              cv::Size(640, 480));
+        EXPECT_TRUE(video.isOpened());
+        for (int i = 0; i < frames_; ++i) {
+            RenderView view;
+            view.intrinsics = kCamera;
+            view.world_from_camera = truth_at(i / 25.0);
+            const IdPatch image = renderer_->render_full(view, {room}, true);
+            cv::Mat rgba(480, 640, CV_8UC4, const_cast<std::uint32_t*>(image.colour.data())), bgr;
+            cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+            video.write(bgr);
+        }
+        video.release();
+        std::string gaze;
+        for (int i = 0; i < gaze_samples_; ++i) {
+            const double t = 0.003 + i / 100.0;
+            char line[256];
+            if (t > 0.5 && t < 0.55) {
+                std::snprintf(line, sizeof line, "{\"type\":\"gaze\",\"timestamp\":%.6f,\"data\":{}}\n", t);
+            } else {
+                const Eigen::Vector2d p = project(kCamera, truth_at(t).inverse() * fixated_at(t));
+                std::snprintf(line, sizeof line, "{\"type\":\"gaze\",\"timestamp\":%.6f,\"data\":{\"gaze2d\":[%.9f,%.9f]}}\n", t,
+                              (p.x() + 0.5) / 640, (p.y() + 0.5) / 480);
+            }
+            gaze += line;
+        }
+        gzFile file = gzopen((folder + "/gazedata.gz").c_str(), "wb");
+        gzwrite(file, gaze.data(), static_cast<unsigned>(gaze.size()));
+        gzclose(file);
+        test::write_text_file(folder + "/recording.g3", R"({"name": "synthetic", "duration": 3.0, "created": "2026-12-12T00:00:00Z",
+            "scenecamera": {"file": "scenevideo.mp4", "camera-calibration": {"focal-length": [500, 500], "principal-point": [319.5, 239.5],
+              "skew": 0, "radial-distortion": [0, 0, 0], "tangential-distortion": [0, 0], "position": [0, 0, 0],
+              "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "resolution": [640, 480]}},
+            "gaze": {"file": "gazedata.gz", "samples": 299, "valid-samples": 294}})");
+        return folder;
+    }
+
+    const int frames_ = 75;          // 3 s at 25 fps
+    const int gaze_samples_ = 299;   // 100 Hz
+};
+
+TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
+    const std::string recording = make_recording();
+    const std::string out = test::temporary_folder("process_out");
+    test::write_text_file(recording + "/room_aoi.json", R"({"models": [{"model": "map", "default": "room",
+        "nodes": {"poster": "poster", "table": "table"}}]})");
+    const Pose start = truth_at(0.0);
+    const Eigen::Quaterniond q(start.linear());
+    char pose[256];
+    std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", start.translation().x(), start.translation().y(),
+                  start.translation().z(), q.x(), q.y(), q.z(), q.w());
+    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process --recording '" + recording + "' --map demo --initial-pose \"" +
+                                pose + "\" --tracking-width 320 --map-aoi '" + recording + "/room_aoi.json' --out '" + out + "' 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    const int status = pclose(pipe);
+    ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+
+    // The head: every frame tracked, within a centimetre of the truth.
+    const Trajectory trajectory = read_tum(out + "/trajectory.tum");
+    ASSERT_EQ(trajectory.size(), std::size_t(frames_));
+    double worst = 0;
+    for (const StampedPose& p : trajectory) worst = std::max(worst, (p.pose.translation() - truth_at(p.time).translation()).norm());
+    std::printf("trajectory: %zu frames, worst %.2f mm from the truth\n", trajectory.size(), 1e3 * worst);
+    EXPECT_LT(worst, 0.01);
+
+    // Every gaze sample a row: the blink's invalid, the last three after the last frame without a
+    // pose, the rest hits near the fixated points.
+    CsvRows rows(out + "/gaze_hits.csv");
+    const std::size_t time = rows.column("time_s"), state = rows.column("status"), wx = rows.column("world_x_m"),
+                      wy = rows.column("world_y_m"), wz = rows.column("world_z_m");
+    std::vector<std::string> fields;
+    int count = 0, hits = 0, invalid = 0, no_pose = 0;
+    double worst_point = 0;
+    while (rows.next(fields)) {
+        ++count;
+        if (fields[state] == "invalid_gaze") {
+            ++invalid;
+            continue;
+        }
+        if (fields[state] == "no_pose") {
+            // Poses are interpolated between frames, never extrapolated past the last (2.96 s).
+            EXPECT_GT(rows.number(fields, time), trajectory.back().time);
+            ++no_pose;
+            continue;
+        }
+        ASSERT_EQ(fields[state], "hit") << "line " << rows.line_number();
+        ++hits;
+        const Eigen::Vector3d point(rows.number(fields, wx), rows.number(fields, wy), rows.number(fields, wz));
+        worst_point = std::max(worst_point, (point - fixated_at(rows.number(fields, time))).norm());
+    }
+    std::printf("gaze: %d rows, %d hits, %d invalid, %d without a pose; worst hit %.2f mm from the fixated point\n", count, hits,
+                invalid, no_pose, 1e3 * worst_point);
+    EXPECT_EQ(count, gaze_samples_);
+    EXPECT_EQ(invalid, 5);
+    EXPECT_EQ(no_pose, 3);  // 2.963, 2.973, 2.983 s
+    EXPECT_LT(worst_point, 0.01);  // measured 1.3 mm
+
+    // Three fixations (the blink is filled in), and the books balance.
+    CsvRows fixations(out + "/fixations.csv");
+    int fixation_count = 0;
+    while (fixations.next(fields)) ++fixation_count;
+    EXPECT_EQ(fixation_count, 3);
+    std::ifstream summary_file(out + "/summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(summary_file);
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    EXPECT_EQ(summary["gaze_samples"], gaze_samples_);
+    EXPECT_EQ(summary["tracked_frames"], frames_);
+    EXPECT_FALSE(summary["interrupted"].get<bool>());
+    // The AOIs: the poster first fixated at once, the table at 1 s, each for about a second.
+    CsvRows metrics(out + "/aoi_metrics.csv");
+    std::map<std::string, std::vector<std::string>> by_aoi;
+    while (metrics.next(fields)) by_aoi[fields[metrics.column("aoi")]] = fields;
+    ASSERT_TRUE(by_aoi.count("poster") && by_aoi.count("table") && by_aoi.count("room")) << "AOIs in aoi_metrics.csv";
+    EXPECT_NEAR(metrics.number(by_aoi["poster"], metrics.column("time_to_first_fixation_ms")), 3, 1);
+    EXPECT_NEAR(metrics.number(by_aoi["table"], metrics.column("time_to_first_fixation_ms")), 1013, 1);
+    EXPECT_EQ(metrics.integer(by_aoi["table"], metrics.column("fixation_count")), 1);
+    EXPECT_EQ(metrics.integer(by_aoi["poster"], metrics.column("fixation_count")), 1);
+    EXPECT_NEAR(metrics.number(by_aoi["room"], metrics.column("time_to_first_fixation_ms")), 2013, 1);
+    EXPECT_NEAR(metrics.number(by_aoi["table"], metrics.column("total_fixation_duration_ms")), 980, 15);
+    EXPECT_TRUE(std::ifstream(out + "/attention/map_attention.glb").good());
+    EXPECT_TRUE(std::ifstream(out + "/profile.json").good());
+}
+
+}  // namespace
+}  // namespace a4d

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "attention4d/engine/chrome_trace.hpp"
@@ -134,6 +135,8 @@ ProcessSummary run_process(const ProcessOptions& o) {
     tracking_csv << "frame,time_s,status,recovered,new_key_frame,final_nid,overlap,iterations,evaluations\n";
     Pose before = *o.initial_pose, previous = *o.initial_pose;
     bool have_previous = false, have_two = false;
+    bool tag_tracked = false;
+    for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == PoseSource::apriltag;
     cv::Mat frame;
     const auto frames_start = std::chrono::steady_clock::now();
     while (!stopped() && video.read(frame)) {
@@ -153,6 +156,13 @@ ProcessSummary run_process(const ProcessOptions& o) {
                      << result.recovered << ',' << result.new_key_frame << ',' << result.quality.final_nid << ',' << result.quality.overlap
                      << ',' << result.quality.iterations << ',' << result.evaluations << '\n';
         if (result.status == TrackingStatus::tracked) {
+            // Tag-tracked objects: their tags in this frame, carried to the world by its pose.
+            if (tag_tracked) {
+                TraceScope tags(&trace, "apriltags");
+                cv::Mat grey_frame;
+                cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+                scene.observe_frame(time, grey_frame, result.world_from_camera, recording.camera);
+            }
             ++summary.tracked_frames;
             tracked.push_back({time, result.world_from_camera});
             before = have_previous ? previous : result.world_from_camera;
@@ -166,6 +176,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     }
     tracking_csv.flush();
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: could not write");
+    scene.smooth_tracks();
     write_tum(tracked, o.out + "/trajectory.tum");
 
     // Gaze samples → hits, attention, rows.

@@ -1,6 +1,6 @@
 // The main job, `a4d process`: a recording folder and a map in, researcher-ready outputs out.
 // Per scene frame: the NID tracker against key frames rendered from the map (guess: constant
-// velocity from the last two tracked frames). Per gaze sample: the camera pose at the sample's
+// velocity from the last two tracked frames), and the AprilTags of tag-tracked objects. Per gaze sample: the camera pose at the sample's
 // own time (interpolated between tracked frames, never across a lost stretch), the scene with
 // every object where it was then, the exact hit, foveal attention. Then fixations in the world
 // frame, their targets, the AOI metrics, and the attention outputs.

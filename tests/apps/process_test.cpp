@@ -13,10 +13,12 @@
 #include <opencv2/videoio.hpp>
 #include <zlib.h>
 
+#include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
+#include "tag_board.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -30,11 +32,26 @@ Pose truth_at(double t) {
     return look_at(eye, target, {0, -1, 0});
 }
 
-// What the wearer looks at: the poster, the table top, a spot of the north wall.
+// A 0.48 m AprilTag board standing in the room, facing the wearer (an object, tracked by its tags).
+const Eigen::Vector3d kBoardCentre(2.2, 1.2, 3.6);
+
+// What the wearer looks at: the poster, the table top, the board.
 Eigen::Vector3d fixated_at(double t) {
     if (t < 1.0) return {1.9, 1.4, 5.99};
     if (t < 2.0) return {2.0, 0.76, 3.0};
-    return {3.2, 2.0, 6.0};
+    return kBoardCentre + Eigen::Vector3d(0.03, -0.02, 0);
+}
+
+// The test board at twice its size: tags of 19 cm, big enough in a 640-pixel frame at 2.5 m.
+test::Board large_board() {
+    const TagFamily family("tag36h11");
+    test::Board board = test::make_board(family);
+    for (Vertex& v : board.model->vertices)
+        for (float& c : v.position) c *= 2;
+    finalize_parts(*board.model);
+    board.layout.tag_size *= 2;
+    for (auto& [id, pose] : board.layout.board_from_tag) pose.translation() *= 2;
+    return board;
 }
 
 class ProcessCommand : public test::RenderingTest {
@@ -44,6 +61,25 @@ protected:
         const std::string folder = test::temporary_folder("synthetic_tobii");
         DrawInstance room;
         room.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
+        const test::Board board = large_board();
+        DrawInstance board_instance;
+        board_instance.model = renderer_->add_model(board.model);
+        board_instance.object_id = 1;
+        board_instance.world_from_model.translation() = kBoardCentre;
+        write_glb(*board.model, folder + "/board.glb");
+        std::string tags;
+        for (const auto& [id, pose] : board.layout.board_from_tag) {
+            char tag[160];
+            std::snprintf(tag, sizeof tag, "%s{\"id\": %d, \"object_from_tag\": [%.9f, %.9f, 0, 0, 0, 0, 1]}", tags.empty() ? "" : ", ", id,
+                          pose.translation().x(), pose.translation().y());
+            tags += tag;
+        }
+        char objects[1024];
+        std::snprintf(objects, sizeof objects,
+                      R"({"objects": [{"name": "board", "model": "board.glb", "category": "object",
+                          "pose": {"source": "apriltag", "tag_size": %.9f, "tags": [%s], "max_gap_s": 0.5}}]})",
+                      board.layout.tag_size, tags.c_str());
+        test::write_text_file(folder + "/objects.json", objects);
         cv::VideoWriter video(folder + "/scenevideo.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25.0,
                               cv::Size(640, 480));
         EXPECT_TRUE(video.isOpened());
@@ -51,7 +87,7 @@ protected:
             RenderView view;
             view.intrinsics = kCamera;
             view.world_from_camera = truth_at(i / 25.0);
-            const IdPatch image = renderer_->render_full(view, {room}, true);
+            const IdPatch image = renderer_->render_full(view, {room, board_instance}, true);
             cv::Mat rgba(480, 640, CV_8UC4, const_cast<std::uint32_t*>(image.colour.data())), bgr;
             cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
             video.write(bgr);
@@ -96,7 +132,8 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", start.translation().x(), start.translation().y(),
                   start.translation().z(), q.x(), q.y(), q.z(), q.w());
     const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process --recording '" + recording + "' --map demo --initial-pose \"" +
-                                pose + "\" --tracking-width 320 --map-aoi '" + recording + "/room_aoi.json' --out '" + out + "' 2>&1";
+                                pose + "\" --tracking-width 320 --map-aoi '" + recording + "/room_aoi.json' --objects '" + recording +
+                                "/objects.json' --out '" + out + "' 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     ASSERT_NE(pipe, nullptr);
     std::string output;
@@ -120,8 +157,9 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     const std::size_t time = rows.column("time_s"), state = rows.column("status"), wx = rows.column("world_x_m"),
                       wy = rows.column("world_y_m"), wz = rows.column("world_z_m");
     std::vector<std::string> fields;
-    int count = 0, hits = 0, invalid = 0, no_pose = 0;
-    double worst_point = 0;
+    const std::size_t object = rows.column("object");
+    int count = 0, hits = 0, invalid = 0, no_pose = 0, on_board = 0;
+    double worst_point = 0, worst_board = 0;
     while (rows.next(fields)) {
         ++count;
         if (fields[state] == "invalid_gaze") {
@@ -137,14 +175,27 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
         ASSERT_EQ(fields[state], "hit") << "line " << rows.line_number();
         ++hits;
         const Eigen::Vector3d point(rows.number(fields, wx), rows.number(fields, wy), rows.number(fields, wz));
-        worst_point = std::max(worst_point, (point - fixated_at(rows.number(fields, time))).norm());
+        const double t = rows.number(fields, time);
+        const double error = (point - fixated_at(t)).norm();
+        if (t < 2.0) {
+            EXPECT_EQ(fields[object], "map") << t;
+            worst_point = std::max(worst_point, error);
+        } else {
+            // On the board, where its tags (seen in the frames) put it.
+            EXPECT_EQ(fields[object], "board") << t;
+            on_board += fields[object] == "board";
+            worst_board = std::max(worst_board, error);
+        }
     }
-    std::printf("gaze: %d rows, %d hits, %d invalid, %d without a pose; worst hit %.2f mm from the fixated point\n", count, hits,
-                invalid, no_pose, 1e3 * worst_point);
+    std::printf("gaze: %d rows, %d hits, %d invalid, %d without a pose; worst hit %.2f mm from the fixated point on the map, "
+                "%.2f mm on the tag-tracked board (%d samples)\n",
+                count, hits, invalid, no_pose, 1e3 * worst_point, 1e3 * worst_board, on_board);
     EXPECT_EQ(count, gaze_samples_);
     EXPECT_EQ(invalid, 5);
     EXPECT_EQ(no_pose, 3);  // 2.963, 2.973, 2.983 s
     EXPECT_LT(worst_point, 0.01);  // measured 1.3 mm
+    EXPECT_GT(on_board, 90);
+    EXPECT_LT(worst_board, 0.01);  // measured 3.3 mm
 
     // Three fixations (the blink is filled in), and the books balance.
     CsvRows fixations(out + "/fixations.csv");
@@ -161,12 +212,14 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     CsvRows metrics(out + "/aoi_metrics.csv");
     std::map<std::string, std::vector<std::string>> by_aoi;
     while (metrics.next(fields)) by_aoi[fields[metrics.column("aoi")]] = fields;
-    ASSERT_TRUE(by_aoi.count("poster") && by_aoi.count("table") && by_aoi.count("room")) << "AOIs in aoi_metrics.csv";
+    ASSERT_TRUE(by_aoi.count("poster") && by_aoi.count("table") && by_aoi.count("*")) << "AOIs in aoi_metrics.csv";
     EXPECT_NEAR(metrics.number(by_aoi["poster"], metrics.column("time_to_first_fixation_ms")), 3, 1);
     EXPECT_NEAR(metrics.number(by_aoi["table"], metrics.column("time_to_first_fixation_ms")), 1013, 1);
     EXPECT_EQ(metrics.integer(by_aoi["table"], metrics.column("fixation_count")), 1);
     EXPECT_EQ(metrics.integer(by_aoi["poster"], metrics.column("fixation_count")), 1);
-    EXPECT_NEAR(metrics.number(by_aoi["room"], metrics.column("time_to_first_fixation_ms")), 2013, 1);
+    // The last row with aoi "*" is the board's (objects after the map): first fixated at 2 s.
+    EXPECT_EQ(by_aoi["*"][metrics.column("object")], "board");
+    EXPECT_NEAR(metrics.number(by_aoi["*"], metrics.column("time_to_first_fixation_ms")), 2013, 1);
     EXPECT_NEAR(metrics.number(by_aoi["table"], metrics.column("total_fixation_duration_ms")), 980, 15);
     EXPECT_TRUE(std::ifstream(out + "/attention/map_attention.glb").good());
     EXPECT_TRUE(std::ifstream(out + "/profile.json").good());

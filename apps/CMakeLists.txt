@@ -4,6 +4,7 @@ add_executable(a4d
   command_demo.cpp
   command_info.cpp
   command_process.cpp
+  overlay_video.cpp
   process_pipeline.cpp
   command_inspect.cpp
   command_render.cpp

@@ -32,6 +32,7 @@ void add_process_command(CLI::App& app) {
     command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
     command->add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
+    command->add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
     command->callback([o, pose] {
         o->initial_pose = parse_pose(*pose);
         o->stop = &interrupted;

@@ -31,6 +31,7 @@
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/recording_folder.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
+#include "overlay_video.hpp"
 #include "scene_loading.hpp"
 
 namespace fs = std::filesystem;
@@ -206,6 +207,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::vector<Eigen::Vector3d> sample_points;
     std::vector<double> sample_times;
     std::map<std::string, std::uint64_t> statuses;
+    std::vector<OverlaySample> overlay_samples;
     std::vector<GazeSample> batch;
     const auto gaze_start = std::chrono::steady_clock::now();
     auto flush = [&] {
@@ -234,6 +236,13 @@ ProcessSummary run_process(const ProcessOptions& o) {
         for (std::size_t i = 0; i < batch.size(); ++i) {
             rows.write(batch[i].time, queries[i], hits[i], sources[i]);
             ++statuses[to_string(hits[i].status)];
+            OverlaySample shown;
+            shown.time = batch[i].time;
+            shown.x = static_cast<float>(batch[i].pixel.x());
+            shown.y = static_cast<float>(batch[i].pixel.y());
+            shown.status = static_cast<std::uint8_t>(hits[i].status);
+            if (hits[i].status == GazeStatus::hit) shown.label = object_name(hits[i].object_id) + (hits[i].aoi.empty() ? "" : " / " + hits[i].aoi);
+            overlay_samples.push_back(std::move(shown));
             const bool usable = hits[i].status == GazeStatus::hit || hits[i].status == GazeStatus::miss;
             fixation_inputs.push_back({batch[i].time, usable, hits[i].ray});  // world frame: head motion compensated
             sample_targets.push_back({hits[i].status == GazeStatus::hit, hits[i].object_id, hits[i].aoi});
@@ -290,6 +299,12 @@ ProcessSummary run_process(const ProcessOptions& o) {
     for (const auto& object : scene.objects()) {
         write_attention_images(attention, object.object_id, *object.data, folder, object.spec.name, style);
         write_glb(bake_attention(*object.data, attention, object.object_id, style), folder + "/" + object.spec.name + "_attention.glb");
+    }
+
+    if (o.overlay) {
+        TraceScope span(&trace, "overlay video");
+        write_overlay_video(recording.video_file, pupil_times, o.out + "/overlay.mp4", recording.camera, tracking, tracked, scene, renderer,
+                            overlay_samples);
     }
 
     // The books: every sample that went in came out with a status.

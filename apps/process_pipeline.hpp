@@ -24,6 +24,7 @@ struct ProcessOptions {
     double foveal_sigma_deg = 1.0;
     double ivt_threshold_deg_s = 30.0;
     bool quiet = false;
+    bool overlay = true;                            // write overlay.mp4
     const std::atomic<bool>* stop = nullptr;        // set (Ctrl-C): finish the outputs and end
 };
 

@@ -56,12 +56,16 @@ void write_id_png(const IdPatch& patch, IdChannel channel, const std::string& pa
     write_rgba(rgba, patch.rect.width, patch.rect.height, path);
 }
 
-void write_category_png(const IdPatch& patch, const std::string& path) {
+const std::uint8_t* category_colour(std::uint8_t category) {
     static const std::uint8_t palette[8][3] = {{0, 0, 0},     {90, 160, 90},  {230, 150, 40}, {220, 60, 160},
                                                {60, 140, 230}, {240, 230, 70}, {150, 90, 200}, {200, 200, 200}};
+    return palette[category % 8];
+}
+
+void write_category_png(const IdPatch& patch, const std::string& path) {
     std::vector<std::uint8_t> rgba(patch.category.size() * 4);
     for (std::size_t i = 0; i < patch.category.size(); ++i) {
-        const auto* c = palette[patch.category[i] % 8];
+        const auto* c = category_colour(patch.category[i]);
         rgba[i * 4] = c[0];
         rgba[i * 4 + 1] = c[1];
         rgba[i * 4 + 2] = c[2];

@@ -223,6 +223,20 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     EXPECT_NEAR(metrics.number(by_aoi["table"], metrics.column("total_fixation_duration_ms")), 980, 15);
     EXPECT_TRUE(std::ifstream(out + "/attention/map_attention.glb").good());
     EXPECT_TRUE(std::ifstream(out + "/profile.json").good());
+
+    // overlay.mp4 as FFmpeg's ffprobe reads it: every frame, at the video's rate.
+    const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,avg_frame_rate,width,height "
+                              "-of json '" + out + "/overlay.mp4' 2>&1";
+    FILE* ffprobe = popen(probe.c_str(), "r");
+    ASSERT_NE(ffprobe, nullptr);
+    std::string probed;
+    while (std::fgets(buffer, sizeof buffer, ffprobe)) probed += buffer;
+    ASSERT_EQ(WEXITSTATUS(pclose(ffprobe)), 0) << "ffprobe (scripts/setup installs ffmpeg): " << probed;
+    const nlohmann::json streams = nlohmann::json::parse(probed)["streams"];
+    ASSERT_EQ(streams.size(), 1u) << probed;
+    EXPECT_EQ(streams[0]["nb_read_frames"], std::to_string(frames_));
+    EXPECT_EQ(streams[0]["avg_frame_rate"], "25/1");
+    EXPECT_EQ(streams[0]["width"], 640);
 }
 
 }  // namespace

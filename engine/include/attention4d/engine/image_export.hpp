@@ -3,6 +3,7 @@
 // (near white, far dark, nothing black).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "attention4d/engine/id_readback.hpp"
@@ -10,6 +11,10 @@
 namespace a4d {
 
 enum class IdChannel { texel, object, primitive };
+
+// The RGB colour of a category value in pictures: map green, object orange, human pink, user
+// labels further colours, nothing black.
+const std::uint8_t* category_colour(std::uint8_t category);
 
 // Each throws a4d::Error naming the file when it cannot be written.
 void write_colour_png(const IdPatch& patch, const std::string& path);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -77,12 +78,24 @@ struct PoseLookup {
     }
 };
 
-void progress(const ProcessOptions& o, const char* stage, std::uint64_t done, std::uint64_t total, double elapsed_s) {
+// Progress: on a terminal one line redrawn in place with a bar, the rate and the ETA; elsewhere
+// (a log, CI) plain lines; nothing with --quiet.
+void progress(const ProcessOptions& o, const char* stage, std::uint64_t done, std::uint64_t total, double elapsed_s, bool last = false) {
     if (o.quiet) return;
+    static const bool terminal = isatty(fileno(stdout)) != 0;
     const double rate = elapsed_s > 0 ? done / elapsed_s : 0;
     const double eta = rate > 0 && total > done ? (total - done) / rate : 0;
-    std::printf("%s: %llu/%llu (%.1f/s, ETA %.0f s)\n", stage, static_cast<unsigned long long>(done),
-                static_cast<unsigned long long>(total), rate, eta);
+    if (terminal) {
+        const int width = 30;
+        const int filled = total > 0 ? static_cast<int>(width * std::min(1.0, double(done) / double(total))) : 0;
+        std::printf("\r%-6s [%s%s] %llu/%llu  %.1f/s  ETA %.0f s   ", stage, std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                    std::string(static_cast<std::size_t>(width - filled), '.').c_str(), static_cast<unsigned long long>(done),
+                    static_cast<unsigned long long>(total), rate, eta);
+        if (last) std::printf("\n");
+    } else {
+        std::printf("%s: %llu/%llu (%.1f/s, ETA %.0f s)\n", stage, static_cast<unsigned long long>(done),
+                    static_cast<unsigned long long>(total), rate, eta);
+    }
     std::fflush(stdout);
 }
 
@@ -175,6 +188,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
         }
         if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
     }
+    progress(o, "frames", summary.frames, std::max<std::uint64_t>(frame_total, summary.frames), seconds_since(frames_start), true);
     tracking_csv.flush();
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: could not write");
     scene.smooth_tracks();
@@ -210,6 +224,9 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::vector<OverlaySample> overlay_samples;
     std::vector<GazeSample> batch;
     const auto gaze_start = std::chrono::steady_clock::now();
+    // For the ETA only: Tobii's recording.g3 or the duration at the tracker's usual rate.
+    const std::uint64_t gaze_total = static_cast<std::uint64_t>(recording.duration_s.value_or(0.0) *
+                                                                (recording.format == RecordingFormat::pupil_cloud ? 200.0 : 100.0));
     auto flush = [&] {
         if (batch.empty()) return;
         TraceScope span(&trace, "gaze batch");
@@ -260,7 +277,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
         ++summary.gaze_samples;
         if (batch.size() == 2048) {
             flush();
-            progress(o, "gaze", summary.gaze_samples, 0, seconds_since(gaze_start));
+            progress(o, "gaze", summary.gaze_samples, gaze_total, seconds_since(gaze_start));
         }
     };
     if (recording.format == RecordingFormat::tobii_g3) {
@@ -269,6 +286,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
         read_pupil_gaze(recording.gaze_file, recording.start_time_ns, collect);
     }
     flush();
+    progress(o, "gaze", summary.gaze_samples, std::max<std::uint64_t>(gaze_total, summary.gaze_samples), seconds_since(gaze_start), true);
     rows.flush();
     summary.interrupted = stopped();
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "attention4d/engine/error.hpp"
+#include "csv_text.hpp"
 
 namespace a4d {
 
@@ -22,13 +23,6 @@ std::string number(double v) {
     return buffer;
 }
 
-// A field safe for CSV: names with commas or quotes are quoted (RFC 4180).
-std::string field(const std::string& text) {
-    if (text.find_first_of(",\"\n") == std::string::npos) return text;
-    std::string quoted = "\"";
-    for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return quoted + "\"";
-}
 
 }  // namespace
 
@@ -47,10 +41,10 @@ void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& h
     } else {
         row += ",,";
     }
-    row += std::string(to_string(hit.status)) + "," + field(pose_source) + ",";
+    row += std::string(to_string(hit.status)) + "," + csv_text::field(pose_source) + ",";
     if (hit.status == GazeStatus::hit) {
-        row += std::to_string(hit.object_id) + "," + field(object_name_ ? object_name_(hit.object_id) : std::to_string(hit.object_id)) +
-               "," + field(category_name_ ? category_name_(hit.category) : std::to_string(hit.category)) + "," + field(hit.aoi) + "," +
+        row += std::to_string(hit.object_id) + "," + csv_text::field(object_name_ ? object_name_(hit.object_id) : std::to_string(hit.object_id)) +
+               "," + csv_text::field(category_name_ ? category_name_(hit.category) : std::to_string(hit.category)) + "," + csv_text::field(hit.aoi) + "," +
                std::to_string(hit.part) + "," + std::to_string(hit.primitive) + "," + std::to_string(hit.source_triangle) + "," +
                std::to_string(hit.texel);
         for (int c = 0; c < 3; ++c) row += "," + number(hit.world_point[c]);

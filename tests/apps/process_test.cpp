@@ -11,7 +11,6 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
-#include <zlib.h>
 
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
@@ -106,9 +105,7 @@ protected:
             }
             gaze += line;
         }
-        gzFile file = gzopen((folder + "/gazedata.gz").c_str(), "wb");
-        gzwrite(file, gaze.data(), static_cast<unsigned>(gaze.size()));
-        gzclose(file);
+        test::write_gzip_file(folder + "/gazedata.gz", gaze);
         test::write_text_file(folder + "/recording.g3", R"({"name": "synthetic", "duration": 3.0, "created": "2026-12-12T00:00:00Z",
             "scenecamera": {"file": "scenevideo.mp4", "camera-calibration": {"focal-length": [500, 500], "principal-point": [319.5, 239.5],
               "skew": 0, "radial-distortion": [0, 0, 0], "tangential-distortion": [0, 0], "position": [0, 0, 0],

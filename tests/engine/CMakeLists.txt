@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 
 add_library(a4d_test_support STATIC test_support.cpp)
-target_link_libraries(a4d_test_support PUBLIC attention4d::engine GTest::gtest)
+target_link_libraries(a4d_test_support PUBLIC attention4d::engine GTest::gtest PRIVATE ZLIB::ZLIB)
 target_include_directories(a4d_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(a4d_test_support PUBLIC A4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <zlib.h>
+
 #include "attention4d/engine/error.hpp"
 
 namespace a4d::test {
@@ -57,6 +59,14 @@ void write_text_file(const std::string& path, const std::string& text) {
     std::ofstream out(path);
     out << text;
     if (!out) throw std::runtime_error("cannot write the test file " + path);
+}
+
+void write_gzip_file(const std::string& path, const std::string& text) {
+    gzFile file = gzopen(path.c_str(), "wb");
+    if (!file) throw std::runtime_error("cannot create the test file " + path);
+    const int written = gzwrite(file, text.data(), static_cast<unsigned>(text.size()));
+    gzclose(file);
+    if (written != static_cast<int>(text.size())) throw std::runtime_error("cannot write the test file " + path);
 }
 
 std::string error_message(const std::function<void()>& f) {

@@ -59,6 +59,9 @@ std::string temporary_folder(const std::string& name);
 // Writes `text` to a file (test inputs: JSON, JSON lines).
 void write_text_file(const std::string& path, const std::string& text);
 
+// Writes `text` gzip-compressed (test inputs in the Tobii formats).
+void write_gzip_file(const std::string& path, const std::string& text);
+
 // The message of the a4d::Error that `f` throws; "" when it throws none.
 std::string error_message(const std::function<void()>& f);
 

@@ -15,13 +15,6 @@
 namespace a4d {
 namespace {
 
-void write_gzip(const std::string& path, const std::string& text) {
-    gzFile file = gzopen(path.c_str(), "wb");
-    ASSERT_NE(file, nullptr);
-    gzwrite(file, text.data(), static_cast<unsigned>(text.size()));
-    gzclose(file);
-}
-
 void expect_error_naming(const std::function<void()>& action, const std::string& where, const std::string& problem) {
     try {
         action();
@@ -70,15 +63,15 @@ TEST(TobiiImu, MalformedLinesNameTheFileAndLine) {
     const std::string folder = test::temporary_folder("tobii_imu");
     const std::string good = R"({"type":"imu","timestamp":0.01,"data":{"accelerometer":[0,9.6,0],"gyroscope":[1,2,3]}})";
     const std::string path = folder + "/bad.gz";
-    write_gzip(path, good + "\n" + R"({"type":"imu","timestamp":0.02,"data":{"accelerometer":[0,9.6],"gyroscope":[1,2,3]}})" + "\n");
+    test::write_gzip_file(path, good + "\n" + R"({"type":"imu","timestamp":0.02,"data":{"accelerometer":[0,9.6],"gyroscope":[1,2,3]}})" + "\n");
     expect_error_naming([&] { read_all_imu(path, read_tobii_imu); }, path + ":2", "accelerometer");
-    write_gzip(path, good + "\nnot json at all\n" + good + "\n");
+    test::write_gzip_file(path, good + "\nnot json at all\n" + good + "\n");
     expect_error_naming([&] { read_all_imu(path, read_tobii_imu); }, path + ":2", "not a JSON object");
-    write_gzip(path, R"({"type":"imu","data":{}})" "\n");
+    test::write_gzip_file(path, R"({"type":"imu","data":{}})" "\n");
     expect_error_naming([&] { read_all_imu(path, read_tobii_imu); }, path + ":1", "timestamp");
     expect_error_naming([&] { read_all_imu(folder + "/missing.gz", read_tobii_imu); }, folder + "/missing.gz", "cannot be opened");
     // A recording cut short mid-line: everything before the cut is kept.
-    write_gzip(path, good + "\n" + good.substr(0, 30));
+    test::write_gzip_file(path, good + "\n" + good.substr(0, 30));
     ImuReadStatistics stats;
     const auto samples = read_all_imu(path, read_tobii_imu, &stats);
     EXPECT_EQ(samples.size(), 1u);

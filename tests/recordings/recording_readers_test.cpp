@@ -16,13 +16,6 @@
 namespace a4d {
 namespace {
 
-void write_gzip(const std::string& path, const std::string& text) {
-    gzFile file = gzopen(path.c_str(), "wb");
-    ASSERT_NE(file, nullptr);
-    gzwrite(file, text.data(), static_cast<unsigned>(text.size()));
-    gzclose(file);
-}
-
 TEST(TobiiGaze, TheRealStreamIsCountedSampleBySample) {
     A4D_REQUIRE_DATA("tobii-g3-real/gazedata.gz", path);
     std::vector<GazeSample> samples;
@@ -48,15 +41,15 @@ TEST(TobiiGaze, TheRealStreamIsCountedSampleBySample) {
 TEST(TobiiGaze, DamagedFilesAreRefusedWithFileAndLineOrSkippedWhenCutShort) {
     const std::string folder = test::temporary_folder("tobii_gaze_damaged");
     const std::string good = R"({"type":"gaze","timestamp":0.01,"data":{"gaze2d":[0.5,0.5]}})" "\n";
-    write_gzip(folder + "/cut.gz", good + good + R"({"type":"gaze","timestamp":0.03,"data":{"gaz)");
+    test::write_gzip_file(folder + "/cut.gz", good + good + R"({"type":"gaze","timestamp":0.03,"data":{"gaz)");
     const auto cut = read_tobii_gaze(folder + "/cut.gz", 1920, 1080, [](const GazeSample&) {});
     EXPECT_EQ(cut.samples, 2u);
     EXPECT_TRUE(cut.truncated_last_line);
-    write_gzip(folder + "/bad.gz", good + "{oops}\n" + good);
+    test::write_gzip_file(folder + "/bad.gz", good + "{oops}\n" + good);
     EXPECT_NE(test::error_message([&] { read_tobii_gaze(folder + "/bad.gz", 1920, 1080, [](const GazeSample&) {}); })
                   .find(folder + "/bad.gz:2: not a JSON object"),
               std::string::npos);
-    write_gzip(folder + "/gaze2d.gz", good + R"({"type":"gaze","timestamp":0.02,"data":{"gaze2d":[0.5]}})" "\n");
+    test::write_gzip_file(folder + "/gaze2d.gz", good + R"({"type":"gaze","timestamp":0.02,"data":{"gaze2d":[0.5]}})" "\n");
     EXPECT_NE(test::error_message([&] { read_tobii_gaze(folder + "/gaze2d.gz", 1920, 1080, [](const GazeSample&) {}); })
                   .find("gaze2d.gz:2: \"gaze2d\" is not [x, y]"),
               std::string::npos);
@@ -100,7 +93,7 @@ TEST(RecordingFolders, CalibrationsAreReadFromBothFormatsAndBadOnesRefused) {
           "resolution": [1920, 1080]}},
         "gaze": {"file": "gazedata.gz", "samples": 1, "valid-samples": 1}, "imu": {"file": "imudata.gz"},
         "events": {"file": "eventdata.gz"}})");
-    write_gzip(tobii + "/gazedata.gz", R"({"type":"gaze","timestamp":0.01,"data":{"gaze2d":[0.5,0.5]}})" "\n");
+    test::write_gzip_file(tobii + "/gazedata.gz", R"({"type":"gaze","timestamp":0.01,"data":{"gaze2d":[0.5,0.5]}})" "\n");
     const RecordingFolder r = open_recording(tobii);
     EXPECT_EQ(r.format, RecordingFormat::tobii_g3);
     EXPECT_TRUE(r.camera_calibrated);

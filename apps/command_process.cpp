@@ -1,8 +1,10 @@
 #include <atomic>
 #include <csignal>
 #include <memory>
+#include <sstream>
 
 #include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/error.hpp"
 #include "commands.hpp"
 #include "process_pipeline.hpp"
 
@@ -31,10 +33,17 @@ void add_process_command(CLI::App& app) {
     command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
     command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
     command->add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
+    command->add_flag("!--no-imu", o->use_imu, "track without the IMU even when the recording has one");
+    auto gravity = std::make_shared<std::string>("0 -9.81 0");
+    command->add_option("--gravity", *gravity, "gravity in the map's frame, \"x y z\" m/s² (glTF maps are y-up)")->capture_default_str();
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
-    command->callback([o, pose] {
+    command->callback([o, pose, gravity] {
         o->initial_pose = parse_pose(*pose);
+        std::istringstream g(*gravity);
+        if (!(g >> o->gravity_world.x() >> o->gravity_world.y() >> o->gravity_world.z())) {
+            throw Error("--gravity must be three numbers \"x y z\", got '" + *gravity + "'");
+        }
         o->stop = &interrupted;
         std::signal(SIGINT, on_interrupt);
         run_process(*o);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -25,11 +26,13 @@
 #include "attention4d/gaze/foveal_attention.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/gaze/gaze_hits_writer.hpp"
+#include "attention4d/localization/error_state_filter.hpp"
 #include "attention4d/localization/live_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/objects/object_scene.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
+#include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording_folder.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "overlay_video.hpp"
@@ -61,14 +64,19 @@ PinholeIntrinsics tracking_intrinsics(const CalibratedCamera& camera, std::uint3
     return {k.fx * s, k.fy * s, (k.cx + 0.5) * s - 0.5, (k.cy + 0.5) * s - 0.5, 0, w, h};
 }
 
-// The camera pose at a gaze sample's time: interpolated between the two tracked frames around
-// it when they are close enough; exactly a frame's when the sample falls on one.
+// The camera pose at a gaze sample's time, and what gave it: "tracked" (interpolated between
+// the two tracked frames around it, when they are close enough), "imu_only" (the IMU filter's
+// pose, within a horizon after the last tracked frame: a loss, or the recording's end), or
+// none. Between good frames interpolation is preferred to the filter's forward estimate: on the
+// end-to-end test's head path it is 3 mm against the filter's 9 mm.
 struct PoseLookup {
     const Trajectory& tracked;
-    double max_gap;
-    std::optional<Eigen::Isometry3d> at(double t) const {
-        if (tracked.empty() || t < tracked.front().time || t > tracked.back().time) return std::nullopt;
-        const auto after = std::lower_bound(tracked.begin(), tracked.end(), t, [](const StampedPose& p, double x) { return p.time < x; });
+    const Trajectory& imu;
+    double max_gap, imu_only_horizon;
+
+    static std::optional<Eigen::Isometry3d> between(const Trajectory& poses, double t, double max_gap) {
+        if (poses.empty() || t < poses.front().time || t > poses.back().time) return std::nullopt;
+        const auto after = std::lower_bound(poses.begin(), poses.end(), t, [](const StampedPose& p, double x) { return p.time < x; });
         if (after->time == t) return after->pose;
         const auto before = std::prev(after);
         if (after->time - before->time > max_gap) return std::nullopt;
@@ -76,7 +84,33 @@ struct PoseLookup {
         if (!interpolate_pose(Trajectory{*before, *after}, t, pose)) return std::nullopt;
         return pose;
     }
+
+    std::optional<Eigen::Isometry3d> at(double t, std::string& source) const {
+        source = "none";
+        if (const auto pose = between(tracked, t, max_gap)) {
+            source = "tracked";
+            return pose;
+        }
+        const auto last = std::upper_bound(tracked.begin(), tracked.end(), t, [](double x, const StampedPose& p) { return x < p.time; });
+        if (last == tracked.begin() || t - std::prev(last)->time > imu_only_horizon) return std::nullopt;
+        const auto pose = between(imu, t, 0.1);
+        if (pose) source = "imu_only";
+        return pose;
+    }
 };
+
+// Appends the filter's camera poses at the IMU samples it has taken since the last call (its
+// forward estimates, as it had them then).
+void sample_filter(const ErrorStateFilter& filter, const std::vector<ImuSample>& imu, std::size_t taken, double& written,
+                   Trajectory& out) {
+    if (!filter.initialized()) return;
+    for (std::size_t k = 0; k < taken; ++k) {
+        if (imu[k].time <= written) continue;
+        const PoseEstimate e = filter.pose_at(imu[k].time);
+        if (e.valid()) out.push_back({imu[k].time, e.world_from_camera});
+        written = imu[k].time;
+    }
+}
 
 // Progress: on a terminal one line redrawn in place with a bar, the rate and the ETA; elsewhere
 // (a log, CI) plain lines; nothing with --quiet.
@@ -144,13 +178,31 @@ ProcessSummary run_process(const ProcessOptions& o) {
     const std::vector<double> pupil_times = recording.format == RecordingFormat::pupil_cloud ? pupil_frame_times(recording) : std::vector<double>{};
     const auto frame_total = static_cast<std::uint64_t>(std::max(0.0, video.get(cv::CAP_PROP_FRAME_COUNT)));
     Trajectory tracked;
+    // The IMU (Tobii: imudata.gz, in the glasses frame, which recording.g3 places the camera in).
+    std::vector<ImuSample> imu;
+    std::vector<std::string> notes = recording.warnings;
+    if (o.use_imu && !recording.imu_file.empty()) {
+        if (recording.format == RecordingFormat::tobii_g3) {
+            TraceScope span(&trace, "read imu");
+            imu = read_all_imu(recording.imu_file, read_tobii_imu);
+        } else {
+            notes.push_back("Pupil imu.csv is not read yet: frames are tracked without the IMU");
+        }
+    }
+    FilterConfig filter_config;
+    filter_config.imu_from_camera = recording.camera_from_glasses.inverse();
+    filter_config.gravity_world = o.gravity_world;
+    ErrorStateFilter filter(filter_config);
+    std::size_t next_imu = 0;
+    Trajectory imu_trajectory;  // the filter's camera poses at IMU rate
+    double imu_written = -std::numeric_limits<double>::infinity();
     std::ofstream tracking_csv(o.out + "/tracking.csv");
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: cannot create");
     tracking_csv << "frame,time_s,status,recovered,new_key_frame,final_nid,overlap,iterations,evaluations\n";
     Pose before = *o.initial_pose, previous = *o.initial_pose;
     bool have_previous = false, have_two = false;
     bool tag_tracked = false;
-    for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == PoseSource::apriltag;
+    for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == ObjectPoseSource::apriltag;
     cv::Mat frame;
     const auto frames_start = std::chrono::steady_clock::now();
     while (!stopped() && video.read(frame)) {
@@ -163,8 +215,14 @@ ProcessSummary run_process(const ProcessOptions& o) {
         }
         const GreyImage grey = undistorter.undistort(frame.data, static_cast<std::uint32_t>(frame.cols), static_cast<std::uint32_t>(frame.rows),
                                                      frame.channels(), frame.step[0]);
-        // Constant velocity from the last two tracked frames; the given pose at the start.
-        const Pose guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
+        // The IMU up to this frame; the filter's prediction as the guess, else constant velocity
+        // from the last two tracked frames, else the given pose.
+        while (next_imu < imu.size() && imu[next_imu].time <= time) filter.add_imu(imu[next_imu++]);
+        Pose guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
+        if (filter.initialized()) {
+            const PoseEstimate predicted = filter.predict_camera_pose(time);
+            if (predicted.valid()) guess = predicted.world_from_camera;
+        }
         const TrackingResult result = tracker.track(grey, time, guess);
         tracking_csv << index << ',' << time << ',' << (result.status == TrackingStatus::tracked ? "tracked" : "lost") << ','
                      << result.recovered << ',' << result.new_key_frame << ',' << result.quality.final_nid << ',' << result.quality.overlap
@@ -179,6 +237,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             }
             ++summary.tracked_frames;
             tracked.push_back({time, result.world_from_camera});
+            if (!imu.empty()) filter.add_visual(VisualMeasurement::from_tracking(time, result.world_from_camera, result.quality));
             before = have_previous ? previous : result.world_from_camera;
             previous = result.world_from_camera;
             have_two = have_previous;
@@ -186,16 +245,21 @@ ProcessSummary run_process(const ProcessOptions& o) {
         } else {
             have_two = false;  // after a loss the velocity is unknown
         }
+        sample_filter(filter, imu, next_imu, imu_written, imu_trajectory);
         if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
     }
     progress(o, "frames", summary.frames, std::max<std::uint64_t>(frame_total, summary.frames), seconds_since(frames_start), true);
+    // The IMU after the last frame: the filter propagates on (IMU-only poses, within the horizon).
+    while (next_imu < imu.size()) filter.add_imu(imu[next_imu++]);
+    sample_filter(filter, imu, next_imu, imu_written, imu_trajectory);
     tracking_csv.flush();
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: could not write");
     scene.smooth_tracks();
     write_tum(tracked, o.out + "/trajectory.tum");
+    if (!imu.empty()) write_tum(imu_trajectory, o.out + "/trajectory_imu.tum");
 
     // Gaze samples → hits, attention, rows.
-    const PoseLookup poses{tracked, o.max_pose_gap_s};
+    const PoseLookup poses{tracked, imu_trajectory, o.max_pose_gap_s, o.imu_only_horizon_s};
     GazeHitLookup lookup(renderer, recording.camera);
     scene.apply_aois(lookup);
     if (!o.map_aoi.empty()) {
@@ -235,12 +299,11 @@ ProcessSummary run_process(const ProcessOptions& o) {
         std::vector<std::string> sources(batch.size());
         for (std::size_t i = 0; i < batch.size(); ++i) {
             const double t = batch[i].time;
-            const auto pose = poses.at(t);
+            const auto pose = poses.at(t, sources[i]);
             queries[i].pixel = batch[i].pixel;
             queries[i].valid_gaze = batch[i].valid;
             queries[i].has_pose = pose.has_value();
             if (pose) queries[i].world_from_camera = *pose;
-            sources[i] = pose ? "tracked" : "none";
             scenes[i] = scene.draws_at(t);
             queries[i].draws = &scenes[i];
         }
@@ -346,7 +409,11 @@ ProcessSummary run_process(const ProcessOptions& o) {
     out["recording_duration_s"] = duration;
     out["real_time_factor"] = wall > 0 ? duration / wall : 0.0;
     out["interrupted"] = summary.interrupted;
-    out["warnings"] = recording.warnings;
+    out["imu_samples"] = imu.size();
+    out["imu_poses"] = imu_trajectory.size();
+    out["filter_accepted"] = filter.statistics().accepted;
+    out["filter_rejected"] = filter.statistics().rejected_by_gating;
+    out["warnings"] = notes;
     std::ofstream summary_file(o.out + "/summary.json");
     summary_file << out.dump(2) << '\n';
     if (!summary_file) throw Error(o.out + "/summary.json: could not write");

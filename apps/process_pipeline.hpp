@@ -1,7 +1,9 @@
 // The main job, `a4d process`: a recording folder and a map in, researcher-ready outputs out.
-// Per scene frame: the NID tracker against key frames rendered from the map (guess: constant
-// velocity from the last two tracked frames), and the AprilTags of tag-tracked objects. Per gaze sample: the camera pose at the sample's
-// own time (interpolated between tracked frames, never across a lost stretch), the scene with
+// Per scene frame: the NID tracker against key frames rendered from the map (guess: the IMU
+// filter's prediction when there is an IMU, else constant velocity from the last two tracked
+// frames), the filter's update, and the AprilTags of tag-tracked objects. Per gaze sample: the camera pose at the sample's
+// own time (the filter's at IMU rate, or interpolated between tracked frames; never across a
+// lost stretch longer than the IMU may bridge), the scene with
 // every object where it was then, the exact hit, foveal attention. Then fixations in the world
 // frame, their targets, the AOI metrics, and the attention outputs.
 #pragma once
@@ -20,7 +22,10 @@ struct ProcessOptions {
     std::optional<Eigen::Isometry3d> initial_pose;  // camera → world at the first frame
     double clock_offset_s = 0;                      // added to gaze times to put them on the video's clock
     std::uint32_t tracking_width = 640;             // frames are tracked at this width (aspect kept)
-    double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose
+    double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose (or IMU only)
+    double imu_only_horizon_s = 0.5;                // with an IMU: gaze up to this long after the last tracked frame gets an IMU-only pose
+    Eigen::Vector3d gravity_world = Eigen::Vector3d(0, -9.81, 0);  // the map's down (glTF: y up)
+    bool use_imu = true;
     double foveal_sigma_deg = 1.0;
     double ivt_threshold_deg_s = 30.0;
     bool quiet = false;

@@ -50,17 +50,17 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
     if (!(spec.max_gap_s > 0) || spec.smoothing_s < 0) throw Error(where + ": \"max_gap_s\" must be positive, \"smoothing_s\" not negative");
     if (source == "fixed") {
         check_keys(j, {"source", "world_from_object"}, where);
-        spec.source = PoseSource::fixed;
+        spec.source = ObjectPoseSource::fixed;
         if (!j.contains("world_from_object")) throw Error(where + ": a fixed pose needs \"world_from_object\"");
         spec.world_from_object = json_fields::pose(j["world_from_object"], where + ".world_from_object");
     } else if (source == "stream") {
         check_keys(j, {"source", "file", "object", "max_gap_s", "smoothing_s"}, where);
-        spec.source = PoseSource::stream;
+        spec.source = ObjectPoseSource::stream;
         spec.stream_file = (folder / string_of(j, "file", where, true)).string();
         spec.stream_object = j.contains("object") ? string_of(j, "object", where, true) : name;
     } else if (source == "apriltag") {
         check_keys(j, {"source", "family", "tag_size", "tags", "max_gap_s", "smoothing_s"}, where);
-        spec.source = PoseSource::apriltag;
+        spec.source = ObjectPoseSource::apriltag;
         if (j.contains("family")) spec.family = string_of(j, "family", where, true);
         spec.tag_size = number_of(j, "tag_size", 0, where);
         if (!(spec.tag_size > 0)) throw Error(where + ": \"tag_size\" (the black square's edge, metres) must be positive");
@@ -80,7 +80,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
         }
     } else if (source == "animation") {
         check_keys(j, {"source", "clip", "world_from_object", "start_s", "speed", "loop"}, where);
-        spec.source = PoseSource::animation;
+        spec.source = ObjectPoseSource::animation;
         if (j.contains("clip")) {
             if (j["clip"].is_number_integer()) {
                 spec.clip = std::to_string(j["clip"].get<int>());
@@ -97,7 +97,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
         }
     } else if (source == "joints") {
         check_keys(j, {"source", "file", "object", "max_gap_s"}, where);
-        spec.source = PoseSource::joints;
+        spec.source = ObjectPoseSource::joints;
         spec.stream_file = (folder / string_of(j, "file", where, true)).string();
         spec.stream_object = j.contains("object") ? string_of(j, "object", where, true) : name;
     } else {

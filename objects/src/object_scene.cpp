@@ -29,9 +29,9 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
         for (const auto& [name, labels] : object.aois) labels.check_against(*object.data, spec.aoi_file);
     }
     switch (spec.pose.source) {
-    case PoseSource::fixed:
+    case ObjectPoseSource::fixed:
         break;
-    case PoseSource::stream: {
+    case ObjectPoseSource::stream: {
         const PoseStreamTracks streams = pose_stream_tracks(read_pose_stream(spec.pose.stream_file), camera_pose_at, spec.pose.max_gap_s);
         const auto found = streams.tracks.find(spec.pose.stream_object);
         if (found == streams.tracks.end()) {
@@ -40,7 +40,7 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
         object.track = spec.pose.smoothing_s > 0 ? found->second.smoothed(spec.pose.smoothing_s) : found->second;
         break;
     }
-    case PoseSource::animation: {
+    case ObjectPoseSource::animation: {
         if (object.data->animations.empty()) throw Error(spec.name + ": " + spec.model + " has no animation clips");
         if (spec.pose.clip.empty()) break;
         bool found = false;
@@ -58,7 +58,7 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
         }
         break;
     }
-    case PoseSource::joints: {
+    case ObjectPoseSource::joints: {
         auto streams = read_joint_stream(spec.pose.stream_file);
         const auto found = streams.find(spec.pose.stream_object);
         if (found == streams.end()) {
@@ -68,7 +68,7 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
                                                      spec.pose.stream_file);
         break;
     }
-    case PoseSource::apriltag:
+    case ObjectPoseSource::apriltag:
         if (!detectors_.count(spec.pose.family)) {
             TagDetectorOptions options;
             options.family = spec.pose.family;
@@ -86,7 +86,7 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
     for (const auto& [family, detector] : detectors_) found[family] = detector->detect(grey);
     int seen = 0;
     for (Object& object : objects_) {
-        if (object.spec.pose.source != PoseSource::apriltag) continue;
+        if (object.spec.pose.source != ObjectPoseSource::apriltag) continue;
         // The object's frame is the board's: each tag placed by its object_from_tag.
         TagBoard board;
         board.tag_size = object.spec.pose.tag_size;
@@ -102,7 +102,7 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
 
 void ObjectScene::smooth_tracks() {
     for (Object& object : objects_) {
-        if (object.spec.pose.source == PoseSource::apriltag && object.spec.pose.smoothing_s > 0) {
+        if (object.spec.pose.source == ObjectPoseSource::apriltag && object.spec.pose.smoothing_s > 0) {
             object.track = object.track.smoothed(object.spec.pose.smoothing_s);
         }
     }
@@ -111,16 +111,16 @@ void ObjectScene::smooth_tracks() {
 std::optional<Eigen::Isometry3d> ObjectScene::pose_at(const Object& object, double time) const {
     if (object.spec.visible && (time < object.spec.visible->first || time > object.spec.visible->second)) return std::nullopt;
     switch (object.spec.pose.source) {
-    case PoseSource::fixed:
-    case PoseSource::animation:
+    case ObjectPoseSource::fixed:
+    case ObjectPoseSource::animation:
         return object.spec.pose.world_from_object;
-    case PoseSource::joints: {
+    case ObjectPoseSource::joints: {
         const auto body = object.joints->at(time);
         if (!body) return std::nullopt;
         return body->world_from_object;
     }
-    case PoseSource::stream:
-    case PoseSource::apriltag:
+    case ObjectPoseSource::stream:
+    case ObjectPoseSource::apriltag:
         break;
     }
     return object.track.at(time);
@@ -147,10 +147,10 @@ DrawList ObjectScene::draws_at(double time) const {
         instance.world_from_model = *pose;
         instance.object_id = object.object_id;
         instance.category = object.spec.category;
-        if (object.spec.pose.source == PoseSource::animation) {
+        if (object.spec.pose.source == ObjectPoseSource::animation) {
             const double duration = object.data->animations[object.clip].duration;
             instance.pose = pose_model(*object.data, animated_locals(*object.data, object.clip, clip_time(object.spec.pose, duration, time)));
-        } else if (object.spec.pose.source == PoseSource::joints) {
+        } else if (object.spec.pose.source == ObjectPoseSource::joints) {
             instance.pose = pose_model(*object.data, object.joints->at(time)->locals);
         }
         draws.push_back(instance);

@@ -19,7 +19,14 @@ void PoseTrack::add(double time, const Eigen::Isometry3d& world_from_object, dou
 }
 
 std::optional<Eigen::Isometry3d> PoseTrack::at(double time) const {
-    if (samples_.empty() || time < samples_.front().time || time > samples_.back().time) return std::nullopt;
+    if (samples_.empty()) return std::nullopt;
+    // A sample vouches for half a gap around it: held, not extrapolated, just beyond the ends.
+    if (time < samples_.front().time) {
+        return samples_.front().time - time <= 0.5 * max_gap_ ? std::optional(samples_.front().pose) : std::nullopt;
+    }
+    if (time > samples_.back().time) {
+        return time - samples_.back().time <= 0.5 * max_gap_ ? std::optional(samples_.back().pose) : std::nullopt;
+    }
     const auto after = std::lower_bound(samples_.begin(), samples_.end(), time,
                                         [](const StampedPose& s, double t) { return s.time < t; });
     if (after->time == time) return after->pose;

@@ -106,11 +106,29 @@ protected:
             gaze += line;
         }
         test::write_gzip_file(folder + "/gazedata.gz", gaze);
+        // The IMU the head path produces, 200 Hz, in the glasses (here: camera) frame, Tobii's
+        // units: specific force R^T (p'' - g) in m/s² with g = (0, -9.81, 0) (the map is y-up),
+        // angular rate in deg/s — both by central differences of the path.
+        std::string imu;
+        const double h = 1e-4;
+        for (int i = 0; i <= 600; ++i) {
+            const double t = i / 200.0;
+            const Pose a = truth_at(t - h), b = truth_at(t), c = truth_at(t + h);
+            const Eigen::Vector3d acceleration = (a.translation() - 2 * b.translation() + c.translation()) / (h * h);
+            const Eigen::Vector3d specific_force = b.linear().transpose() * (acceleration - Eigen::Vector3d(0, -9.81, 0));
+            const Eigen::AngleAxisd turn(a.linear().transpose() * c.linear());
+            const Eigen::Vector3d rate = turn.axis() * turn.angle() / (2 * h) * 180.0 / 3.14159265358979323846;
+            char line[256];
+            std::snprintf(line, sizeof line, "{\"type\":\"imu\",\"timestamp\":%.6f,\"data\":{\"accelerometer\":[%.9f,%.9f,%.9f],\"gyroscope\":[%.9f,%.9f,%.9f]}}\n",
+                          t, specific_force.x(), specific_force.y(), specific_force.z(), rate.x(), rate.y(), rate.z());
+            imu += line;
+        }
+        test::write_gzip_file(folder + "/imudata.gz", imu);
         test::write_text_file(folder + "/recording.g3", R"({"name": "synthetic", "duration": 3.0, "created": "2026-12-12T00:00:00Z",
             "scenecamera": {"file": "scenevideo.mp4", "camera-calibration": {"focal-length": [500, 500], "principal-point": [319.5, 239.5],
               "skew": 0, "radial-distortion": [0, 0, 0], "tangential-distortion": [0, 0], "position": [0, 0, 0],
               "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "resolution": [640, 480]}},
-            "gaze": {"file": "gazedata.gz", "samples": 299, "valid-samples": 294}})");
+            "gaze": {"file": "gazedata.gz", "samples": 299, "valid-samples": 294}, "imu": {"file": "imudata.gz"}})");
         return folder;
     }
 
@@ -147,9 +165,15 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     for (const StampedPose& p : trajectory) worst = std::max(worst, (p.pose.translation() - truth_at(p.time).translation()).norm());
     std::printf("trajectory: %zu frames, worst %.2f mm from the truth\n", trajectory.size(), 1e3 * worst);
     EXPECT_LT(worst, 0.01);
+    // And at IMU rate, from the filter: between the frames too.
+    const Trajectory imu_rate = read_tum(out + "/trajectory_imu.tum");
+    double worst_imu = 0;
+    for (const StampedPose& p : imu_rate) worst_imu = std::max(worst_imu, (p.pose.translation() - truth_at(p.time).translation()).norm());
+    std::printf("IMU-rate trajectory: %zu poses, worst %.2f mm from the truth\n", imu_rate.size(), 1e3 * worst_imu);
+    EXPECT_GT(imu_rate.size(), 500u);
+    EXPECT_LT(worst_imu, 0.015);  // measured 9.2 mm (the frames: 3.2 mm)
 
-    // Every gaze sample a row: the blink's invalid, the last three after the last frame without a
-    // pose, the rest hits near the fixated points.
+    // Every gaze sample a row: the blink's invalid, the rest hits near the fixated points.
     CsvRows rows(out + "/gaze_hits.csv");
     const std::size_t time = rows.column("time_s"), state = rows.column("status"), wx = rows.column("world_x_m"),
                       wy = rows.column("world_y_m"), wz = rows.column("world_z_m");
@@ -164,11 +188,11 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
             continue;
         }
         if (fields[state] == "no_pose") {
-            // Poses are interpolated between frames, never extrapolated past the last (2.96 s).
-            EXPECT_GT(rows.number(fields, time), trajectory.back().time);
             ++no_pose;
             continue;
         }
+        // Between tracked frames interpolated; after the last one (2.96 s) the IMU alone.
+        EXPECT_EQ(fields[rows.column("pose_source")], rows.number(fields, time) > trajectory.back().time ? "imu_only" : "tracked");
         ASSERT_EQ(fields[state], "hit") << "line " << rows.line_number();
         ++hits;
         const Eigen::Vector3d point(rows.number(fields, wx), rows.number(fields, wy), rows.number(fields, wz));
@@ -189,7 +213,7 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
                 count, hits, invalid, no_pose, 1e3 * worst_point, 1e3 * worst_board, on_board);
     EXPECT_EQ(count, gaze_samples_);
     EXPECT_EQ(invalid, 5);
-    EXPECT_EQ(no_pose, 3);  // 2.963, 2.973, 2.983 s
+    EXPECT_EQ(no_pose, 0);  // the three samples after the last frame (2.96 s) get IMU-only poses
     EXPECT_LT(worst_point, 0.01);  // measured 1.3 mm
     EXPECT_GT(on_board, 90);
     EXPECT_LT(worst_board, 0.01);  // measured 3.3 mm

@@ -42,8 +42,11 @@ TEST(PoseTracks, InterpolateInsideNeverAcrossGapsNeverBeyond) {
     EXPECT_NEAR(Eigen::AngleAxisd(mid->linear()).angle(), 5 * kDegree, 1e-12);
     EXPECT_TRUE(track.at(0.4).has_value());
     EXPECT_FALSE(track.at(0.6).has_value()) << "0.4 s to 0.9 s is a gap longer than 0.25 s";
-    EXPECT_FALSE(track.at(-0.01).has_value());
-    EXPECT_FALSE(track.at(1.01).has_value());
+    // Half a gap beyond the ends the end samples hold; further out there is no pose.
+    EXPECT_NEAR(track.at(1.1)->translation().x(), 1.0, 1e-12);
+    EXPECT_NEAR(track.at(-0.1)->translation().x(), 0.0, 1e-12);
+    EXPECT_FALSE(track.at(-0.13).has_value());
+    EXPECT_FALSE(track.at(1.13).has_value());
     track.add(0.2, translation(5, 5, 5));  // replaces the sample at 0.2 s
     EXPECT_EQ(track.size(), 7u);
     EXPECT_NEAR(track.at(0.2)->translation().x(), 5, 1e-12);
@@ -203,7 +206,8 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
     std::printf("tag-tracked board over 20 frames: worst %.2f mm, %.3f deg\n", worst_mm, worst_deg);
     EXPECT_LT(worst_mm, 2.0);
     EXPECT_LT(worst_deg, 0.5);
-    EXPECT_FALSE(scene.pose_at(*scene.find(id), 2.5).has_value()) << "no pose after the last frame";
+    EXPECT_TRUE(scene.pose_at(*scene.find(id), 2.1).has_value()) << "held half a gap after the last frame";
+    EXPECT_FALSE(scene.pose_at(*scene.find(id), 2.5).has_value()) << "no pose long after the last frame";
 }
 
 // A cube crossing the view at 1 m/s, its pose streamed at 10 Hz (the frame rate); gaze at 100 Hz

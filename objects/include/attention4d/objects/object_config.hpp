@@ -30,7 +30,7 @@
 
 namespace a4d {
 
-enum class PoseSource { fixed, stream, apriltag, animation, joints };
+enum class ObjectPoseSource { fixed, stream, apriltag, animation, joints };
 
 struct TagMount {
     int id = 0;
@@ -38,7 +38,7 @@ struct TagMount {
 };
 
 struct PoseSourceSpec {
-    PoseSource source = PoseSource::fixed;
+    ObjectPoseSource source = ObjectPoseSource::fixed;
     Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();  // fixed, animation
     std::string stream_file;    // stream, joints: the JSON-lines file
     std::string stream_object;  // stream, joints: the name its lines use (default: the object's name)

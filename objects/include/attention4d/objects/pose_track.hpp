@@ -1,7 +1,8 @@
 // An object's pose over time, from whatever measured it (tags seen in frames, a pose stream, a
 // motion-capture export): sorted samples, interpolated at any time in between — linear in
 // position, spherical-linear in rotation — but never across a gap longer than the source can
-// vouch for, and never extrapolated: outside its samples an object has no pose (it is absent).
+// vouch for, and never extrapolated: within half a gap beyond the first or last sample the
+// object holds that sample's pose, further out it has no pose (it is absent).
 #pragma once
 
 #include <optional>
@@ -19,7 +20,8 @@ public:
     // Samples may come in any order; a sample at the time of an existing one replaces it.
     void add(double time, const Eigen::Isometry3d& world_from_object, double confidence = 1.0);
 
-    // The pose at `time`; nullopt before the first sample, after the last, or inside a gap.
+    // The pose at `time`; nullopt inside a gap, or more than half a gap before the first sample or
+    // after the last.
     std::optional<Eigen::Isometry3d> at(double time) const;
 
     // A copy averaged over a centred window of `window` seconds (positions by their mean,

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <memory>
@@ -101,14 +102,12 @@ struct PoseLookup {
 
 // Appends the filter's camera poses at the IMU samples it has taken since the last call (its
 // forward estimates, as it had them then).
-void sample_filter(const ErrorStateFilter& filter, const std::vector<ImuSample>& imu, std::size_t taken, double& written,
+void sample_filter(const ErrorStateFilter& filter, const std::vector<ImuSample>& imu, std::size_t taken, std::size_t& sampled,
                    Trajectory& out) {
     if (!filter.initialized()) return;
-    for (std::size_t k = 0; k < taken; ++k) {
-        if (imu[k].time <= written) continue;
-        const PoseEstimate e = filter.pose_at(imu[k].time);
-        if (e.valid()) out.push_back({imu[k].time, e.world_from_camera});
-        written = imu[k].time;
+    for (; sampled < taken; ++sampled) {
+        const PoseEstimate e = filter.pose_at(imu[sampled].time);
+        if (e.valid()) out.push_back({imu[sampled].time, e.world_from_camera});
     }
 }
 
@@ -195,9 +194,10 @@ ProcessSummary run_process(const ProcessOptions& o) {
     ErrorStateFilter filter(filter_config);
     std::size_t next_imu = 0;
     Trajectory imu_trajectory;  // the filter's camera poses at IMU rate
-    double imu_written = -std::numeric_limits<double>::infinity();
+    std::size_t imu_sampled = 0;  // IMU samples whose pose is in imu_trajectory (or was not to be had)
     std::ofstream tracking_csv(o.out + "/tracking.csv");
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: cannot create");
+    tracking_csv << std::setprecision(10);
     tracking_csv << "frame,time_s,status,recovered,new_key_frame,final_nid,overlap,iterations,evaluations\n";
     Pose before = *o.initial_pose, previous = *o.initial_pose;
     bool have_previous = false, have_two = false;
@@ -245,13 +245,13 @@ ProcessSummary run_process(const ProcessOptions& o) {
         } else {
             have_two = false;  // after a loss the velocity is unknown
         }
-        sample_filter(filter, imu, next_imu, imu_written, imu_trajectory);
+        sample_filter(filter, imu, next_imu, imu_sampled, imu_trajectory);
         if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
     }
     progress(o, "frames", summary.frames, std::max<std::uint64_t>(frame_total, summary.frames), seconds_since(frames_start), true);
     // The IMU after the last frame: the filter propagates on (IMU-only poses, within the horizon).
     while (next_imu < imu.size()) filter.add_imu(imu[next_imu++]);
-    sample_filter(filter, imu, next_imu, imu_written, imu_trajectory);
+    sample_filter(filter, imu, next_imu, imu_sampled, imu_trajectory);
     tracking_csv.flush();
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: could not write");
     scene.smooth_tracks();
@@ -283,7 +283,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::vector<FixationInput> fixation_inputs;
     std::vector<Target> sample_targets;
     std::vector<Eigen::Vector3d> sample_points;
-    std::vector<double> sample_times;
+    std::vector<double> sample_durations;
     std::map<std::string, std::uint64_t> statuses;
     std::vector<OverlaySample> overlay_samples;
     std::vector<GazeSample> batch;
@@ -327,7 +327,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             fixation_inputs.push_back({batch[i].time, usable, hits[i].ray});  // world frame: head motion compensated
             sample_targets.push_back({hits[i].status == GazeStatus::hit, hits[i].object_id, hits[i].aoi});
             sample_points.push_back(hits[i].world_point);
-            sample_times.push_back(durations[i]);
+            sample_durations.push_back(durations[i]);
         }
         summary.rows = rows.rows();
         batch.clear();
@@ -369,7 +369,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     write_fixations_csv(o.out + "/fixations.csv", fixations, targets, mean_points, object_name);
     const double duration = recording.duration_s.value_or(fixation_inputs.empty() ? 1.0 : fixation_inputs.back().time);
     write_aoi_metrics_csv(o.out + "/aoi_metrics.csv",
-                          aoi_metrics(fixations, targets, sample_targets, sample_times, 0.0, std::max(duration, 1e-3)), object_name);
+                          aoi_metrics(fixations, targets, sample_targets, sample_durations, 0.0, std::max(duration, 1e-3)), object_name);
 
     // Attention: float pages, heatmaps and baked models, the map's and each object's.
     HeatmapStyle style;

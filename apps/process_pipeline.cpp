@@ -181,15 +181,19 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::vector<ImuSample> imu;
     std::vector<std::string> notes = recording.warnings;
     if (o.use_imu && !recording.imu_file.empty()) {
+        TraceScope span(&trace, "read imu");
         if (recording.format == RecordingFormat::tobii_g3) {
-            TraceScope span(&trace, "read imu");
             imu = read_all_imu(recording.imu_file, read_tobii_imu);
+        } else if (recording.camera.intrinsics.width == 1600) {
+            // Neon: its IMU is rotated about x relative to the scene camera (formats.md).
+            read_pupil_imu(recording.imu_file, recording.start_time_ns, [&](const ImuSample& s) { imu.push_back(s); });
         } else {
-            notes.push_back("Pupil imu.csv is not read yet: frames are tracked without the IMU");
+            notes.push_back("Pupil Invisible's camera-IMU rotation is not known here: frames are tracked without the IMU");
         }
     }
     FilterConfig filter_config;
-    filter_config.imu_from_camera = recording.camera_from_glasses.inverse();
+    filter_config.imu_from_camera = recording.format == RecordingFormat::pupil_cloud ? pupil_neon_imu_from_camera()
+                                                                                      : recording.camera_from_glasses.inverse();
     filter_config.gravity_world = o.gravity_world;
     ErrorStateFilter filter(filter_config);
     std::size_t next_imu = 0;

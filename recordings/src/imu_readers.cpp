@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gzip_lines.hpp"
 
 namespace a4d {
@@ -93,6 +94,27 @@ ImuReadStatistics read_euroc_imu(const std::string& path, const ImuCallback& cal
         if (count != 7) fail(lines, "expected 7 comma-separated fields (timestamp [ns], gyro xyz, accel xyz)");
         const double time = values[0] * 1e-9;
         callback(units.to_si(time, {values[1], values[2], values[3]}, {values[4], values[5], values[6]}));
+        ++stats.samples;
+    }
+    return stats;
+}
+
+ImuReadStatistics read_pupil_imu(const std::string& path, std::int64_t start_time_ns, const ImuCallback& callback) {
+    const ImuUnits units = pupil_cloud_imu_units();
+    CsvRows rows(path);
+    const std::size_t time = rows.column("timestamp [ns]");
+    const std::size_t gyro[3] = {rows.column("gyro x [deg/s]"), rows.column("gyro y [deg/s]"), rows.column("gyro z [deg/s]")};
+    const std::size_t accel[3] = {rows.column("acceleration x [g]"), rows.column("acceleration y [g]"), rows.column("acceleration z [g]")};
+    ImuReadStatistics stats;
+    std::vector<std::string> fields;
+    while (rows.next(fields)) {
+        ++stats.lines;
+        Eigen::Vector3d g, a;
+        for (int c = 0; c < 3; ++c) {
+            g[c] = rows.number(fields, gyro[c]);
+            a[c] = rows.number(fields, accel[c]);
+        }
+        callback(units.to_si(double(rows.integer(fields, time) - start_time_ns) * 1e-9, g, a));
         ++stats.samples;
     }
     return stats;

@@ -10,6 +10,7 @@
 
 #include "attention4d/engine/error.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
+#include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording_folder.hpp"
 #include "test_support.hpp"
 
@@ -142,6 +143,25 @@ TEST(RecordingFolders, CalibrationsAreReadFromBothFormatsAndBadOnesRefused) {
     const std::string empty = test::temporary_folder("not_a_recording");
     EXPECT_NE(test::error_message([&] { open_recording(empty); }).find("neither a Tobii Pro Glasses 3 recording"), std::string::npos);
     EXPECT_NE(test::error_message([&] { open_recording(empty + "/missing"); }).find("not a folder"), std::string::npos);
+}
+
+TEST(PupilImu, RowsBecomeSiSamplesOnTheRecordingsClock) {
+    const std::string folder = test::temporary_folder("pupil_imu");
+    test::write_text_file(folder + "/imu.csv",
+                          "section id,recording id,timestamp [ns],gyro x [deg/s],gyro y [deg/s],gyro z [deg/s],acceleration x [g],"
+                          "acceleration y [g],acceleration z [g],roll [deg],pitch [deg],yaw [deg],quaternion w,quaternion x,quaternion y,quaternion z\n"
+                          "s,r,1010000000,90,0,-180,0,-1,0.5,0,0,0,1,0,0,0\n");
+    std::vector<ImuSample> samples;
+    const auto stats = read_pupil_imu(folder + "/imu.csv", 1000000000, [&](const ImuSample& s) { samples.push_back(s); });
+    ASSERT_EQ(stats.samples, 1u);
+    EXPECT_NEAR(samples[0].time, 0.01, 1e-12);
+    EXPECT_NEAR(samples[0].gyro.x(), 3.14159265358979323846 / 2, 1e-12);  // deg/s → rad/s
+    EXPECT_NEAR(samples[0].gyro.z(), -3.14159265358979323846, 1e-12);
+    EXPECT_NEAR(samples[0].accel.y(), -9.80665, 1e-12);                    // g → m/s²
+    EXPECT_NEAR(samples[0].accel.z(), 0.5 * 9.80665, 1e-12);
+    test::write_text_file(folder + "/imu.csv", "timestamp [ns],gyro x [deg/s]\n1,2\n");
+    EXPECT_NE(test::error_message([&] { read_pupil_imu(folder + "/imu.csv", 0, [](const ImuSample&) {}); }).find("no column 'gyro y [deg/s]'"),
+              std::string::npos);
 }
 
 }  // namespace

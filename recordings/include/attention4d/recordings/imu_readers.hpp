@@ -28,6 +28,11 @@ ImuReadStatistics read_tobii_imu(const std::string& path, const ImuCallback& cal
 // EuRoC mav0/imu0/data.csv (ns, rad/s, m/s²). Throws a4d::Error naming the file and line.
 ImuReadStatistics read_euroc_imu(const std::string& path, const ImuCallback& callback);
 
+// Pupil Cloud imu.csv (timestamp [ns], gyro x/y/z [deg/s], acceleration x/y/z [g]; columns by
+// name), times relative to `start_time_ns` (info.json), in the IMU's own axes. Throws a4d::Error
+// naming the file, line and column.
+ImuReadStatistics read_pupil_imu(const std::string& path, std::int64_t start_time_ns, const ImuCallback& callback);
+
 // Convenience: everything in memory (tests, short recordings).
 std::vector<ImuSample> read_all_imu(const std::string& path,
                                     ImuReadStatistics (*reader)(const std::string&, const ImuCallback&),

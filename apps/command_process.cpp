@@ -27,7 +27,8 @@ void add_process_command(CLI::App& app) {
     command->add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room")->required();
     command->add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
     command->add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format)");
-    command->add_option("--initial-pose", *pose, "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\"")->required();
+    command->add_option("--initial-pose", *pose,
+                        "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects)");
     command->add_option("--out", o->out, "output folder")->required();
     command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
     command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
@@ -39,7 +40,7 @@ void add_process_command(CLI::App& app) {
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
     command->callback([o, pose, gravity] {
-        o->initial_pose = parse_pose(*pose);
+        if (!pose->empty()) o->initial_pose = parse_pose(*pose);
         std::istringstream g(*gravity);
         if (!(g >> o->gravity_world.x() >> o->gravity_world.y() >> o->gravity_world.z())) {
             throw Error("--gravity must be three numbers \"x y z\", got '" + *gravity + "'");

@@ -135,6 +135,7 @@ void progress(const ProcessOptions& o, const char* stage, std::uint64_t done, st
 }  // namespace
 
 ProcessSummary run_process(const ProcessOptions& o) {
+    if (o.initial_pose && !o.initial_pose->matrix().allFinite()) throw Error("--initial-pose is not a finite pose");
     const auto wall_start = std::chrono::steady_clock::now();
     auto seconds_since = [](std::chrono::steady_clock::time_point t) {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -146,7 +147,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
 
     const RecordingFolder recording = open_recording(o.recording);
     if (recording.video_file.empty()) throw Error(o.recording + ": no scene video: nothing to track the head with");
-    if (!o.initial_pose) throw Error("--initial-pose is needed (the camera's pose in the map at the first frame)");
+
     std::shared_ptr<const SceneData> map;
     {
         TraceScope span(&trace, "load map");
@@ -203,7 +204,13 @@ ProcessSummary run_process(const ProcessOptions& o) {
     if (!tracking_csv) throw Error(o.out + "/tracking.csv: cannot create");
     tracking_csv << std::setprecision(10);
     tracking_csv << "frame,time_s,status,recovered,new_key_frame,final_nid,overlap,iterations,evaluations\n";
-    Pose before = *o.initial_pose, previous = *o.initial_pose;
+    // The first pose: the given one, or the first frame in which anchor tags (fixed objects with
+    // tags) are seen; frames before that are lost.
+    if (!o.initial_pose && !scene.has_anchors()) {
+        throw Error("neither --initial-pose nor anchor tags (a fixed object with \"tags\" in --objects): the first pose is unknown");
+    }
+    Pose before = o.initial_pose.value_or(Pose::Identity()), previous = before;
+    bool located = o.initial_pose.has_value();
     bool have_previous = false, have_two = false;
     bool tag_tracked = false;
     for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == ObjectPoseSource::apriltag;
@@ -222,6 +229,17 @@ ProcessSummary run_process(const ProcessOptions& o) {
         // The IMU up to this frame; the filter's prediction as the guess, else constant velocity
         // from the last two tracked frames, else the given pose.
         while (next_imu < imu.size() && imu[next_imu].time <= time) filter.add_imu(imu[next_imu++]);
+        if (!located) {
+            cv::Mat grey_frame;
+            cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+            const auto anchor = scene.locate_camera(grey_frame, recording.camera);
+            if (!anchor) {
+                tracking_csv << index << ',' << time << ",not_located,0,0,,,0,0\n";
+                continue;
+            }
+            before = previous = *anchor;
+            located = true;
+        }
         Pose guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
         if (filter.initialized()) {
             const PoseEstimate predicted = filter.predict_camera_pose(time);

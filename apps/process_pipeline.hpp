@@ -19,7 +19,7 @@ namespace a4d::app {
 struct ProcessOptions {
     std::string recording, map, objects, out;
     std::string map_aoi;  // AOI file for the map (its entry "map", else its only entry)
-    std::optional<Eigen::Isometry3d> initial_pose;  // camera → world at the first frame
+    std::optional<Eigen::Isometry3d> initial_pose;  // camera → world at the first frame; none: from anchor tags
     double clock_offset_s = 0;                      // added to gaze times to put them on the video's clock
     std::uint32_t tracking_width = 640;             // frames are tracked at this width (aspect kept)
     double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose (or IMU only)

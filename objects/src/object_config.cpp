@@ -40,6 +40,26 @@ void check_keys(const nlohmann::json& j, const std::set<std::string>& known, con
     }
 }
 
+void read_tags(const nlohmann::json& j, const std::string& where, PoseSourceSpec& spec) {
+    if (j.contains("family")) spec.family = string_of(j, "family", where, true);
+    spec.tag_size = number_of(j, "tag_size", 0, where);
+    if (!(spec.tag_size > 0)) throw Error(where + ": \"tag_size\" (the black square's edge, metres) must be positive");
+    if (!j.contains("tags") || !j["tags"].is_array() || j["tags"].empty()) {
+        throw Error(where + ": \"tags\" must list the tags on the object: [{\"id\": N, \"object_from_tag\": [...]}]");
+    }
+    std::set<int> ids;
+    for (std::size_t t = 0; t < j["tags"].size(); ++t) {
+        const nlohmann::json& tag = j["tags"][t];
+        const std::string at = where + ".tags[" + std::to_string(t) + "]";
+        if (!tag.is_object() || !tag.contains("id") || !tag["id"].is_number_integer()) throw Error(at + " needs an integer \"id\"");
+        TagMount mount;
+        mount.id = tag["id"].get<int>();
+        if (!ids.insert(mount.id).second) throw Error(at + ": tag " + std::to_string(mount.id) + " is listed twice");
+        if (tag.contains("object_from_tag")) mount.object_from_tag = json_fields::pose(tag["object_from_tag"], at + ".object_from_tag");
+        spec.tags.push_back(mount);
+    }
+}
+
 PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::path& folder, const std::string& name,
                                 const std::string& where) {
     if (!j.is_object()) throw Error(where + " must be an object with \"source\"");
@@ -49,10 +69,12 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
     spec.smoothing_s = number_of(j, "smoothing_s", 0, where);
     if (!(spec.max_gap_s > 0) || spec.smoothing_s < 0) throw Error(where + ": \"max_gap_s\" must be positive, \"smoothing_s\" not negative");
     if (source == "fixed") {
-        check_keys(j, {"source", "world_from_object"}, where);
+        check_keys(j, {"source", "world_from_object", "family", "tag_size", "tags"}, where);
         spec.source = ObjectPoseSource::fixed;
         if (!j.contains("world_from_object")) throw Error(where + ": a fixed pose needs \"world_from_object\"");
         spec.world_from_object = json_fields::pose(j["world_from_object"], where + ".world_from_object");
+        // Tags on a fixed object anchor the map: seen in a frame, they give the camera's pose.
+        if (j.contains("tags")) read_tags(j, where, spec);
     } else if (source == "stream") {
         check_keys(j, {"source", "file", "object", "max_gap_s", "smoothing_s"}, where);
         spec.source = ObjectPoseSource::stream;
@@ -61,23 +83,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
     } else if (source == "apriltag") {
         check_keys(j, {"source", "family", "tag_size", "tags", "max_gap_s", "smoothing_s"}, where);
         spec.source = ObjectPoseSource::apriltag;
-        if (j.contains("family")) spec.family = string_of(j, "family", where, true);
-        spec.tag_size = number_of(j, "tag_size", 0, where);
-        if (!(spec.tag_size > 0)) throw Error(where + ": \"tag_size\" (the black square's edge, metres) must be positive");
-        if (!j.contains("tags") || !j["tags"].is_array() || j["tags"].empty()) {
-            throw Error(where + ": \"tags\" must list the tags on the object: [{\"id\": N, \"object_from_tag\": [...]}]");
-        }
-        std::set<int> ids;
-        for (std::size_t t = 0; t < j["tags"].size(); ++t) {
-            const nlohmann::json& tag = j["tags"][t];
-            const std::string at = where + ".tags[" + std::to_string(t) + "]";
-            if (!tag.is_object() || !tag.contains("id") || !tag["id"].is_number_integer()) throw Error(at + " needs an integer \"id\"");
-            TagMount mount;
-            mount.id = tag["id"].get<int>();
-            if (!ids.insert(mount.id).second) throw Error(at + ": tag " + std::to_string(mount.id) + " is listed twice");
-            if (tag.contains("object_from_tag")) mount.object_from_tag = json_fields::pose(tag["object_from_tag"], at + ".object_from_tag");
-            spec.tags.push_back(mount);
-        }
+        read_tags(j, where, spec);
     } else if (source == "animation") {
         check_keys(j, {"source", "clip", "world_from_object", "start_s", "speed", "loop"}, where);
         spec.source = ObjectPoseSource::animation;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
@@ -30,6 +31,11 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
     }
     switch (spec.pose.source) {
     case ObjectPoseSource::fixed:
+        if (!spec.pose.tags.empty() && !detectors_.count(spec.pose.family)) {
+            TagDetectorOptions options;
+            options.family = spec.pose.family;
+            detectors_[spec.pose.family] = std::make_unique<TagDetector>(options);
+        }
         break;
     case ObjectPoseSource::stream: {
         const PoseStreamTracks streams = pose_stream_tracks(read_pose_stream(spec.pose.stream_file), camera_pose_at, spec.pose.max_gap_s);
@@ -98,6 +104,32 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
         ++seen;
     }
     return seen;
+}
+
+bool ObjectScene::has_anchors() const {
+    return std::any_of(objects_.begin(), objects_.end(), [](const Object& o) {
+        return o.spec.pose.source == ObjectPoseSource::fixed && !o.spec.pose.tags.empty();
+    });
+}
+
+std::optional<Eigen::Isometry3d> ObjectScene::locate_camera(const cv::Mat& grey, const CalibratedCamera& camera) const {
+    std::map<std::string, std::vector<TagDetection>> found;
+    std::optional<Eigen::Isometry3d> best;
+    int best_tags = 0;
+    for (const Object& object : objects_) {
+        if (object.spec.pose.source != ObjectPoseSource::fixed || object.spec.pose.tags.empty()) continue;
+        const std::string& family = object.spec.pose.family;
+        if (!found.count(family)) found[family] = detectors_.at(family)->detect(grey);
+        TagBoard board;
+        board.tag_size = object.spec.pose.tag_size;
+        for (const TagMount& mount : object.spec.pose.tags) board.board_from_tag[mount.id] = mount.object_from_tag;
+        const auto pose = estimate_board_pose(found[family], board, camera);
+        if (!pose || pose->tags_used <= best_tags) continue;
+        // world_from_camera = world_from_object · object_from_camera.
+        best = object.spec.pose.world_from_object * pose->camera_from_tag.inverse();
+        best_tags = pose->tags_used;
+    }
+    return best;
 }
 
 void ObjectScene::smooth_tracks() {

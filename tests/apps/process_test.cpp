@@ -79,6 +79,12 @@ protected:
                           "pose": {"source": "apriltag", "tag_size": %.9f, "tags": [%s], "max_gap_s": 0.5}}]})",
                       board.layout.tag_size, tags.c_str());
         test::write_text_file(folder + "/objects.json", objects);
+        // The same board as an anchor: fixed where it stands, its tags telling the camera's pose.
+        std::snprintf(objects, sizeof objects,
+                      R"({"objects": [{"name": "board", "model": "board.glb", "category": "object",
+                          "pose": {"source": "fixed", "world_from_object": [%.9f, %.9f, %.9f, 0, 0, 0, 1], "tag_size": %.9f, "tags": [%s]}}]})",
+                      kBoardCentre.x(), kBoardCentre.y(), kBoardCentre.z(), board.layout.tag_size, tags.c_str());
+        test::write_text_file(folder + "/anchored.json", objects);
         cv::VideoWriter video(folder + "/scenevideo.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25.0,
                               cv::Size(640, 480));
         EXPECT_TRUE(video.isOpened());
@@ -135,6 +141,39 @@ protected:
     const int frames_ = 75;          // 3 s at 25 fps
     const int gaze_samples_ = 299;   // 100 Hz
 };
+
+// Runs a4d process; returns its exit status, its output in `output`.
+int run_process(const std::string& arguments, std::string& output) {
+    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return -1;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    return WEXITSTATUS(pclose(pipe));
+}
+
+// No --initial-pose: the board, declared as a fixed object with its tags, anchors the map and
+// gives the first frame's pose.
+TEST_F(ProcessCommand, AnchorTagsGiveTheFirstPose) {
+    const std::string recording = make_recording();
+    const std::string out = test::temporary_folder("process_anchored");
+    std::string output;
+    const int status = run_process("--recording '" + recording + "' --map demo --objects '" + recording + "/anchored.json' --tracking-width 320 "
+                                   "--no-overlay --out '" + out + "'", output);
+    ASSERT_EQ(status, 0) << output;
+    const Trajectory trajectory = read_tum(out + "/trajectory.tum");
+    ASSERT_FALSE(trajectory.empty());
+    double worst = 0;
+    for (const StampedPose& p : trajectory) worst = std::max(worst, (p.pose.translation() - truth_at(p.time).translation()).norm());
+    std::printf("anchored start: %zu frames tracked from t = %.2f s, worst %.2f mm from the truth\n", trajectory.size(),
+                trajectory.front().time, 1e3 * worst);
+    EXPECT_EQ(trajectory.size(), std::size_t(frames_));  // located in the first frame
+    EXPECT_LT(worst, 0.01);
+    // Neither a pose nor anchors: refused with the reason.
+    output.clear();
+    EXPECT_NE(run_process("--recording '" + recording + "' --map demo --out '" + out + "'", output), 0);
+    EXPECT_NE(output.find("neither --initial-pose nor anchor tags"), std::string::npos) << output;
+}
 
 TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     const std::string recording = make_recording();

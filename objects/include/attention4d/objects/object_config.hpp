@@ -12,6 +12,8 @@
 //     {"name": "robot", "model": "robot.glb", "category": "robot",
 //      "pose": {"source": "stream", "file": "robot_poses.jsonl", "object": "robot", "max_gap_s": 0.2}},
 //     {"name": "sign", "model": "sign.glb", "pose": {"source": "fixed", "world_from_object": [...]}},
+//     {"name": "anchor", "model": "board.glb", "pose": {"source": "fixed", "world_from_object": [...],
+//      "tag_size": 0.1, "tags": [...]}},             // tags on a fixed object anchor the map (initial pose)
 //     {"name": "walker", "model": "CesiumMan.glb", "category": "human",
 //      "pose": {"source": "animation", "clip": "Walk", "world_from_object": [...], "start_s": 0, "speed": 1, "loop": true}},
 //     {"name": "person", "model": "person.glb", "category": "human",
@@ -48,7 +50,7 @@ struct PoseSourceSpec {
     bool loop = true;           // animation: repeat the clip (else hold its last pose)
     std::string family = "tag36h11";  // apriltag
     double tag_size = 0;              // apriltag: black square edge, metres
-    std::vector<TagMount> tags;       // apriltag: the tags on the object (a board when several)
+    std::vector<TagMount> tags;       // apriltag: the tags on the object (a board when several); fixed: anchor tags
     double smoothing_s = 0;           // apriltag and stream: centred averaging window
     double max_gap_s = 0.5;           // longest gap interpolated across
 };

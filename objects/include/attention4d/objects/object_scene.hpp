@@ -53,6 +53,11 @@ public:
     // Returns how many objects were seen.
     int observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera, const CalibratedCamera& camera);
 
+    // The camera's pose from the tags of fixed objects (anchors: tags whose place in the map is
+    // known) seen in a frame; nullopt when none is seen. The anchor seen with the most tags wins.
+    std::optional<Eigen::Isometry3d> locate_camera(const cv::Mat& grey, const CalibratedCamera& camera) const;
+    bool has_anchors() const;
+
     // Replaces each track by its smoothed copy where the spec asks for smoothing (after all
     // frames were observed).
     void smooth_tracks();

@@ -1,7 +1,10 @@
 #include <atomic>
 #include <csignal>
+#include <fstream>
 #include <memory>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "attention4d/engine/camera.hpp"
 #include "attention4d/engine/error.hpp"
@@ -19,17 +22,50 @@ void on_interrupt(int) { interrupted.store(true); }
 
 }  // namespace
 
+// --config FILE: a JSON object whose keys are the options' long names without the dashes
+// ("tracking-width": 320, "no-imu": true, …); the command line wins over the file.
+void apply_config(CLI::App& command, const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open the config file");
+    nlohmann::json config;
+    try {
+        config = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error(path + ": not valid JSON (" + e.what() + ")");
+    }
+    if (!config.is_object()) throw Error(path + ": a config file is a JSON object of option names and values");
+    for (const auto& [key, value] : config.items()) {
+        CLI::Option* option = nullptr;
+        try {
+            option = command.get_option("--" + key);
+        } catch (const CLI::OptionNotFound&) {
+            throw Error(path + ": unknown option \"" + key + "\" (see a4d process --help)");
+        }
+        if (key == "config") throw Error(path + ": a config file cannot name another");
+        if (option->count() > 0) continue;  // given on the command line
+        const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
+        try {
+            option->add_result(text);
+            option->run_callback();
+        } catch (const CLI::ParseError& e) {
+            throw Error(path + ": option \"" + key + "\": " + e.what());
+        }
+    }
+}
+
 void add_process_command(CLI::App& app) {
     auto o = std::make_shared<ProcessOptions>();
     auto pose = std::make_shared<std::string>();
+    auto config = std::make_shared<std::string>();
     auto* command = app.add_subcommand("process", "The main job: a recording and a map in; gaze hits, trajectory, fixations, AOI metrics and attention out");
-    command->add_option("--recording", o->recording, "Tobii Pro Glasses 3 folder or Pupil Cloud export")->required();
-    command->add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room")->required();
+    command->add_option("--config", *config, "read options from this JSON file ({\"tracking-width\": 320, …}); the command line wins");
+    command->add_option("--recording", o->recording, "Tobii Pro Glasses 3 folder or Pupil Cloud export");
+    command->add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room");
     command->add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
     command->add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format)");
     command->add_option("--initial-pose", *pose,
                         "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects)");
-    command->add_option("--out", o->out, "output folder")->required();
+    command->add_option("--out", o->out, "output folder");
     command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
     command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
     command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
@@ -39,7 +75,12 @@ void add_process_command(CLI::App& app) {
     command->add_option("--gravity", *gravity, "gravity in the map's frame, \"x y z\" m/s² (glTF maps are y-up)")->capture_default_str();
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
-    command->callback([o, pose, gravity] {
+    command->callback([command, o, pose, gravity, config] {
+        if (!config->empty()) apply_config(*command, *config);
+        for (const auto& [name, value] : {std::pair<const char*, const std::string*>{"--recording", &o->recording}, {"--map", &o->map},
+                                          {"--out", &o->out}}) {
+            if (value->empty()) throw Error(std::string(name) + " is required (on the command line or in --config)");
+        }
         if (!pose->empty()) o->initial_pose = parse_pose(*pose);
         std::istringstream g(*gravity);
         if (!(g >> o->gravity_world.x() >> o->gravity_world.y() >> o->gravity_world.z())) {

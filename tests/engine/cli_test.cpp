@@ -149,6 +149,27 @@ TEST(Cli, InspectSaysWhatARecordingHolds) {
     EXPECT_NE(r.output.find("6547: 6135 valid (788 from one eye only), 412 empty"), std::string::npos) << r.output;
 }
 
+// `a4d process` reads its options from a --config file; the command line wins over it; a missing
+// recording, or a run with no first pose, is refused with the reason.
+TEST(Cli, ProcessTakesItsOptionsFromAConfigFile) {
+    const std::string folder = test::temporary_folder("process_config");
+    test::write_text_file(folder + "/process.json", "{\"recording\": \"" + folder + "/no_such_recording\", \"map\": \"demo\", \"out\": \"" +
+                                                        folder + "/out\", \"tracking-width\": 320, \"no-imu\": true}");
+    CliRun r = run_a4d("process --config '" + folder + "/process.json' --initial-pose \"0 0 0 0 0 0 1\"");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find(folder + "/no_such_recording: not a folder"), std::string::npos) << r.output;
+    r = run_a4d("process --config '" + folder + "/process.json' --recording /elsewhere --initial-pose \"0 0 0 0 0 0 1\"");
+    EXPECT_NE(r.output.find("/elsewhere: not a folder"), std::string::npos) << r.output;
+    r = run_a4d("process --config '" + folder + "/missing.json'");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.output.find("missing.json: cannot open the config file"), std::string::npos) << r.output;
+    test::write_text_file(folder + "/typo.json", "{\"traking-width\": 320}");
+    r = run_a4d("process --config '" + folder + "/typo.json'");
+    EXPECT_NE(r.output.find("typo.json: unknown option \"traking-width\""), std::string::npos) << r.output;
+    r = run_a4d("process --map demo --out '" + folder + "/out'");
+    EXPECT_NE(r.output.find("--recording is required"), std::string::npos) << r.output;
+}
+
 TEST(Cli, BenchRenderReportsItsRecords) {
     const CliRun r = run_a4d("bench render --json --quick --iterations 1");
     ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -66,6 +66,10 @@ void add_process_command(CLI::App& app) {
     command->add_option("--initial-pose", *pose,
                         "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects)");
     command->add_option("--out", o->out, "output folder");
+    command->add_option("--hint-radius", o->hint_radius_m, "treat --initial-pose as a hint: search the first frame's pose within this many metres")
+        ->capture_default_str();
+    command->add_option("--hint-angle", o->hint_angle_deg, "… and within this many degrees")->capture_default_str();
+    command->add_option("--hint-candidates", o->hint_candidates, "poses tried by the search")->capture_default_str();
     command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
     command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
     command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();

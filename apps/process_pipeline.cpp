@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <random>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -99,6 +100,47 @@ struct PoseLookup {
         return pose;
     }
 };
+
+// Tracks the first frame from poses scattered around a hint (deterministic: the hint itself, then
+// seeded random offsets within the radius and angle), each with a fresh tracker, and returns the
+// pose of the best match (tracked, lowest final NID). Throws when none is tracked.
+Pose relocalize(Context& context, OffscreenRenderer& renderer, const DrawList& map, const PinholeIntrinsics& intrinsics,
+                const GreyImage& frame, double time, const Pose& hint, const ProcessOptions& o) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    auto in_ball = [&] {
+        Eigen::Vector3d v;
+        do v = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        while (v.squaredNorm() > 1.0);
+        return v;
+    };
+    std::optional<TrackingResult> best;
+    for (int c = 0; c < std::max(1, o.hint_candidates); ++c) {
+        Pose guess = hint;
+        if (c > 0) {
+            const Eigen::Vector3d axis_angle = in_ball() * (o.hint_angle_deg * 3.14159265358979323846 / 180.0);
+            Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+            if (axis_angle.norm() > 0) turn.linear() = Eigen::AngleAxisd(axis_angle.norm(), axis_angle.normalized()).toRotationMatrix();
+            guess = hint * turn;
+            guess.translation() += in_ball() * o.hint_radius_m;
+        }
+        // Each start alone (its own key frame at its guess), without the tracker's own recovery
+        // search: the scatter is the search.
+        NidTrackerConfig config;
+        config.recover = false;
+        NidTracker tracker(context, renderer, map, intrinsics, config);
+        const TrackingResult result = tracker.track(frame, time, guess);
+        if (result.status == TrackingStatus::tracked && (!best || result.quality.final_nid < best->quality.final_nid)) best = result;
+    }
+    if (!best) throw Error("relocalization: no pose within the hint's bounds matches the first frame (widen --hint-radius/--hint-angle?)");
+    if (!o.quiet) {
+        std::printf("relocalized the first frame %.3f m and %.2f deg from the hint (final NID %.3f)\n",
+                    (best->world_from_camera.translation() - hint.translation()).norm(),
+                    Eigen::AngleAxisd(hint.linear().transpose() * best->world_from_camera.linear()).angle() * 180.0 / 3.14159265358979323846,
+                    best->quality.final_nid);
+    }
+    return best->world_from_camera;
+}
 
 // Appends the filter's camera poses at the IMU samples it has taken since the last call (its
 // forward estimates, as it had them then).
@@ -229,6 +271,10 @@ ProcessSummary run_process(const ProcessOptions& o) {
         // The IMU up to this frame; the filter's prediction as the guess, else constant velocity
         // from the last two tracked frames, else the given pose.
         while (next_imu < imu.size() && imu[next_imu].time <= time) filter.add_imu(imu[next_imu++]);
+        if (located && index == 0 && o.initial_pose && o.hint_radius_m > 0) {
+            TraceScope search(&trace, "relocalization search");
+            previous = before = relocalize(*context, renderer, {map_instance}, tracking, grey, time, *o.initial_pose, o);
+        }
         if (!located) {
             cv::Mat grey_frame;
             cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);

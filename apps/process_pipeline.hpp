@@ -20,6 +20,11 @@ struct ProcessOptions {
     std::string recording, map, objects, out;
     std::string map_aoi;  // AOI file for the map (its entry "map", else its only entry)
     std::optional<Eigen::Isometry3d> initial_pose;  // camera → world at the first frame; none: from anchor tags
+    // With a search radius, initial_pose is only a hint: the first frame is tracked from poses
+    // scattered within these bounds of it, and the best-matching (lowest NID) result starts the run.
+    double hint_radius_m = 0;
+    double hint_angle_deg = 0;
+    int hint_candidates = 32;
     double clock_offset_s = 0;                      // added to gaze times to put them on the video's clock
     std::uint32_t tracking_width = 640;             // frames are tracked at this width (aspect kept)
     double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose (or IMU only)

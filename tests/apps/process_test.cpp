@@ -152,6 +152,35 @@ int run_process(const std::string& arguments, std::string& output) {
     return WEXITSTATUS(pclose(pipe));
 }
 
+// A rough hint (12 cm and 4° off the truth) and a search around it: the run starts from the
+// best-matching pose and tracks as from the true one.
+TEST_F(ProcessCommand, ARoughHintIsRefinedByASearch) {
+    const std::string recording = make_recording();
+    const std::string out = test::temporary_folder("process_hint");
+    Pose hint = truth_at(0.0);
+    hint.translation() += Eigen::Vector3d(0.07, -0.05, 0.08);
+    hint.linear() = hint.linear() * Eigen::AngleAxisd(4.0 * 3.14159265358979323846 / 180, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix();
+    const Eigen::Quaterniond q(hint.linear());
+    char pose[256];
+    std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", hint.translation().x(), hint.translation().y(),
+                  hint.translation().z(), q.x(), q.y(), q.z(), q.w());
+    std::string output;
+    const int status = run_process("--recording '" + recording + "' --map demo --initial-pose \"" + std::string(pose) +
+                                       "\" --hint-radius 0.15 --hint-angle 5 --tracking-width 320 --no-overlay --out '" + out + "'",
+                                   output);
+    ASSERT_EQ(status, 0) << output;
+    const Trajectory trajectory = read_tum(out + "/trajectory.tum");
+    ASSERT_FALSE(trajectory.empty());
+    const double first = (trajectory.front().pose.translation() - truth_at(trajectory.front().time).translation()).norm();
+    double worst = 0;
+    for (const StampedPose& p : trajectory) worst = std::max(worst, (p.pose.translation() - truth_at(p.time).translation()).norm());
+    std::printf("from a hint 12.0 cm and 4 deg off: first frame %.2f mm from the truth, %zu frames, worst %.2f mm\n", 1e3 * first,
+                trajectory.size(), 1e3 * worst);
+    EXPECT_NE(output.find("relocalized the first frame"), std::string::npos) << output;
+    EXPECT_EQ(trajectory.size(), std::size_t(frames_));
+    EXPECT_LT(worst, 0.01);
+}
+
 // No --initial-pose: the board, declared as a fixed object with its tags, anchors the map and
 // gives the first frame's pose.
 TEST_F(ProcessCommand, AnchorTagsGiveTheFirstPose) {

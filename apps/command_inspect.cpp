@@ -8,7 +8,6 @@
 
 #include "attention4d/engine/error.hpp"
 #include "attention4d/localization/imu_sample.hpp"
-#include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording_folder.hpp"
@@ -26,16 +25,12 @@ struct FrameCount {
 
 // Pupil: one row per scene frame in world_timestamps.csv.
 FrameCount count_frame_rows(const RecordingFolder& r) {
+    const std::vector<double> times = read_frame_times(r);
     FrameCount count;
-    CsvRows rows(r.frame_times_file);
-    const std::size_t time = rows.column("timestamp [ns]");
-    std::vector<std::string> fields;
-    while (rows.next(fields)) {
-        const double t = double(rows.integer(fields, time) - r.start_time_ns) * 1e-9;
-        if (count.frames == 0) count.first = t;
-        count.last = t;
-        ++count.frames;
-    }
+    count.frames = times.size();
+    if (times.empty()) return count;
+    count.first = times.front();
+    count.last = times.back();
     if (count.frames > 1) count.rate_hz = (count.frames - 1) / (count.last - count.first);
     return count;
 }
@@ -75,9 +70,7 @@ void run_inspect(const std::string& folder, bool json) {
     if (!r.imu_file.empty() && r.format == RecordingFormat::tobii_g3) {
         imu_samples = read_tobii_imu(r.imu_file, [](const ImuSample&) {}).samples;
     } else if (!r.imu_file.empty()) {
-        CsvRows rows(r.imu_file);
-        std::vector<std::string> fields;
-        while (rows.next(fields)) ++imu_samples;
+        imu_samples = read_pupil_imu(r.imu_file, r.start_time_ns, [](const ImuSample&) {}).samples;
     }
     const double gaze_span = gaze.samples > 1 ? last - first : 0.0;
     const double duration = r.duration_s.value_or(gaze_span);

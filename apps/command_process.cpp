@@ -1,6 +1,5 @@
 #include <atomic>
 #include <csignal>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
@@ -8,6 +7,7 @@
 
 #include "attention4d/engine/camera.hpp"
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/json_file.hpp"
 #include "commands.hpp"
 #include "process_pipeline.hpp"
 
@@ -25,14 +25,7 @@ void on_interrupt(int) { interrupted.store(true); }
 // --config FILE: a JSON object whose keys are the options' long names without the dashes
 // ("tracking-width": 320, "no-imu": true, …); the command line wins over the file.
 void apply_config(CLI::App& command, const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the config file");
-    nlohmann::json config;
-    try {
-        config = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(path + ": not valid JSON (" + e.what() + ")");
-    }
+    const nlohmann::json config = read_json_file(path, "config file");
     if (!config.is_object()) throw Error(path + ": a config file is a JSON object of option names and values");
     for (const auto& [key, value] : config.items()) {
         CLI::Option* option = nullptr;

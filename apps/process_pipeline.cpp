@@ -32,7 +32,6 @@
 #include "attention4d/localization/live_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/objects/object_scene.hpp"
-#include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording_folder.hpp"
@@ -45,17 +44,6 @@ namespace fs = std::filesystem;
 namespace a4d::app {
 
 namespace {
-
-// The frame times of a Pupil export (world_timestamps.csv), seconds on the recording's clock.
-std::vector<double> pupil_frame_times(const RecordingFolder& r) {
-    std::vector<double> times;
-    if (r.frame_times_file.empty()) return times;
-    CsvRows rows(r.frame_times_file);
-    const std::size_t column = rows.column("timestamp [ns]");
-    std::vector<std::string> fields;
-    while (rows.next(fields)) times.push_back(double(rows.integer(fields, column) - r.start_time_ns) * 1e-9);
-    return times;
-}
 
 // The tracker's camera: the calibrated one undistorted and scaled to `width` pixels across.
 PinholeIntrinsics tracking_intrinsics(const CalibratedCamera& camera, std::uint32_t width) {
@@ -77,13 +65,8 @@ struct PoseLookup {
     double max_gap, imu_only_horizon;
 
     static std::optional<Eigen::Isometry3d> between(const Trajectory& poses, double t, double max_gap) {
-        if (poses.empty() || t < poses.front().time || t > poses.back().time) return std::nullopt;
-        const auto after = std::lower_bound(poses.begin(), poses.end(), t, [](const StampedPose& p, double x) { return p.time < x; });
-        if (after->time == t) return after->pose;
-        const auto before = std::prev(after);
-        if (after->time - before->time > max_gap) return std::nullopt;
         Eigen::Isometry3d pose;
-        if (!interpolate_pose(Trajectory{*before, *after}, t, pose)) return std::nullopt;
+        if (!interpolate_pose(poses, t, pose, max_gap)) return std::nullopt;
         return pose;
     }
 
@@ -217,7 +200,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     NidTracker tracker(*context, renderer, {map_instance}, tracking);
     cv::VideoCapture video(recording.video_file, cv::CAP_FFMPEG);
     if (!video.isOpened()) throw Error(recording.video_file + ": cannot open the scene video (FFmpeg)");
-    const std::vector<double> pupil_times = recording.format == RecordingFormat::pupil_cloud ? pupil_frame_times(recording) : std::vector<double>{};
+    const std::vector<double> pupil_times = read_frame_times(recording);  // empty for Tobii: the video's timestamps
     const auto frame_total = static_cast<std::uint64_t>(std::max(0.0, video.get(cv::CAP_PROP_FRAME_COUNT)));
     Trajectory tracked;
     // The IMU (Tobii: imudata.gz, in the glasses frame, which recording.g3 places the camera in).
@@ -266,6 +249,12 @@ ProcessSummary run_process(const ProcessOptions& o) {
             if (index >= pupil_times.size()) throw Error(recording.frame_times_file + ": fewer rows than the video has frames");
             time = pupil_times[index];
         }
+        // The distorted frame in 8-bit grey, for the tag detector: made once, when first needed.
+        cv::Mat grey_frame;
+        const auto grey8 = [&]() -> const cv::Mat& {
+            if (grey_frame.empty()) cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+            return grey_frame;
+        };
         const GreyImage grey = undistorter.undistort(frame.data, static_cast<std::uint32_t>(frame.cols), static_cast<std::uint32_t>(frame.rows),
                                                      frame.channels(), frame.step[0]);
         // The IMU up to this frame; the filter's prediction as the guess, else constant velocity
@@ -276,9 +265,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             previous = before = relocalize(*context, renderer, {map_instance}, tracking, grey, time, *o.initial_pose, o);
         }
         if (!located) {
-            cv::Mat grey_frame;
-            cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-            const auto anchor = scene.locate_camera(grey_frame, recording.camera);
+            const auto anchor = scene.locate_camera(grey8(), recording.camera);
             if (!anchor) {
                 tracking_csv << index << ',' << time << ",not_located,0,0,,,0,0\n";
                 continue;
@@ -299,9 +286,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             // Tag-tracked objects: their tags in this frame, carried to the world by its pose.
             if (tag_tracked) {
                 TraceScope tags(&trace, "apriltags");
-                cv::Mat grey_frame;
-                cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-                scene.observe_frame(time, grey_frame, result.world_from_camera, recording.camera);
+                scene.observe_frame(time, grey8(), result.world_from_camera, recording.camera);
             }
             ++summary.tracked_frames;
             tracked.push_back({time, result.world_from_camera});

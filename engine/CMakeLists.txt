@@ -20,6 +20,7 @@ a4d_module(engine
     src/id_targets.cpp
     src/image.cpp
     src/image_export.cpp
+    src/json_file.cpp
     src/lens_distortion.cpp
     src/memory_allocator.cpp
     src/offscreen_renderer.cpp
@@ -30,8 +31,8 @@ a4d_module(engine
     src/upload.cpp
     src/validation_log.cpp
     src/vulkan_functions.cpp
-  PUBLIC Vulkan::Vulkan Eigen3::Eigen
-  PRIVATE TinyGLTF::TinyGLTF ${A4D_STB_LIBRARY} $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PUBLIC Vulkan::Vulkan Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE TinyGLTF::TinyGLTF ${A4D_STB_LIBRARY})
 target_include_directories(attention4d_engine PRIVATE ${A4D_STB_INCLUDE_DIR})
 a4d_embed_shaders(attention4d_engine
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.vert

@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/json_file.hpp"
 
 namespace a4d {
 
@@ -157,14 +157,7 @@ LabelTexture read_label_texture(const nlohmann::json& entry, const std::filesyst
 }  // namespace
 
 std::map<std::string, AoiLabels> read_aoi_file(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the AOI file");
-    nlohmann::json root;
-    try {
-        root = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(path + ": not valid JSON (" + e.what() + ")");
-    }
+    const nlohmann::json root = read_json_file(path, "AOI file");
     if (!root.is_object() || !root.contains("models") || !root["models"].is_array()) {
         throw Error(path + ": an AOI file is an object with \"models\", an array of per-model AOI definitions");
     }

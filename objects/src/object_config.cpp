@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/json_file.hpp"
 #include "json_fields.hpp"
 
 namespace a4d {
@@ -115,14 +115,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
 }  // namespace
 
 std::vector<ObjectSpec> read_objects_file(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the objects file");
-    nlohmann::json root;
-    try {
-        root = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(path + ": not valid JSON (" + e.what() + ")");
-    }
+    const nlohmann::json root = read_json_file(path, "objects file");
     if (!root.is_object() || !root.contains("objects") || !root["objects"].is_array()) {
         throw Error(path + ": an objects file is an object with \"objects\", an array");
     }

@@ -12,6 +12,18 @@
 
 namespace a4d {
 
+namespace {
+
+// The tags of an object as a board whose frame is the object's: each placed by its object_from_tag.
+TagBoard board_of(const PoseSourceSpec& pose) {
+    TagBoard board;
+    board.tag_size = pose.tag_size;
+    for (const TagMount& mount : pose.tags) board.board_from_tag[mount.id] = mount.object_from_tag;
+    return board;
+}
+
+}  // namespace
+
 ObjectScene::ObjectScene(OffscreenRenderer& renderer, ModelHandle map) : renderer_(renderer) {
     map_.model = map;
     map_.object_id = 0;
@@ -93,11 +105,7 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
     int seen = 0;
     for (Object& object : objects_) {
         if (object.spec.pose.source != ObjectPoseSource::apriltag) continue;
-        // The object's frame is the board's: each tag placed by its object_from_tag.
-        TagBoard board;
-        board.tag_size = object.spec.pose.tag_size;
-        for (const TagMount& mount : object.spec.pose.tags) board.board_from_tag[mount.id] = mount.object_from_tag;
-        const auto pose = estimate_board_pose(found[object.spec.pose.family], board, camera);
+        const auto pose = estimate_board_pose(found[object.spec.pose.family], board_of(object.spec.pose), camera);
         if (!pose) continue;
         // Confidence falls with the corners' misfit (a pixel of rms halves it).
         object.track.add(time, world_from_camera * pose->camera_from_tag, 1.0 / (1.0 + pose->reprojection_rms_px));
@@ -120,10 +128,7 @@ std::optional<Eigen::Isometry3d> ObjectScene::locate_camera(const cv::Mat& grey,
         if (object.spec.pose.source != ObjectPoseSource::fixed || object.spec.pose.tags.empty()) continue;
         const std::string& family = object.spec.pose.family;
         if (!found.count(family)) found[family] = detectors_.at(family)->detect(grey);
-        TagBoard board;
-        board.tag_size = object.spec.pose.tag_size;
-        for (const TagMount& mount : object.spec.pose.tags) board.board_from_tag[mount.id] = mount.object_from_tag;
-        const auto pose = estimate_board_pose(found[family], board, camera);
+        const auto pose = estimate_board_pose(found[family], board_of(object.spec.pose), camera);
         if (!pose || pose->tags_used <= best_tags) continue;
         // world_from_camera = world_from_object · object_from_camera.
         best = object.spec.pose.world_from_object * pose->camera_from_tag.inverse();

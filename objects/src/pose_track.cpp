@@ -27,14 +27,8 @@ std::optional<Eigen::Isometry3d> PoseTrack::at(double time) const {
     if (time > samples_.back().time) {
         return time - samples_.back().time <= 0.5 * max_gap_ ? std::optional(samples_.back().pose) : std::nullopt;
     }
-    const auto after = std::lower_bound(samples_.begin(), samples_.end(), time,
-                                        [](const StampedPose& s, double t) { return s.time < t; });
-    if (after->time == time) return after->pose;
-    const auto before = std::prev(after);
-    if (after->time - before->time > max_gap_) return std::nullopt;
     Eigen::Isometry3d pose;
-    const Trajectory pair{*before, *after};
-    if (!interpolate_pose(pair, time, pose)) return std::nullopt;
+    if (!interpolate_pose(samples_, time, pose, max_gap_)) return std::nullopt;  // inside a gap
     return pose;
 }
 

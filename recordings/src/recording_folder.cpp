@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/json_file.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,16 +23,6 @@ const char* to_string(RecordingFormat format) {
 }
 
 namespace {
-
-nlohmann::json read_json(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open");
-    try {
-        return nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(path + ": not valid JSON (" + e.what() + ")");
-    }
-}
 
 std::vector<double> numbers(const nlohmann::json& j, std::size_t count, const std::string& where) {
     if (!j.is_array() || j.size() != count) throw Error(where + " must be an array of " + std::to_string(count) + " numbers");
@@ -67,7 +58,7 @@ void read_tobii(RecordingFolder& r, const fs::path& folder) {
     if (g3.empty()) {
         r.warnings.push_back("recording.g3 missing: scene camera calibration unknown (nominal 1920x1080, f = 911 px, no distortion)");
     } else {
-        const nlohmann::json j = read_json(g3);
+        const nlohmann::json j = read_json_file(g3, "recording metadata");
         if (j.contains("duration") && j["duration"].is_number()) r.duration_s = j["duration"].get<double>();
         auto file_of = [&](const char* key, std::string& name) {
             if (j.contains(key) && j[key].is_object() && j[key].contains("file") && j[key]["file"].is_string()) name = j[key]["file"].get<std::string>();
@@ -118,7 +109,7 @@ void read_pupil(RecordingFolder& r, const fs::path& folder) {
     if (info.empty()) {
         r.warnings.push_back("info.json missing: the clock's start is taken as the first scene frame's time");
     } else {
-        const nlohmann::json j = read_json(info);
+        const nlohmann::json j = read_json_file(info, "recording info");
         if (!j.contains("start_time") || !j["start_time"].is_number_integer()) throw Error(info + ": no integer \"start_time\" (ns)");
         r.start_time_ns = j["start_time"].get<std::int64_t>();
         if (j.contains("duration") && j["duration"].is_number()) r.duration_s = j["duration"].get<double>() * 1e-9;
@@ -127,7 +118,7 @@ void read_pupil(RecordingFolder& r, const fs::path& folder) {
     if (camera.empty()) {
         r.warnings.push_back("scene_camera.json missing: scene camera calibration unknown");
     } else {
-        const nlohmann::json j = read_json(camera);
+        const nlohmann::json j = read_json_file(camera, "scene camera calibration");
         if (!j.contains("camera_matrix") || !j["camera_matrix"].is_array() || j["camera_matrix"].size() != 3) {
             throw Error(camera + ": \"camera_matrix\" must be a 3x3 nested list");
         }
@@ -162,6 +153,16 @@ void read_pupil(RecordingFolder& r, const fs::path& folder) {
 }
 
 }  // namespace
+
+std::vector<double> read_frame_times(const RecordingFolder& r) {
+    std::vector<double> times;
+    if (r.frame_times_file.empty()) return times;
+    CsvRows rows(r.frame_times_file);
+    const std::size_t column = rows.column("timestamp [ns]");
+    std::vector<std::string> fields;
+    while (rows.next(fields)) times.push_back(double(rows.integer(fields, column) - r.start_time_ns) * 1e-9);
+    return times;
+}
 
 RecordingFolder open_recording(const std::string& folder) {
     const fs::path path(folder);

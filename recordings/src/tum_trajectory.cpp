@@ -37,16 +37,17 @@ Trajectory read_tum(const std::string& path) {
     return trajectory;
 }
 
-bool interpolate_pose(const Trajectory& trajectory, double t, Eigen::Isometry3d& pose) {
+bool interpolate_pose(const Trajectory& trajectory, double t, Eigen::Isometry3d& pose, double max_gap) {
     if (trajectory.empty() || t < trajectory.front().time || t > trajectory.back().time) return false;
     auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
                                   [](const StampedPose& p, double time) { return p.time < time; });
-    if (after == trajectory.begin()) {
+    if (after == trajectory.begin() || after->time == t) {
         pose = after->pose;
         return true;
     }
     const StampedPose& a = *std::prev(after);
     const StampedPose& b = *after;
+    if (b.time - a.time > max_gap) return false;
     const double w = (t - a.time) / (b.time - a.time);
     const Eigen::Quaterniond qa(a.pose.linear()), qb(b.pose.linear());
     pose = Eigen::Isometry3d::Identity();

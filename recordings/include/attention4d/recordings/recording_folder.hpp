@@ -32,6 +32,11 @@ struct RecordingFolder {
     std::vector<std::string> warnings;      // what is missing or odd
 };
 
+// The scene frames' times from the recording's frame-time file (Pupil: world_timestamps.csv),
+// seconds on its clock; empty when it has none (Tobii: the video's presentation timestamps are
+// the frame times). Throws a4d::Error naming the file and line.
+std::vector<double> read_frame_times(const RecordingFolder& recording);
+
 // Detects the format and reads the metadata; throws a4d::Error naming the folder when it is no
 // recording either format knows, or naming the file when its metadata is malformed.
 RecordingFolder open_recording(const std::string& folder);

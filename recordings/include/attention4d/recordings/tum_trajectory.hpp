@@ -1,6 +1,7 @@
 // Trajectories in the TUM format: "timestamp tx ty tz qx qy qz qw" per line, '#' comments.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,10 @@ struct StampedPose {
 using Trajectory = std::vector<StampedPose>;
 
 // The pose at time t, linear in position and spherical-linear in rotation between the two
-// poses around t; false when t is outside the trajectory (which must be sorted by time).
-bool interpolate_pose(const Trajectory& trajectory, double t, Eigen::Isometry3d& pose);
+// poses around t; false when t is outside the trajectory (which must be sorted by time), or
+// when those two poses are more than `max_gap` seconds apart (a pose at exactly t is always used).
+bool interpolate_pose(const Trajectory& trajectory, double t, Eigen::Isometry3d& pose,
+                      double max_gap = std::numeric_limits<double>::infinity());
 
 // Throws a4d::Error naming the file and line on a malformed line.
 Trajectory read_tum(const std::string& path);

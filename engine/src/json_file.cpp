@@ -1,0 +1,19 @@
+#include "attention4d/engine/json_file.hpp"
+
+#include <fstream>
+
+#include "attention4d/engine/error.hpp"
+
+namespace a4d {
+
+nlohmann::json read_json_file(const std::string& path, const std::string& what) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open the " + what);
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error(path + ": not valid JSON (" + e.what() + ")");
+    }
+}
+
+}  // namespace a4d

@@ -178,6 +178,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
         TraceScope span(&trace, "load map");
         map = load_map(o.map);
     }
+    std::optional<TraceScope> stage_span(std::in_place, &trace, "device and pipelines");
     auto context = Context::create();
     OffscreenRenderer renderer(*context);
     renderer.set_trace(&trace);
@@ -239,6 +240,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     bool have_previous = false, have_two = false;
     bool tag_tracked = false;
     for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == ObjectPoseSource::apriltag;
+    stage_span.reset();
     cv::Mat frame;
     const auto frames_start = std::chrono::steady_clock::now();
     while (!stopped() && video.read(frame)) {
@@ -407,6 +409,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     summary.interrupted = stopped();
 
     // Fixations (world frame) and the tables.
+    stage_span.emplace(&trace, "fixations and metrics");
     IvtSettings ivt;
     ivt.threshold_deg_s = o.ivt_threshold_deg_s;
     const IvtResult fixations = detect_fixations(fixation_inputs, ivt);
@@ -425,6 +428,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
                           aoi_metrics(fixations, targets, sample_targets, sample_durations, 0.0, std::max(duration, 1e-3)), object_name);
 
     // Attention: float pages, heatmaps and baked models, the map's and each object's.
+    stage_span.emplace(&trace, "attention outputs");
     HeatmapStyle style;
     style.blur_texels = 2;
     const std::string folder = o.out + "/attention";
@@ -435,6 +439,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
         write_glb(bake_attention(*object.data, attention, object.object_id, style), folder + "/" + object.spec.name + "_attention.glb");
     }
 
+    stage_span.reset();
     if (o.overlay) {
         TraceScope span(&trace, "overlay video");
         write_overlay_video(recording.video_file, pupil_times, o.out + "/overlay.mp4", recording.camera, tracking, tracked, scene, renderer,

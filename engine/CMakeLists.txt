@@ -24,6 +24,7 @@ a4d_module(engine
     src/lens_distortion.cpp
     src/memory_allocator.cpp
     src/offscreen_renderer.cpp
+    src/png_encoder.cpp
     src/procedural_scenes.cpp
     src/scene_data.cpp
     src/shader_module.cpp
@@ -32,7 +33,7 @@ a4d_module(engine
     src/validation_log.cpp
     src/vulkan_functions.cpp
   PUBLIC Vulkan::Vulkan Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF ${A4D_STB_LIBRARY})
+  PRIVATE TinyGLTF::TinyGLTF ZLIB::ZLIB ${A4D_STB_LIBRARY})
 target_include_directories(attention4d_engine PRIVATE ${A4D_STB_INCLUDE_DIR})
 a4d_embed_shaders(attention4d_engine
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.vert

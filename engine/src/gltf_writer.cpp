@@ -3,10 +3,10 @@
 #include <cstring>
 #include <filesystem>
 
-#include <stb_image_write.h>
 #include <tiny_gltf.h>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/png_encoder.hpp"
 
 namespace a4d {
 
@@ -52,15 +52,7 @@ void write_glb(const SceneData& scene, const std::string& path) {
     for (const TextureImage& texture : scene.textures) {
         // PNG bytes in the binary chunk, as a GLB should hold images (a data URI would be a
         // third larger and draws the validator's DATA_URI_GLB warning).
-        std::vector<std::uint8_t> png;
-        const auto append = [](void* context, void* data, int size) {
-            auto* out = static_cast<std::vector<std::uint8_t>*>(context);
-            out->insert(out->end(), static_cast<std::uint8_t*>(data), static_cast<std::uint8_t*>(data) + size);
-        };
-        if (!stbi_write_png_to_func(append, &png, static_cast<int>(texture.width), static_cast<int>(texture.height), 4,
-                                    texture.rgba.data(), static_cast<int>(texture.width * 4))) {
-            throw Error(path + ": could not encode texture '" + texture.name + "' as PNG");
-        }
+        const std::vector<std::uint8_t> png = encode_png_rgba(texture.rgba.data(), texture.width, texture.height);
         tinygltf::Image image;
         image.name = texture.name;
         image.mimeType = "image/png";

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <vector>
 
-#include <stb_image_write.h>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/png_encoder.hpp"
 #include "id_pass.h"
 
 namespace a4d {
@@ -17,10 +17,7 @@ namespace a4d {
 namespace {
 
 void write_rgba(const std::vector<std::uint8_t>& rgba, std::uint32_t width, std::uint32_t height, const std::string& path) {
-    if (!stbi_write_png(path.c_str(), static_cast<int>(width), static_cast<int>(height), 4, rgba.data(),
-                        static_cast<int>(width * 4))) {
-        throw Error(path + ": could not write the PNG file");
-    }
+    write_png_rgba(path, rgba.data(), width, height);
 }
 
 // A well-spread colour per id (integer hash), so neighbouring ids look different.

@@ -208,6 +208,10 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         const TextureImage* texture = material && material->base_color_texture >= 0
                                           ? &model.textures[static_cast<std::size_t>(material->base_color_texture)]
                                           : nullptr;
+        // The base colour factored in linear light, as a table from the texture's sRGB bytes.
+        std::array<std::array<double, 256>, 3> base_srgb{};
+        for (int c = 0; c < 3; ++c)
+            for (int b = 0; b < 256; ++b) base_srgb[c][b] = linear_to_srgb(linear[static_cast<std::size_t>(b)] * factor[c]);
         auto base_at = [&](std::uint32_t column, std::uint32_t row) -> const std::uint8_t* {
             static const std::uint8_t white[4] = {255, 255, 255, 255};
             if (!texture) return white;
@@ -226,7 +230,7 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         for (std::size_t i = 0; i < std::size_t(page.width) * page.height; ++i) {
             const std::uint8_t* b = base_at(static_cast<std::uint32_t>(i % page.width), static_cast<std::uint32_t>(i / page.width));
             double rgb[3];
-            for (int c = 0; c < 3; ++c) rgb[c] = linear_to_srgb(linear[b[c]] * factor[c]);
+            for (int c = 0; c < 3; ++c) rgb[c] = base_srgb[static_cast<std::size_t>(c)][b[c]];
             const Heat heat = found == shown.end() ? Heat{{0, 0, 0}, 0.0} : heat_of(found->second[i], scale, style);
             for (int c = 0; c < 3; ++c) {
                 out.rgba[i * 4 + c] = to_byte(rgb[c] * (1 - heat.alpha) + heat.rgb[static_cast<std::size_t>(c)] / 255.0 * heat.alpha);

@@ -188,7 +188,7 @@ TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, con
             ceres::GradientProblemSolver::Options options;
             options.line_search_direction_type = ceres::BFGS;
             options.max_num_iterations = config_.max_iterations;
-            options.function_tolerance = config_.function_tolerance;
+            options.function_tolerance = level == 0 ? config_.function_tolerance : config_.coarse_function_tolerance;
             options.gradient_tolerance = config_.gradient_tolerance;
             options.parameter_tolerance = config_.parameter_tolerance;
             options.logging_type = ceres::SILENT;

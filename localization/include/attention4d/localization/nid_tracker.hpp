@@ -37,7 +37,13 @@ struct NidTrackerConfig {
     int max_iterations = 30;          // per solve
     int max_rounds = 1;               // solves per level, each re-centred on the last result
     double converged_step = 1e-4;     // a round moving less than this (m / rad) ends the level
-    double function_tolerance = 1e-6;
+    // Relative change of the NID that ends a solve, at full resolution and on the coarser levels
+    // (which only have to bring the pose into the full level's basin). On the end-to-end test's
+    // 3 s walk at 320×240: 1e-6 everywhere took 16 + 15 evaluations per frame (coarse + full),
+    // 1e-4 / 1e-5 take 5.4 + 9.7 with the same accuracy (mean 1.26 mm, worst 2.88 mm vs 1.18 /
+    // 3.57 mm); 1e-4 at full resolution doubled the error.
+    double function_tolerance = 1e-5;
+    double coarse_function_tolerance = 1e-4;
     double gradient_tolerance = 1e-10;
     double parameter_tolerance = 1e-6;
     bool equalize = true;             // histogram-equalize key and live intensities (monotone invariance)

@@ -1,15 +1,24 @@
+# What the commands run, as a library: `a4d bench process` and the tests drive the same code.
+add_library(a4d_pipeline STATIC
+  overlay_video.cpp
+  process_pipeline.cpp
+  scene_loading.cpp
+  synthetic_recording.cpp
+)
+target_include_directories(a4d_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(a4d_pipeline PUBLIC attention4d::engine attention4d::gaze attention4d::objects attention4d::recordings attention4d::localization
+  PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
+
 add_executable(a4d
   main.cpp
   command_bench.cpp
   command_demo.cpp
   command_info.cpp
   command_process.cpp
-  overlay_video.cpp
-  process_pipeline.cpp
   command_inspect.cpp
   command_render.cpp
+  command_synth.cpp
   command_tags.cpp
-  scene_loading.cpp
 )
-target_link_libraries(a4d PRIVATE attention4d::engine attention4d::gaze attention4d::objects attention4d::recordings attention4d::localization a4d_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
+target_link_libraries(a4d PRIVATE a4d_pipeline a4d_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 install(TARGETS a4d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,5 +12,6 @@ void add_demo_command(CLI::App& app);
 void add_tags_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_process_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
 
 }  // namespace a4d::app

@@ -275,12 +275,21 @@ ProcessSummary run_process(const ProcessOptions& o) {
             before = previous = *anchor;
             located = true;
         }
-        Pose guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
+        const Pose visual_guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
+        Pose guess = visual_guess;
+        bool filter_guess = false;
         if (filter.initialized()) {
             const PoseEstimate predicted = filter.predict_camera_pose(time);
-            if (predicted.valid()) guess = predicted.world_from_camera;
+            if (predicted.valid()) guess = predicted.world_from_camera, filter_guess = true;
         }
-        const TrackingResult result = tracker.track(grey, time, guess);
+        TrackingResult result = tracker.track(grey, time, guess);
+        if (result.status != TrackingStatus::tracked && filter_guess) {
+            // The filter may have drifted (an IMU stretch it could not check): once more from
+            // the frames' own motion, and the better of the two.
+            TrackingResult retry = tracker.track(grey, time, visual_guess);
+            retry.evaluations += result.evaluations;
+            if (retry.status == TrackingStatus::tracked || retry.quality.final_nid < result.quality.final_nid) result = retry;
+        }
         tracking_csv << index << ',' << time << ',' << (result.status == TrackingStatus::tracked ? "tracked" : "lost") << ','
                      << result.recovered << ',' << result.new_key_frame << ',' << result.quality.final_nid << ',' << result.quality.overlap
                      << ',' << result.quality.iterations << ',' << result.evaluations << '\n';

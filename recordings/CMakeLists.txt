@@ -7,6 +7,7 @@ a4d_module(recordings
     src/gzip_lines.cpp
     src/recording_folder.cpp
     src/imu_readers.cpp
+    src/tobii_writer.cpp
     src/tum_trajectory.cpp
   PUBLIC attention4d::localization attention4d::engine
   PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -23,7 +23,11 @@ GpuScene::GpuScene(Context& context, CommandRunner& runner, std::uint32_t max_te
     sampler_info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
     sampler_info.addressModeU = sampler_info.addressModeV = sampler_info.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     sampler_info.maxLod = VK_LOD_CLAMP_NONE;
-    if (context.features().sampler_anisotropy) {
+    // Anisotropic filtering only on GPUs: lavapipe's (Mesa 22.3) spends minutes on a single
+    // frame where a surface passes within millimetres of the eye (measured: > 100 s for a
+    // 640×360 key frame 5 mm below the demo room's ceiling, 0.5 s without it), which a tracker
+    // that has lost its way can ask for. Bounding the UV derivatives in the shader did not help.
+    if (context.features().sampler_anisotropy && context.properties().deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU) {
         sampler_info.anisotropyEnable = VK_TRUE;
         sampler_info.maxAnisotropy = std::min(8.0f, limits.maxSamplerAnisotropy);
     }

@@ -238,4 +238,33 @@ TEST_F(AnalyticRender, ColourTargetSamplesTheBaseColourTexture) {
 }
 
 }  // namespace
+// A camera 5 mm below the demo room's ceiling (where a tracker that lost its way may ask for a
+// key frame): the ceiling passes almost through the eye. With lavapipe's anisotropic filtering
+// this one frame took minutes; now it renders like any other (the test's timeout guards it) and
+// every pixel drawn lands on the room's box, many on the ceiling's plane.
+TEST_F(AnalyticRender, ASurfaceMillimetresFromTheEyeRendersLikeAnyOther) {
+    OffscreenRenderer renderer(context());
+    DrawInstance room;
+    room.model = renderer.add_model(std::make_shared<SceneData>(make_demo_room()));
+    RenderView view;
+    view.intrinsics = {303.77, 303.6, 320.07, 180.23, 0, 640, 360};
+    view.world_from_camera = parse_pose("2.12056126 2.595 1.02228291 0.0124168225 -0.136438131 0.990569394 0.00165361373");
+    const IdPatch image = renderer.render_full(view, {room}, true);
+    int ceiling = 0, inside = 0, drawn = 0;
+    for (std::uint32_t row = 0; row < 360; ++row) {
+        for (std::uint32_t column = 0; column < 640; ++column) {
+            const double z = image.depth_z[image.index(column, row)];
+            if (!std::isfinite(z)) continue;
+            const Eigen::Vector3d ray(((column - view.intrinsics.cx) / view.intrinsics.fx), (row - view.intrinsics.cy) / view.intrinsics.fy, 1.0);
+            const Eigen::Vector3d world = view.world_from_camera * (ray * z);
+            ++drawn;
+            inside += world.x() > -1e-3 && world.x() < 4.001 && world.y() > -1e-3 && world.y() < 2.601 && world.z() > -1e-3 && world.z() < 6.001;
+            ceiling += std::abs(world.y() - 2.6) < 1e-3;
+        }
+    }
+    EXPECT_GT(drawn, 640 * 360 * 3 / 4);  // the rest looks up at the ceiling closer than the near plane
+    EXPECT_EQ(inside, drawn);
+    EXPECT_GT(ceiling, 1000);
+}
+
 }  // namespace a4d

@@ -1,0 +1,40 @@
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "attention4d/engine/error.hpp"
+#include "commands.hpp"
+#include "synthetic_recording.hpp"
+
+namespace a4d::app {
+
+void add_synth_command(CLI::App& app) {
+    auto o = std::make_shared<SynthOptions>();
+    auto size = std::make_shared<std::string>("1920x1080");
+    auto* command = app.add_subcommand("synth", "Write a recording with known truth (Tobii Pro Glasses 3 layout, truth/ beside it)");
+    command->add_option("--scenario", o->scenario, "what happens in it (walk)")->capture_default_str();
+    command->add_option("--out", o->out, "the recording folder to write")->required();
+    command->add_option("--seed", o->seed, "random seed (noise, fixations, blinks)")->capture_default_str();
+    command->add_option("--duration", o->duration_s, "seconds")->capture_default_str();
+    command->add_option("--size", *size, "scene camera WxH")->capture_default_str();
+    command->add_option("--fps", o->fps, "scene video frame rate")->capture_default_str();
+    command->add_option("--gaze-rate", o->gaze_hz, "gaze samples per second")->capture_default_str();
+    command->add_option("--imu-rate", o->imu_hz, "IMU samples per second")->capture_default_str();
+    command->add_option("--gaze-noise", o->gaze_noise_deg, "angular gaze noise, degrees (1 sigma)")->capture_default_str();
+    command->add_option("--gaze-bias", o->gaze_bias_deg, "constant calibration error, degrees")->capture_default_str();
+    command->add_flag("--quiet", o->quiet, "print nothing but errors");
+    command->callback([o, size] {
+        char x = 0;
+        std::istringstream in(*size);
+        if (!(in >> o->width >> x >> o->height) || x != 'x') throw Error("--size must be WxH, e.g. 1920x1080, got '" + *size + "'");
+        const SynthSummary s = write_synthetic_recording(*o);
+        if (!o->quiet) {
+            std::printf("%s: %llu frames, %llu gaze samples (%llu valid), %llu IMU samples\ninitial pose: %s\n", o->out.c_str(),
+                        static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.gaze_samples),
+                        static_cast<unsigned long long>(s.valid_gaze_samples), static_cast<unsigned long long>(s.imu_samples),
+                        s.initial_pose.c_str());
+        }
+    });
+}
+
+}  // namespace a4d::app

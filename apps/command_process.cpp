@@ -1,4 +1,5 @@
 #include <atomic>
+#include <cstdio>
 #include <csignal>
 #include <memory>
 #include <sstream>
@@ -85,7 +86,18 @@ void add_process_command(CLI::App& app) {
         }
         o->stop = &interrupted;
         std::signal(SIGINT, on_interrupt);
-        run_process(*o);
+        std::signal(SIGTERM, on_interrupt);
+        ProcessSummary summary;
+        try {
+            summary = run_process(*o);
+        } catch (const AccountingError& e) {
+            std::fprintf(stderr, "a4d: error: %s\n", e.what());
+            throw CLI::RuntimeError(exit_accounting);
+        }
+        if (summary.interrupted) {
+            std::fprintf(stderr, "a4d: interrupted: the outputs hold what was processed (summary.json says where it stopped)\n");
+            throw CLI::RuntimeError(exit_interrupted);
+        }
     });
 }
 

@@ -241,9 +241,14 @@ ProcessSummary run_process(const ProcessOptions& o) {
     bool tag_tracked = false;
     for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == ObjectPoseSource::apriltag;
     stage_span.reset();
+    double last_frame_time = 0;
     cv::Mat frame;
     const auto frames_start = std::chrono::steady_clock::now();
-    while (!stopped() && video.read(frame)) {
+    while (!stopped()) {
+        {
+            TraceScope decode(&trace, "decode");
+            if (!video.read(frame)) break;
+        }
         TraceScope span(&trace, "frame");
         const std::uint64_t index = summary.frames++;
         double time = video.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
@@ -251,14 +256,17 @@ ProcessSummary run_process(const ProcessOptions& o) {
             if (index >= pupil_times.size()) throw Error(recording.frame_times_file + ": fewer rows than the video has frames");
             time = pupil_times[index];
         }
+        last_frame_time = time;
         // The distorted frame in 8-bit grey, for the tag detector: made once, when first needed.
         cv::Mat grey_frame;
         const auto grey8 = [&]() -> const cv::Mat& {
             if (grey_frame.empty()) cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
             return grey_frame;
         };
+        std::optional<TraceScope> undistort_span(std::in_place, &trace, "undistort");
         const GreyImage grey = undistorter.undistort(frame.data, static_cast<std::uint32_t>(frame.cols), static_cast<std::uint32_t>(frame.rows),
                                                      frame.channels(), frame.step[0]);
+        undistort_span.reset();
         // The IMU up to this frame; the filter's prediction as the guess, else constant velocity
         // from the last two tracked frames, else the given pose.
         while (next_imu < imu.size() && imu[next_imu].time <= time) filter.add_imu(imu[next_imu++]);
@@ -282,6 +290,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             const PoseEstimate predicted = filter.predict_camera_pose(time);
             if (predicted.valid()) guess = predicted.world_from_camera, filter_guess = true;
         }
+        std::optional<TraceScope> track_span(std::in_place, &trace, "track");
         TrackingResult result = tracker.track(grey, time, guess);
         if (result.status != TrackingStatus::tracked && filter_guess) {
             // The filter may have drifted (an IMU stretch it could not check): once more from
@@ -290,6 +299,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             retry.evaluations += result.evaluations;
             if (retry.status == TrackingStatus::tracked || retry.quality.final_nid < result.quality.final_nid) result = retry;
         }
+        track_span.reset();
         tracking_csv << index << ',' << time << ',' << (result.status == TrackingStatus::tracked ? "tracked" : "lost") << ','
                      << result.recovered << ',' << result.new_key_frame << ',' << result.quality.final_nid << ',' << result.quality.overlap
                      << ',' << result.quality.iterations << ',' << result.evaluations << '\n';
@@ -312,6 +322,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
         sample_filter(filter, imu, next_imu, imu_sampled, imu_trajectory);
         if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
     }
+    if (summary.frames == 0 && !stopped()) throw Error(recording.video_file + ": no frame could be decoded (damaged or not a video FFmpeg reads)");
     progress(o, "frames", summary.frames, std::max<std::uint64_t>(frame_total, summary.frames), seconds_since(frames_start), true);
     // The IMU after the last frame: the filter propagates on (IMU-only poses, within the horizon).
     while (next_imu < imu.size()) filter.add_imu(imu[next_imu++]);
@@ -351,6 +362,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::map<std::string, std::uint64_t> statuses;
     std::vector<OverlaySample> overlay_samples;
     std::vector<GazeSample> batch;
+    std::vector<bool> in_order;  // per sample read: not earlier than the one before (for the fixation filter)
     const auto gaze_start = std::chrono::steady_clock::now();
     // For the ETA only: Tobii's recording.g3 or the duration at the tracker's usual rate.
     const std::uint64_t gaze_total = static_cast<std::uint64_t>(recording.duration_s.value_or(0.0) *
@@ -365,13 +377,15 @@ ProcessSummary run_process(const ProcessOptions& o) {
             const double t = batch[i].time;
             const auto pose = poses.at(t, sources[i]);
             queries[i].pixel = batch[i].pixel;
-            queries[i].valid_gaze = batch[i].valid;
+            queries[i].valid_gaze = batch[i].valid && !batch[i].malformed;
             queries[i].has_pose = pose.has_value();
             if (pose) queries[i].world_from_camera = *pose;
             scenes[i] = scene.draws_at(t);
             queries[i].draws = &scenes[i];
         }
-        const std::vector<GazeHit> hits = lookup.lookup(queries, scenes.front());
+        std::vector<GazeHit> hits = lookup.lookup(queries, scenes.front());
+        for (std::size_t i = 0; i < batch.size(); ++i)
+            if (batch[i].malformed) hits[i].status = GazeStatus::malformed;
         std::vector<double> durations(batch.size());
         for (std::size_t i = 0; i < batch.size(); ++i) durations[i] = i + 1 < batch.size() ? batch[i + 1].time - batch[i].time : 0.0;
         // The last sample's duration: the typical interval (the next batch starts after it).
@@ -387,7 +401,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             shown.status = static_cast<std::uint8_t>(hits[i].status);
             if (hits[i].status == GazeStatus::hit) shown.label = object_name(hits[i].object_id) + (hits[i].aoi.empty() ? "" : " / " + hits[i].aoi);
             overlay_samples.push_back(std::move(shown));
-            const bool usable = hits[i].status == GazeStatus::hit || hits[i].status == GazeStatus::miss;
+            const bool usable = (hits[i].status == GazeStatus::hit || hits[i].status == GazeStatus::miss) && in_order[fixation_inputs.size()];
             fixation_inputs.push_back({batch[i].time, usable, hits[i].ray});  // world frame: head motion compensated
             sample_targets.push_back({hits[i].status == GazeStatus::hit, hits[i].object_id, hits[i].aoi});
             sample_points.push_back(hits[i].world_point);
@@ -396,10 +410,32 @@ ProcessSummary run_process(const ProcessOptions& o) {
         summary.rows = rows.rows();
         batch.clear();
     };
+    // Bad input in the gaze stream: malformed lines become rows of their own (status malformed),
+    // samples earlier than the one before them keep their row but stay out of the fixation
+    // filter; each is named (file and line) in the warnings, the first few also on stderr.
+    std::uint64_t malformed_lines = 0, out_of_order = 0, after_video = 0;
+    const auto warn = [&](const std::string& message, std::uint64_t count) {
+        if (count <= 20) notes.push_back(message);
+        if (count <= 3 && !o.quiet) std::fprintf(stderr, "a4d: warning: %s\n", message.c_str());
+    };
+    const MalformedLineCallback on_malformed = [&](const std::string& message) { warn(message, ++malformed_lines); };
+    double latest_gaze_time = -std::numeric_limits<double>::infinity();
+    // Stopped while tracking (Ctrl-C): gaze up to the last frame is still mapped, the rest is
+    // left unread; stopped while mapping gaze: nothing more is read.
+    const bool stopped_in_frames = stopped();
     const GazeCallback collect = [&](const GazeSample& s) {
-        if (stopped()) return;
         GazeSample shifted = s;
         shifted.time += o.clock_offset_s;
+        if (stopped_in_frames ? shifted.time > last_frame_time : stopped()) return;
+        const bool ordered = s.malformed || shifted.time >= latest_gaze_time;
+        if (!ordered) {
+            warn(recording.gaze_file + ":" + std::to_string(s.source_line) + ": gaze time " + std::to_string(s.time) +
+                     " s is earlier than the sample before it (kept, but left out of the fixation filter)",
+                 ++out_of_order);
+        }
+        if (!s.malformed) latest_gaze_time = std::max(latest_gaze_time, shifted.time);
+        if (shifted.time > last_frame_time + o.max_pose_gap_s && !s.malformed) ++after_video;
+        in_order.push_back(ordered);
         batch.push_back(shifted);
         ++summary.gaze_samples;
         if (batch.size() == 2048) {
@@ -407,10 +443,16 @@ ProcessSummary run_process(const ProcessOptions& o) {
             progress(o, "gaze", summary.gaze_samples, gaze_total, seconds_since(gaze_start));
         }
     };
-    if (recording.format == RecordingFormat::tobii_g3) {
-        read_tobii_gaze(recording.gaze_file, recording.camera.intrinsics.width, recording.camera.intrinsics.height, collect);
-    } else {
-        read_pupil_gaze(recording.gaze_file, recording.start_time_ns, collect);
+    const GazeReadStatistics read =
+        recording.format == RecordingFormat::tobii_g3
+            ? read_tobii_gaze(recording.gaze_file, recording.camera.intrinsics.width, recording.camera.intrinsics.height, collect, on_malformed)
+            : read_pupil_gaze(recording.gaze_file, recording.start_time_ns, collect, on_malformed);
+    if (read.truncated_last_line) warn(recording.gaze_file + ": the file ends inside a line (a recording cut short): that line is left out", 1);
+    if (after_video > 0 && !stopped()) {
+        char message[256];
+        std::snprintf(message, sizeof message, "the scene video ends at %.3f s but gaze runs on to %.3f s: %llu samples after it have no pose",
+                      last_frame_time, latest_gaze_time, static_cast<unsigned long long>(after_video));
+        warn(message, 1);
     }
     flush();
     progress(o, "gaze", summary.gaze_samples, std::max<std::uint64_t>(gaze_total, summary.gaze_samples), seconds_since(gaze_start), true);
@@ -449,7 +491,8 @@ ProcessSummary run_process(const ProcessOptions& o) {
     }
 
     stage_span.reset();
-    if (o.overlay) {
+    if (o.overlay && summary.interrupted) notes.push_back("interrupted: overlay.mp4 was not written");
+    if (o.overlay && !summary.interrupted) {
         TraceScope span(&trace, "overlay video");
         write_overlay_video(recording.video_file, pupil_times, o.out + "/overlay.mp4", recording.camera, tracking, tracked, scene, renderer,
                             overlay_samples);
@@ -474,12 +517,18 @@ ProcessSummary run_process(const ProcessOptions& o) {
     out["attention_unattributed_s"] = attention.unattributed();
     out["wall_time_s"] = wall;
     out["recording_duration_s"] = duration;
-    out["real_time_factor"] = wall > 0 ? duration / wall : 0.0;
+    // Interrupted: the factor of the part processed.
+    const double processed_s = summary.interrupted ? (stopped_in_frames ? last_frame_time : latest_gaze_time) : duration;
+    out["real_time_factor"] = wall > 0 ? processed_s / wall : 0.0;
     out["interrupted"] = summary.interrupted;
+    if (summary.interrupted) out["stopped_at_s"] = processed_s;
     out["imu_samples"] = imu.size();
     out["imu_poses"] = imu_trajectory.size();
     out["filter_accepted"] = filter.statistics().accepted;
     out["filter_rejected"] = filter.statistics().rejected_by_gating;
+    out["malformed_gaze_lines"] = malformed_lines;
+    out["out_of_order_gaze_samples"] = out_of_order;
+    out["gaze_samples_after_video"] = after_video;
     out["warnings"] = notes;
     std::ofstream summary_file(o.out + "/summary.json");
     summary_file << out.dump(2) << '\n';
@@ -492,7 +541,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
                     out["real_time_factor"].get<double>());
     }
     if (accounted != summary.gaze_samples || summary.rows != summary.gaze_samples) {
-        throw Error("accounting: " + std::to_string(summary.gaze_samples) + " gaze samples in, " + std::to_string(summary.rows) +
+        throw AccountingError("accounting: " + std::to_string(summary.gaze_samples) + " gaze samples in, " + std::to_string(summary.rows) +
                     " rows out (summary.json has the counts)");
     }
     return summary;

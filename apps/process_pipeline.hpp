@@ -14,6 +14,8 @@
 
 #include <Eigen/Geometry>
 
+#include "attention4d/engine/error.hpp"
+
 namespace a4d::app {
 
 struct ProcessOptions {
@@ -42,6 +44,16 @@ struct ProcessSummary {
     std::uint64_t frames = 0, tracked_frames = 0, gaze_samples = 0, rows = 0;
     bool interrupted = false;
 };
+
+// The outputs were written but the rows do not add up to the samples read (summary.json has the
+// counts). Never expected; a distinct error so that scripts can tell it from bad input.
+class AccountingError : public Error {
+public:
+    using Error::Error;
+};
+
+// `a4d process`'s exit codes (documented in the README).
+enum ProcessExit : int { exit_done = 0, exit_error = 1, exit_accounting = 2, exit_interrupted = 3 };
 
 // Throws a4d::Error naming the file or option when something cannot be done.
 ProcessSummary run_process(const ProcessOptions& options);

@@ -17,6 +17,7 @@ const char* to_string(GazeStatus status) {
     case GazeStatus::invalid_gaze: return "invalid_gaze";
     case GazeStatus::no_pose: return "no_pose";
     case GazeStatus::outside_image: return "outside_image";
+    case GazeStatus::malformed: return "malformed";
     }
     return "unknown";
 }

@@ -181,7 +181,10 @@ RecordingFolder open_recording(const std::string& folder) {
         throw Error(folder + ": neither a Tobii Pro Glasses 3 recording (recording.g3 or gazedata.gz) nor a Pupil Cloud export "
                              "(gaze.csv with world_timestamps.csv or info.json)");
     }
-    if (r.gaze_file.empty()) throw Error(folder + ": the " + std::string(to_string(r.format)) + " recording has no gaze file");
+    if (r.gaze_file.empty()) {
+        const char* name = r.format == RecordingFormat::tobii_g3 ? "gazedata.gz (or the file recording.g3 names)" : "gaze.csv";
+        throw Error(folder + ": the " + std::string(to_string(r.format)) + " recording has no gaze file: " + name + " is missing");
+    }
     return r;
 }
 

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <filesystem>
 #include <map>
+#include <regex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -112,6 +115,7 @@ protected:
             gaze += line;
         }
         test::write_gzip_file(folder + "/gazedata.gz", gaze);
+        gaze_lines_ = gaze;
         // The IMU the head path produces, 200 Hz, in the glasses (here: camera) frame, Tobii's
         // units: specific force R^T (p'' - g) in m/s² with g = (0, -9.81, 0) (the map is y-up),
         // angular rate in deg/s — both by central differences of the path.
@@ -138,9 +142,25 @@ protected:
         return folder;
     }
 
+    std::string gaze_lines_;         // gazedata.gz as written
     const int frames_ = 75;          // 3 s at 25 fps
     const int gaze_samples_ = 299;   // 100 Hz
 };
+
+// The true first pose as --initial-pose's argument.
+std::string true_start_argument() {
+    const Pose start = truth_at(0.0);
+    const Eigen::Quaterniond q(start.linear());
+    char pose[256];
+    std::snprintf(pose, sizeof pose, "\"%.9f %.9f %.9f %.9f %.9f %.9f %.9f\"", start.translation().x(), start.translation().y(),
+                  start.translation().z(), q.x(), q.y(), q.z(), q.w());
+    return pose;
+}
+
+nlohmann::json read_summary(const std::string& out) {
+    std::ifstream in(out + "/summary.json");
+    return nlohmann::json::parse(in);
+}
 
 // Runs a4d process; returns its exit status, its output in `output`.
 int run_process(const std::string& arguments, std::string& output) {
@@ -326,6 +346,111 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     EXPECT_EQ(streams[0]["nb_read_frames"], std::to_string(frames_));
     EXPECT_EQ(streams[0]["avg_frame_rate"], "25/1");
     EXPECT_EQ(streams[0]["width"], 640);
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// Damaged gaze input: a malformed line, a sample out of order, gaze running on after the video,
+// a last line cut short. Each is named in the warnings; every line still gets its row.
+TEST_F(ProcessCommand, DamagedGazeIsNamedAndEveryLineKeepsItsRow) {
+    const std::string recording = make_recording();
+    std::istringstream in(gaze_lines_);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    lines[99] = R"({"type":"gaze","timestamp":1.003,"data":{"gaze2d":[0.5,)";  // line 100: broken JSON
+    const std::string line_150 = lines[149];
+    lines[149] = std::regex_replace(line_150, std::regex("\"timestamp\":[0-9.]+"), "\"timestamp\":0.203");  // line 150: back in time
+    for (int i = 0; i < 50; ++i) {  // half a second after the video's last frame (2.96 s)
+        char line[128];
+        std::snprintf(line, sizeof line, R"({"type":"gaze","timestamp":%.6f,"data":{"gaze2d":[0.5,0.5]}})", 3.003 + i / 100.0);
+        lines.push_back(line);
+    }
+    std::string text;
+    for (const std::string& line : lines) text += line + "\n";
+    text += R"({"type":"gaze","timestamp":3.6,"da)";  // cut short
+    test::write_gzip_file(recording + "/gazedata.gz", text);
+    const std::string out = test::temporary_folder("process_damaged");
+    std::string output;
+    const int status = run_process("--recording '" + recording + "' --map demo --initial-pose " + true_start_argument() +
+                                       " --tracking-width 160 --no-overlay --out '" + out + "'",
+                                   output);
+    ASSERT_EQ(status, 0) << output;
+    EXPECT_NE(output.find("gazedata.gz:100: not a JSON object"), std::string::npos) << output;
+    const nlohmann::json summary = read_summary(out);
+    EXPECT_EQ(summary["gaze_samples"].get<int>(), int(lines.size()));
+    EXPECT_EQ(summary["gaze_rows"].get<int>(), int(lines.size()));
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    EXPECT_EQ(summary["malformed_gaze_lines"].get<int>(), 1);
+    EXPECT_EQ(summary["gaze_rows_by_status"]["malformed"].get<int>(), 1);
+    EXPECT_EQ(summary["out_of_order_gaze_samples"].get<int>(), 1);
+    EXPECT_EQ(summary["gaze_samples_after_video"].get<int>(), 50 - 21);  // within max_pose_gap (0.25 s) of the last frame they still may have one
+    std::string warnings;
+    for (const auto& w : summary["warnings"]) warnings += w.get<std::string>() + "\n";
+    EXPECT_NE(warnings.find("gazedata.gz:150: gaze time 0.203"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("the scene video ends at 2.960 s"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("ends inside a line"), std::string::npos) << warnings;
+    // The rows: the malformed one at line 100's place, the late ones without a pose.
+    CsvRows rows(out + "/gaze_hits.csv");
+    const std::size_t status_column = rows.column("status"), time_column = rows.column("time_s");
+    std::vector<std::string> fields;
+    std::map<std::string, int> late;
+    int row = 0;
+    while (rows.next(fields)) {
+        ++row;
+        if (row == 100) EXPECT_EQ(fields[status_column], "malformed");
+        if (rows.number(fields, time_column) > 3.25) ++late[fields[status_column]];
+    }
+    EXPECT_EQ(row, int(lines.size()));
+    EXPECT_EQ(late["no_pose"], 50 - 25);
+}
+
+// Input that cannot be processed stops the run with the file's name and exit status 1.
+TEST_F(ProcessCommand, UnreadableVideoAndMissingGazeAreNamed) {
+    const std::string recording = make_recording();
+    const std::string out = test::temporary_folder("process_unreadable");
+    const std::string arguments = "--recording '" + recording + "' --map demo --initial-pose " + true_start_argument() + " --out '" + out + "'";
+    test::write_text_file(recording + "/scenevideo.mp4", "this is not a video");
+    std::string output;
+    EXPECT_EQ(run_process(arguments, output), 1) << output;
+    EXPECT_NE(output.find("scenevideo.mp4"), std::string::npos) << output;
+    std::filesystem::remove(recording + "/gazedata.gz");
+    output.clear();
+    EXPECT_EQ(run_process(arguments, output), 1) << output;
+    EXPECT_NE(output.find("gazedata.gz"), std::string::npos) << output;
+}
+
+// Ctrl-C (SIGINT) while frames are tracked: exit status 3, and what was written is whole — a row
+// for every sample read, none after the stop, the trajectory of the frames tracked so far.
+TEST_F(ProcessCommand, CtrlCEndsCleanlyWithConsistentOutputs) {
+    const std::string recording = make_recording();
+    const std::string out = test::temporary_folder("process_interrupted");
+    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process --recording '" + recording + "' --map demo --initial-pose " +
+                                true_start_argument() + " --out '" + out + "' > '" + out + ".log' 2>&1 & child=$!; sleep 4; kill -INT $child; wait $child";
+    const int status = std::system(command.c_str());  // sh runs it
+    std::ifstream log_file(out + ".log");
+    const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(WEXITSTATUS(status), 3) << log;
+    const nlohmann::json summary = read_summary(out);
+    EXPECT_TRUE(summary["interrupted"].get<bool>());
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    const double stopped_at = summary["stopped_at_s"].get<double>();
+    EXPECT_LT(stopped_at, 2.96) << "the run ended before the signal: make the recording longer";
+    CsvRows rows(out + "/gaze_hits.csv");
+    const std::size_t time_column = rows.column("time_s");
+    std::vector<std::string> fields;
+    int count = 0;
+    while (rows.next(fields)) {
+        ++count;
+        EXPECT_LE(rows.number(fields, time_column), stopped_at);
+    }
+    EXPECT_EQ(count, summary["gaze_samples"].get<int>());
+    EXPECT_EQ(read_tum(out + "/trajectory.tum").size(), summary["tracked_frames"].get<std::size_t>());
+    EXPECT_FALSE(std::filesystem::exists(out + "/overlay.mp4"));
+    std::printf("interrupted at %.2f s: %d rows, %zu frames tracked\n", stopped_at, count, summary["tracked_frames"].get<std::size_t>());
 }
 
 }  // namespace

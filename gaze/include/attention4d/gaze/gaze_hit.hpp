@@ -31,6 +31,7 @@ enum class GazeStatus {
     invalid_gaze,   // the eye tracker had no gaze (blink, tracking loss)
     no_pose,        // no camera pose at the sample's time
     outside_image,  // the gaze point lies outside the scene camera's image
+    malformed,      // the input line could not be read (the row keeps its place and line number)
 };
 const char* to_string(GazeStatus status);
 

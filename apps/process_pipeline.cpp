@@ -21,6 +21,7 @@
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/engine/scene_merge.hpp"
 #include "attention4d/gaze/aoi_metrics.hpp"
 #include "attention4d/gaze/attention_export.hpp"
 #include "attention4d/gaze/event_tables.hpp"
@@ -484,11 +485,32 @@ ProcessSummary run_process(const ProcessOptions& o) {
     style.blur_texels = 2;
     const std::string folder = o.out + "/attention";
     write_attention_images(attention, 0, *map, folder, "map", style);
-    write_glb(bake_attention(*map, attention, 0, style), folder + "/map_attention.glb");
+    // attention.glb: the map and every object baked, each object where it was at the last
+    // tracked frame (else the first), people in their rest pose.
+    const SceneData baked_map = bake_attention(*map, attention, 0, style);
+    write_glb(baked_map, folder + "/map_attention.glb");
+    std::vector<SceneData> baked_objects;
+    baked_objects.reserve(scene.objects().size());
+    std::vector<PlacedScene> placed{{&baked_map, Eigen::Isometry3d::Identity(), "map"}};
+    const DrawList last_scene = scene.draws_at(tracked.empty() ? 0.0 : tracked.back().time);
+    const DrawList first_scene = scene.draws_at(tracked.empty() ? 0.0 : tracked.front().time);
     for (const auto& object : scene.objects()) {
         write_attention_images(attention, object.object_id, *object.data, folder, object.spec.name, style);
-        write_glb(bake_attention(*object.data, attention, object.object_id, style), folder + "/" + object.spec.name + "_attention.glb");
+        baked_objects.push_back(bake_attention(*object.data, attention, object.object_id, style));
+        write_glb(baked_objects.back(), folder + "/" + object.spec.name + "_attention.glb");
+        const auto where = [&](const DrawList& draws) -> const DrawInstance* {
+            for (const DrawInstance& d : draws)
+                if (d.object_id == object.object_id) return &d;
+            return nullptr;
+        };
+        const DrawInstance* placement = where(last_scene) ? where(last_scene) : where(first_scene);
+        if (!placement) {
+            notes.push_back("attention.glb: " + object.spec.name + " was never placed (no pose at the first or last frame): left out");
+            continue;
+        }
+        placed.push_back({&baked_objects.back(), placement->world_from_model, object.spec.name});
     }
+    write_glb(merge_scenes(placed), folder + "/attention.glb");
 
     stage_span.reset();
     if (o.overlay && summary.interrupted) notes.push_back("interrupted: overlay.mp4 was not written");

@@ -27,6 +27,7 @@ a4d_module(engine
     src/png_encoder.cpp
     src/procedural_scenes.cpp
     src/scene_data.cpp
+    src/scene_merge.cpp
     src/shader_module.cpp
     src/skinning.cpp
     src/upload.cpp

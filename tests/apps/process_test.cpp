@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -331,6 +332,14 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     EXPECT_NEAR(metrics.number(by_aoi["*"], metrics.column("time_to_first_fixation_ms")), 2013, 1);
     EXPECT_NEAR(metrics.number(by_aoi["table"], metrics.column("total_fixation_duration_ms")), 980, 15);
     EXPECT_TRUE(std::ifstream(out + "/attention/map_attention.glb").good());
+    // attention.glb: the room and the board in one file, the board where its tags put it.
+    const SceneData whole = load_gltf(out + "/attention/attention.glb");
+    EXPECT_EQ(whole.triangle_count, make_demo_room().triangle_count + large_board().model->triangle_count);
+    Eigen::AlignedBox3d board_box;
+    for (const Part& part : whole.parts)
+        if (whole.nodes.at(static_cast<std::size_t>(part.node)).name.rfind("board/", 0) == 0)
+            board_box.extend(part.bounds.transformed(Eigen::Affine3d(part.model_from_part)));
+    EXPECT_LT((board_box.center() - kBoardCentre).norm(), 0.01);
     EXPECT_TRUE(std::ifstream(out + "/profile.json").good());
 
     // overlay.mp4 as FFmpeg's ffprobe reads it: every frame, at the video's rate.

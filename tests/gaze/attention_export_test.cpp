@@ -11,6 +11,7 @@
 
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
+#include "attention4d/engine/scene_merge.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/gaze/attention_export.hpp"
@@ -140,6 +141,7 @@ using BakedGltf = test::RenderingTest;
 TEST_F(BakedGltf, BakedModelsAreValidGltf) {
     const std::string folder = test::temporary_folder("attention_glb");
     std::vector<std::string> files;
+    std::vector<std::unique_ptr<SceneData>> baked;
     auto bake_and_write = [&](std::shared_ptr<const SceneData> model, const std::string& name, Eigen::Vector3d eye,
                               Eigen::Vector3d target) {
         DrawList draws(1);
@@ -156,7 +158,8 @@ TEST_F(BakedGltf, BakedModelsAreValidGltf) {
         const std::string path = folder + "/" + name + ".glb";
         HeatmapStyle style;
         style.blur_texels = 2;
-        write_glb(bake_attention(*model, attention, 5, style), path);
+        baked.push_back(std::make_unique<SceneData>(bake_attention(*model, attention, 5, style)));
+        write_glb(*baked.back(), path);
         const SceneData loaded = load_gltf(path);
         EXPECT_EQ(loaded.triangle_count, model->triangle_count) << path;
         files.push_back(path);
@@ -172,6 +175,28 @@ TEST_F(BakedGltf, BakedModelsAreValidGltf) {
     } else {
         std::printf("real data not found: ../shared/data/models/FlightHelmet (the procedural models were still checked)\n");
     }
+    // All of them in one file, as a4d process's attention.glb: the room where it is, the cube
+    // (and helmet) placed in it; every triangle there, where its transform puts it.
+    std::vector<PlacedScene> placed{{baked[0].get(), Eigen::Isometry3d::Identity(), "room"}};
+    Eigen::Isometry3d on_table = Eigen::Isometry3d::Identity();
+    on_table.translation() = Eigen::Vector3d(1.8, 1.01, 2.9);
+    on_table.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    for (std::size_t i = 1; i < baked.size(); ++i) placed.push_back({baked[i].get(), on_table, "object" + std::to_string(i)});
+    const std::string merged_path = folder + "/attention.glb";
+    write_glb(merge_scenes(placed), merged_path);
+    const SceneData merged = load_gltf(merged_path);
+    std::uint32_t triangles = 0;
+    for (const auto& b : baked) triangles += b->triangle_count;
+    EXPECT_EQ(merged.triangle_count, triangles);
+    Eigen::AlignedBox3d expected = baked[1]->bounds().transformed(on_table);
+    Eigen::AlignedBox3d cube;
+    for (const Part& part : merged.parts) {
+        const std::string& name = merged.nodes.at(static_cast<std::size_t>(part.node)).name;
+        if (name.rfind("object1/", 0) == 0) cube.extend(part.bounds.transformed(Eigen::Affine3d(part.model_from_part)));
+    }
+    EXPECT_LT((cube.min() - expected.min()).norm(), 1e-5);
+    EXPECT_LT((cube.max() - expected.max()).norm(), 1e-5);
+    files.push_back(merged_path);
     EXPECT_EQ(validate_gltf(files), 0) << "the Khronos glTF-Validator found errors (its report is above)";
 }
 

@@ -11,6 +11,7 @@
 #include "gaze_stage.hpp"
 #include "imu_stage.hpp"
 #include "nid_stage.hpp"
+#include "process_stage.hpp"
 #include "render_stage.hpp"
 
 namespace a4d::app {
@@ -22,10 +23,12 @@ struct BenchCommandOptions {
     bench::BenchOptions bench;
 };
 const std::vector<std::string> kStages = {"render", "imu", "nid", "gaze"};
+// Named only: the whole job on a 10 s recording takes minutes.
+const std::vector<std::string> kNamedStages = {"process"};
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
-    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu, nid, gaze)");
+    auto* command = app.add_subcommand("bench", "Measure each stage against its baseline (stages: render, imu, nid, gaze; and process when named)");
     auto o = std::make_shared<BenchCommandOptions>();
     command->add_option("stages", o->stages, "stages to run (default: all)");
     command->add_flag("--json", o->json, "print one JSON array of {stage, case, metric, value, unit}");
@@ -34,8 +37,9 @@ void add_bench_command(CLI::App& app) {
     command->callback([o] {
         std::vector<std::string> stages = o->stages.empty() ? kStages : o->stages;
         for (const auto& stage : stages) {
-            if (std::find(kStages.begin(), kStages.end(), stage) == kStages.end()) {
-                throw Error("unknown bench stage '" + stage + "' (known: render, imu, nid, gaze)");
+            if (std::find(kStages.begin(), kStages.end(), stage) == kStages.end() &&
+                std::find(kNamedStages.begin(), kNamedStages.end(), stage) == kNamedStages.end()) {
+                throw Error("unknown bench stage '" + stage + "' (known: render, imu, nid, gaze, process)");
             }
         }
         std::vector<bench::BenchRecord> records;
@@ -53,6 +57,8 @@ void add_bench_command(CLI::App& app) {
                 r = bench::run_gaze_stage(*context, o->bench);
             } else if (stage == "imu") {
                 r = bench::run_imu_stage(o->bench);
+            } else if (stage == "process") {
+                r = bench::run_process_stage(o->bench);
             }
             records.insert(records.end(), r.begin(), r.end());
         }

@@ -1,0 +1,100 @@
+#include "process_stage.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/error.hpp"
+#include "attention4d/recordings/tum_trajectory.hpp"
+#include "process_pipeline.hpp"
+#include "synthetic_recording.hpp"
+
+namespace fs = std::filesystem;
+
+namespace a4d::bench {
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open");
+    return nlohmann::json::parse(in);
+}
+
+// Total milliseconds of the trace's spans by name.
+std::map<std::string, double> span_totals(const std::string& profile) {
+    std::map<std::string, double> totals;
+    const nlohmann::json trace = read_json(profile);  // kept: a range-for over a temporary's member dangles
+    for (const auto& event : trace["traceEvents"]) {
+        if (event.value("ph", "") == "X") totals[event["name"].get<std::string>()] += event["dur"].get<double>() * 1e-3;
+    }
+    return totals;
+}
+
+}  // namespace
+
+std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
+    const fs::path folder = fs::temp_directory_path() / ("a4d_bench_process_" + std::to_string(::getpid()));
+    fs::remove_all(folder);
+    app::SynthOptions synth;
+    synth.out = (folder / "recording").string();
+    synth.duration_s = options.quick ? 2.0 : 10.0;
+    if (options.quick) synth.width = 640, synth.height = 360;
+    synth.quiet = true;
+    const app::SynthSummary made = app::write_synthetic_recording(synth);
+    const Trajectory truth = read_tum(synth.out + "/truth/camera.tum");
+    const std::string name = std::to_string(synth.width) + "x" + std::to_string(synth.height) + "_" +
+                             std::to_string(static_cast<int>(synth.duration_s)) + "s";
+
+    std::vector<BenchRecord> records;
+    for (const std::uint32_t width : options.quick ? std::vector<std::uint32_t>{320} : std::vector<std::uint32_t>{320, 640}) {
+        app::ProcessOptions process;
+        process.recording = synth.out;
+        process.map = "demo";
+        process.initial_pose = parse_pose(made.initial_pose);
+        process.out = (folder / ("out_" + std::to_string(width))).string();
+        process.tracking_width = width;
+        process.quiet = true;
+        app::run_process(process);
+        const nlohmann::json summary = read_json(process.out + "/summary.json");
+        const std::string c = name + "_track" + std::to_string(width);
+        const double frames = summary["frames"].get<double>();
+        records.push_back({"process", c, "real_time_factor", summary["real_time_factor"].get<double>(), "x"});
+        records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});
+        records.push_back({"process", c, "tracked_share", summary["tracking_success_rate"].get<double>(), "fraction"});
+        const std::map<std::string, double> spans = span_totals(process.out + "/profile.json");
+        for (const char* stage : {"decode", "undistort", "track", "apriltags"}) {
+            const auto found = spans.find(stage);
+            if (found != spans.end()) records.push_back({"process", c, std::string(stage) + "_ms_per_frame", found->second / frames, "ms"});
+        }
+        for (const char* stage : {"gaze batch", "attention outputs", "overlay video", "device and pipelines"}) {
+            const auto found = spans.find(stage);
+            if (found != spans.end()) {
+                std::string metric = stage;
+                for (char& ch : metric) ch = ch == ' ' ? '_' : ch;
+                records.push_back({"process", c, metric + "_s", found->second * 1e-3, "s"});
+            }
+        }
+        // The trajectory against the truth at the frames' times.
+        const Trajectory tracked = read_tum(process.out + "/trajectory.tum");
+        double sum = 0, worst = 0;
+        std::size_t matched = 0;
+        for (const StampedPose& p : tracked) {
+            Eigen::Isometry3d at;
+            if (!interpolate_pose(truth, p.time, at, 0.05)) continue;
+            const double e = (p.pose.translation() - at.translation()).norm();
+            sum += e, worst = std::max(worst, e), ++matched;
+        }
+        records.push_back({"process", c, "trajectory_mean_error_mm", matched ? 1e3 * sum / matched : std::nan(""), "mm"});
+        records.push_back({"process", c, "trajectory_max_error_mm", 1e3 * worst, "mm"});
+    }
+    fs::remove_all(folder);
+    return records;
+}
+
+}  // namespace a4d::bench

@@ -144,7 +144,9 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
         // Re-render at the guess (the key frame may be stale) and search around it.
         if (!far) render_key_frame_at(initial_guess);
         int evaluations = result.evaluations;
-        TrackingResult best = track_from(pyramid, initial_guess);
+        // The search's starts are solved to the recovery tolerance: far from the truth the
+        // coarse level's looser one can stop in a neighbouring basin with a plausible NID.
+        TrackingResult best = track_from(pyramid, initial_guess, true);
         evaluations += best.evaluations;
         // Every start is tried and the lowest NID kept: a wrong pose can pass the loss test.
         for (int axis = 0; axis < 6; ++axis) {
@@ -157,7 +159,7 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
                     rotation[axis - 3] = sign * config_.recovery_rotation;
                     start.linear() = initial_guess.linear() * so3::exp(rotation).toRotationMatrix();
                 }
-                TrackingResult attempt = track_from(pyramid, start);
+                TrackingResult attempt = track_from(pyramid, start, true);
                 evaluations += attempt.evaluations;
                 if (attempt.quality.final_nid < best.quality.final_nid) best = attempt;
             }
@@ -172,7 +174,7 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
     return result;
 }
 
-TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, const Pose& guess) {
+TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching) {
     TrackingResult result;
     Eigen::Isometry3d live_from_key = guess.inverse() * key_pose_;
     NidValue final_value;
@@ -188,7 +190,8 @@ TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, con
             ceres::GradientProblemSolver::Options options;
             options.line_search_direction_type = ceres::BFGS;
             options.max_num_iterations = config_.max_iterations;
-            options.function_tolerance = level == 0 ? config_.function_tolerance : config_.coarse_function_tolerance;
+            options.function_tolerance =
+                searching ? config_.recovery_function_tolerance : level == 0 ? config_.function_tolerance : config_.coarse_function_tolerance;
             options.gradient_tolerance = config_.gradient_tolerance;
             options.parameter_tolerance = config_.parameter_tolerance;
             options.logging_type = ceres::SILENT;

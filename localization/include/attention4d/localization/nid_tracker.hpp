@@ -44,6 +44,9 @@ struct NidTrackerConfig {
     // 3.57 mm); 1e-4 at full resolution doubled the error.
     double function_tolerance = 1e-5;
     double coarse_function_tolerance = 1e-4;
+    // ... and in the recovery search, on every level: from 34 cm / 14° off with the looser ones the
+    // search settled 4 cm from the truth (NID 0.778), with 1e-6 1.0 mm (NID 0.727).
+    double recovery_function_tolerance = 1e-6;
     double gradient_tolerance = 1e-10;
     double parameter_tolerance = 1e-6;
     bool equalize = true;             // histogram-equalize key and live intensities (monotone invariance)
@@ -89,7 +92,8 @@ private:
     struct Level;
     void render_key_frame_at(const Pose& pose);
     // One tracking attempt from a guess against the current key frame.
-    TrackingResult track_from(const std::vector<GreyImage>& pyramid, const Pose& guess);
+    // `searching`: a start of the recovery search (solved to recovery_function_tolerance).
+    TrackingResult track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching = false);
 
     Context& context_;
     OffscreenRenderer& renderer_;

@@ -13,6 +13,7 @@ add_executable(a4d
   main.cpp
   command_bench.cpp
   command_demo.cpp
+  command_eval.cpp
   command_info.cpp
   command_process.cpp
   command_inspect.cpp

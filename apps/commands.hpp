@@ -13,5 +13,6 @@ void add_tags_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_process_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 
 }  // namespace a4d::app

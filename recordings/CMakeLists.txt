@@ -8,6 +8,7 @@ a4d_module(recordings
     src/recording_folder.cpp
     src/imu_readers.cpp
     src/tobii_writer.cpp
+    src/trajectory_error.cpp
     src/tum_trajectory.cpp
   PUBLIC attention4d::localization attention4d::engine
   PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

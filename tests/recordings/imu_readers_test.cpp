@@ -9,6 +9,7 @@
 #include "attention4d/engine/error.hpp"
 #include "attention4d/localization/still_interval.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
+#include "attention4d/recordings/trajectory_error.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "test_support.hpp"
 
@@ -119,4 +120,38 @@ TEST(TumTrajectory, RealTrajectoriesRead) {
 }
 
 }  // namespace
+// ATE on real TUM RGB-D trajectories against the reference figures in ../shared/data/SOURCES.md
+// (computed independently: association within 10 ms, Umeyama, translation RMSE).
+TEST(TrajectoryError, RealTrajectoriesMatchTheReferenceFigures) {
+    A4D_REQUIRE_DATA("trajectories", folder);
+    struct Case {
+        const char *estimate, *truth;
+        std::size_t pairs;
+        double se3, sim3, scale;
+    };
+    for (const Case& c : {Case{"freiburg1_xyz-rgbdslam.txt", "freiburg1_xyz-groundtruth.txt", 785, 0.0135, 0.0134, 1.008},
+                          Case{"fr2_desk_ORB.txt", "fr2_desk_groundtruth.txt", 2174, 0.0081, 0.0061, 0.997}}) {
+        const Trajectory estimate = read_tum(folder + "/" + c.estimate);
+        const Trajectory truth = read_tum(folder + "/" + c.truth);
+        const TrajectoryError se3 = absolute_trajectory_error(estimate, truth, false);
+        const TrajectoryError sim3 = absolute_trajectory_error(estimate, truth, true);
+        std::printf("%s: %zu pairs, SE3 %.5f m, Sim3 %.5f m (scale %.4f)\n", c.estimate, se3.pairs, se3.rmse_m, sim3.rmse_m, sim3.scale);
+        EXPECT_EQ(se3.pairs, c.pairs);
+        EXPECT_NEAR(se3.rmse_m, c.se3, 3e-4);
+        EXPECT_NEAR(sim3.rmse_m, c.sim3, 3e-4);
+        EXPECT_NEAR(sim3.scale, c.scale, 1e-3);
+        EXPECT_DOUBLE_EQ(se3.scale, 1.0);
+    }
+    // A trajectory against itself moved rigidly: zero error, the motion found.
+    const Trajectory truth = read_tum(folder + "/fr2_desk_groundtruth.txt");
+    Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+    moved.translation() = Eigen::Vector3d(1, -2, 0.5);
+    moved.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    Trajectory copy = truth;
+    for (StampedPose& p : copy) p.pose = moved * p.pose;
+    const TrajectoryError same = absolute_trajectory_error(copy, truth, false);
+    EXPECT_LT(same.rmse_m, 1e-9);
+    EXPECT_LT((same.truth_from_estimate.matrix() - moved.inverse().matrix()).norm(), 1e-9);
+}
+
 }  // namespace a4d

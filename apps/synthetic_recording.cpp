@@ -60,8 +60,8 @@ Pose walk_pose(double t) {
     return look_at(eye, target, {0, -1, 0});
 }
 
-// IMU in the glasses frame from the path (central differences): specific force R^T (a − g) and
-// the body rate, plus white noise and a constant bias of a consumer MEMS part.
+// IMU in the glasses frame from the path, plus white noise and a constant bias of a consumer
+// MEMS part.
 struct ImuModel {
     Eigen::Vector3d accel_bias{0.04, -0.03, 0.05};   // m/s²
     Eigen::Vector3d gyro_bias{0.003, -0.002, 0.004}; // rad/s
@@ -70,17 +70,10 @@ struct ImuModel {
 };
 
 ImuSample imu_at(double t, const Eigen::Isometry3d& glasses_from_camera, const ImuModel& model, std::mt19937& rng) {
-    const double h = 1e-3;
-    const auto glasses = [&](double time) { return Eigen::Isometry3d(walk_pose(time) * glasses_from_camera); };
-    const Eigen::Isometry3d a = glasses(t - h), b = glasses(t), c = glasses(t + h);
-    const Eigen::Vector3d acceleration = (a.translation() - 2 * b.translation() + c.translation()) / (h * h);
-    const Eigen::AngleAxisd turn(a.linear().transpose() * c.linear());
     std::normal_distribution<double> unit(0, 1);
-    ImuSample s;
-    s.time = t;
-    s.accel = b.linear().transpose() * (acceleration - kGravity) + model.accel_bias +
-              model.accel_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    s.gyro = turn.axis() * turn.angle() / (2 * h) + model.gyro_bias + model.gyro_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    ImuSample s = imu_on_path(walk_pose, t, glasses_from_camera, kGravity);
+    s.accel += model.accel_bias + model.accel_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    s.gyro += model.gyro_bias + model.gyro_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
     return s;
 }
 
@@ -228,6 +221,21 @@ private:
 };
 
 }  // namespace
+
+ImuSample imu_on_path(const std::function<Eigen::Isometry3d(double)>& world_from_camera, double t,
+                      const Eigen::Isometry3d& imu_from_camera, const Eigen::Vector3d& gravity_world) {
+    const double h = 1e-3;
+    const Eigen::Isometry3d camera_from_imu = imu_from_camera.inverse();
+    const auto imu = [&](double time) { return Eigen::Isometry3d(world_from_camera(time) * camera_from_imu); };
+    const Eigen::Isometry3d a = imu(t - h), b = imu(t), c = imu(t + h);
+    const Eigen::Vector3d acceleration = (a.translation() - 2 * b.translation() + c.translation()) / (h * h);
+    const Eigen::AngleAxisd turn(a.linear().transpose() * c.linear());
+    ImuSample s;
+    s.time = t;
+    s.accel = b.linear().transpose() * (acceleration - gravity_world);
+    s.gyro = turn.axis() * turn.angle() / (2 * h);
+    return s;
+}
 
 SynthSummary write_synthetic_recording(const SynthOptions& o) {
     if (o.scenario != "walk") throw Error("a4d synth: unknown scenario '" + o.scenario + "' (known: walk)");

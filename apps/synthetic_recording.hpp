@@ -9,7 +9,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+
+#include <Eigen/Geometry>
+
+#include "attention4d/localization/imu_sample.hpp"
 
 namespace a4d::app {
 
@@ -34,5 +39,11 @@ struct SynthSummary {
 
 // Throws a4d::Error naming what cannot be done (unknown scenario, unwritable folder, no video encoder).
 SynthSummary write_synthetic_recording(const SynthOptions& options);
+
+// What a noise-free IMU rigidly attached to a moving camera reads at time t: the specific force
+// R^T (a − g) and the body rate, in the IMU frame (`imu_from_camera`: X_imu = T · X_cam), by
+// central differences of the path (which must be smooth to its second derivative there).
+ImuSample imu_on_path(const std::function<Eigen::Isometry3d(double)>& world_from_camera, double t,
+                      const Eigen::Isometry3d& imu_from_camera, const Eigen::Vector3d& gravity_world);
 
 }  // namespace a4d::app

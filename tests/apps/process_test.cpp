@@ -16,12 +16,16 @@
 #include <opencv2/videoio.hpp>
 
 #include "attention4d/engine/gltf_loader.hpp"
+#include "attention4d/engine/json_file.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
+#include "attention4d/recordings/gzip_lines.hpp"
+#include "attention4d/recordings/tobii_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "tag_board.hpp"
+#include "synthetic_recording.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -102,48 +106,26 @@ protected:
             video.write(bgr);
         }
         video.release();
-        std::string gaze;
+        // gazedata.gz, imudata.gz and recording.g3 through the writer real-format recordings
+        // are made with: the camera is the glasses' frame here. Gaze on the fixated points with a
+        // blink; the IMU the head path produces, 200 Hz (y-up map: g = (0, -9.81, 0)).
+        TobiiRecordingWriter writer(folder, {kCamera, {}}, Eigen::Isometry3d::Identity());
         for (int i = 0; i < gaze_samples_; ++i) {
             const double t = 0.003 + i / 100.0;
-            char line[256];
             if (t > 0.5 && t < 0.55) {
-                std::snprintf(line, sizeof line, "{\"type\":\"gaze\",\"timestamp\":%.6f,\"data\":{}}\n", t);
+                writer.add_gaze(t, std::nullopt);
             } else {
-                const Eigen::Vector2d p = project(kCamera, truth_at(t).inverse() * fixated_at(t));
-                std::snprintf(line, sizeof line, "{\"type\":\"gaze\",\"timestamp\":%.6f,\"data\":{\"gaze2d\":[%.9f,%.9f]}}\n", t,
-                              (p.x() + 0.5) / 640, (p.y() + 0.5) / 480);
+                writer.add_gaze(t, project(kCamera, truth_at(t).inverse() * fixated_at(t)));
             }
-            gaze += line;
         }
-        test::write_gzip_file(folder + "/gazedata.gz", gaze);
-        gaze_lines_ = gaze;
-        // The IMU the head path produces, 200 Hz, in the glasses (here: camera) frame, Tobii's
-        // units: specific force R^T (p'' - g) in m/s² with g = (0, -9.81, 0) (the map is y-up),
-        // angular rate in deg/s — both by central differences of the path.
-        std::string imu;
-        const double h = 1e-4;
-        for (int i = 0; i <= 600; ++i) {
-            const double t = i / 200.0;
-            const Pose a = truth_at(t - h), b = truth_at(t), c = truth_at(t + h);
-            const Eigen::Vector3d acceleration = (a.translation() - 2 * b.translation() + c.translation()) / (h * h);
-            const Eigen::Vector3d specific_force = b.linear().transpose() * (acceleration - Eigen::Vector3d(0, -9.81, 0));
-            const Eigen::AngleAxisd turn(a.linear().transpose() * c.linear());
-            const Eigen::Vector3d rate = turn.axis() * turn.angle() / (2 * h) * 180.0 / 3.14159265358979323846;
-            char line[256];
-            std::snprintf(line, sizeof line, "{\"type\":\"imu\",\"timestamp\":%.6f,\"data\":{\"accelerometer\":[%.9f,%.9f,%.9f],\"gyroscope\":[%.9f,%.9f,%.9f]}}\n",
-                          t, specific_force.x(), specific_force.y(), specific_force.z(), rate.x(), rate.y(), rate.z());
-            imu += line;
-        }
-        test::write_gzip_file(folder + "/imudata.gz", imu);
-        test::write_text_file(folder + "/recording.g3", R"({"name": "synthetic", "duration": 3.0, "created": "2026-12-12T00:00:00Z",
-            "scenecamera": {"file": "scenevideo.mp4", "camera-calibration": {"focal-length": [500, 500], "principal-point": [319.5, 239.5],
-              "skew": 0, "radial-distortion": [0, 0, 0], "tangential-distortion": [0, 0], "position": [0, 0, 0],
-              "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "resolution": [640, 480]}},
-            "gaze": {"file": "gazedata.gz", "samples": 299, "valid-samples": 294}, "imu": {"file": "imudata.gz"}})");
+        for (int i = 0; i <= 600; ++i) writer.add_imu(app::imu_on_path(truth_at, i / 200.0, Eigen::Isometry3d::Identity(), {0, -9.81, 0}));
+        writer.finish(3.0);
+        GzipLines written(folder + "/gazedata.gz");
+        for (std::string line; written.next(line);) gaze_lines_ += line + "\n";
         return folder;
     }
 
-    std::string gaze_lines_;         // gazedata.gz as written
+    std::string gaze_lines_;         // gazedata.gz as written, for tests that damage it
     const int frames_ = 75;          // 3 s at 25 fps
     const int gaze_samples_ = 299;   // 100 Hz
 };
@@ -158,10 +140,7 @@ std::string true_start_argument() {
     return pose;
 }
 
-nlohmann::json read_summary(const std::string& out) {
-    std::ifstream in(out + "/summary.json");
-    return nlohmann::json::parse(in);
-}
+nlohmann::json read_summary(const std::string& out) { return read_json_file(out + "/summary.json", "summary"); }
 
 // Runs a4d process; returns its exit status, its output in `output`.
 int run_process(const std::string& arguments, std::string& output) {
@@ -260,7 +239,7 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     for (const StampedPose& p : imu_rate) worst_imu = std::max(worst_imu, (p.pose.translation() - truth_at(p.time).translation()).norm());
     std::printf("IMU-rate trajectory: %zu poses, worst %.2f mm from the truth\n", imu_rate.size(), 1e3 * worst_imu);
     EXPECT_GT(imu_rate.size(), 500u);
-    EXPECT_LT(worst_imu, 0.015);  // measured 9.2 mm (the frames: 3.2 mm)
+    EXPECT_LT(worst_imu, 0.015);  // measured 10.5 mm (the frames: 3.5 mm)
 
     // Every gaze sample a row: the blink's invalid, the rest hits near the fixated points.
     CsvRows rows(out + "/gaze_hits.csv");
@@ -303,17 +282,16 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     EXPECT_EQ(count, gaze_samples_);
     EXPECT_EQ(invalid, 5);
     EXPECT_EQ(no_pose, 0);  // the three samples after the last frame (2.96 s) get IMU-only poses
-    EXPECT_LT(worst_point, 0.01);  // measured 1.3 mm
+    EXPECT_LT(worst_point, 0.01);  // measured 1.5 mm
     EXPECT_GT(on_board, 90);
-    EXPECT_LT(worst_board, 0.01);  // measured 3.3 mm
+    EXPECT_LT(worst_board, 0.01);  // measured 3.5 mm
 
     // Three fixations (the blink is filled in), and the books balance.
     CsvRows fixations(out + "/fixations.csv");
     int fixation_count = 0;
     while (fixations.next(fields)) ++fixation_count;
     EXPECT_EQ(fixation_count, 3);
-    std::ifstream summary_file(out + "/summary.json");
-    const nlohmann::json summary = nlohmann::json::parse(summary_file);
+    const nlohmann::json summary = read_summary(out);
     EXPECT_TRUE(summary["accounted"].get<bool>());
     EXPECT_EQ(summary["gaze_samples"], gaze_samples_);
     EXPECT_EQ(summary["tracked_frames"], frames_);

@@ -490,7 +490,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     const SceneData baked_map = bake_attention(*map, attention, 0, style);
     write_glb(baked_map, folder + "/map_attention.glb");
     std::vector<SceneData> baked_objects;
-    baked_objects.reserve(scene.objects().size());
+    baked_objects.reserve(scene.objects().size());  // never reallocated: `placed` points into it
     std::vector<PlacedScene> placed{{&baked_map, Eigen::Isometry3d::Identity(), "map"}};
     const DrawList last_scene = scene.draws_at(tracked.empty() ? 0.0 : tracked.back().time);
     const DrawList first_scene = scene.draws_at(tracked.empty() ? 0.0 : tracked.front().time);
@@ -503,7 +503,8 @@ ProcessSummary run_process(const ProcessOptions& o) {
                 if (d.object_id == object.object_id) return &d;
             return nullptr;
         };
-        const DrawInstance* placement = where(last_scene) ? where(last_scene) : where(first_scene);
+        const DrawInstance* placement = where(last_scene);
+        if (!placement) placement = where(first_scene);
         if (!placement) {
             notes.push_back("attention.glb: " + object.spec.name + " was never placed (no pose at the first or last frame): left out");
             continue;

@@ -2,14 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/engine/json_file.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "process_pipeline.hpp"
 #include "synthetic_recording.hpp"
@@ -20,16 +19,10 @@ namespace a4d::bench {
 
 namespace {
 
-nlohmann::json read_json(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open");
-    return nlohmann::json::parse(in);
-}
-
 // Total milliseconds of the trace's spans by name.
 std::map<std::string, double> span_totals(const std::string& profile) {
     std::map<std::string, double> totals;
-    const nlohmann::json trace = read_json(profile);  // kept: a range-for over a temporary's member dangles
+    const nlohmann::json trace = read_json_file(profile, "trace");  // kept: a range-for over a temporary's member dangles
     for (const auto& event : trace["traceEvents"]) {
         if (event.value("ph", "") == "X") totals[event["name"].get<std::string>()] += event["dur"].get<double>() * 1e-3;
     }
@@ -61,7 +54,7 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
         process.tracking_width = width;
         process.quiet = true;
         app::run_process(process);
-        const nlohmann::json summary = read_json(process.out + "/summary.json");
+        const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
         const std::string c = name + "_track" + std::to_string(width);
         const double frames = summary["frames"].get<double>();
         records.push_back({"process", c, "real_time_factor", summary["real_time_factor"].get<double>(), "x"});

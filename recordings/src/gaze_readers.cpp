@@ -45,6 +45,19 @@ bool eye_present(const nlohmann::json& data, const char* eye) {
     return data.contains(eye) && data[eye].is_object() && !data[eye].empty();
 }
 
+// A sample read: counted and handed on; its time is the one a following malformed line takes.
+void deliver(const GazeSample& sample, double& previous_time, const GazeCallback& callback, GazeReadStatistics& stats) {
+    previous_time = sample.time;
+    ++stats.samples;
+    if (sample.valid) {
+        ++stats.valid;
+        stats.one_eye += sample.one_eye;
+    } else {
+        ++stats.empty;
+    }
+    callback(sample);
+}
+
 }  // namespace
 
 GazeReadStatistics read_tobii_gaze(const std::string& path, std::uint32_t width, std::uint32_t height, const GazeCallback& callback,
@@ -94,15 +107,7 @@ GazeReadStatistics read_tobii_gaze(const std::string& path, std::uint32_t width,
             malformed_line(error, lines.line_number(), previous_time, on_malformed, callback, stats);
             continue;
         }
-        previous_time = sample.time;
-        ++stats.samples;
-        if (sample.valid) {
-            ++stats.valid;
-            stats.one_eye += sample.one_eye;
-        } else {
-            ++stats.empty;
-        }
-        callback(sample);
+        deliver(sample, previous_time, callback, stats);
     }
     return stats;
 }
@@ -130,14 +135,7 @@ GazeReadStatistics read_pupil_gaze(const std::string& path, std::int64_t start_t
             malformed_line(error, rows.line_number(), previous_time, on_malformed, callback, stats);
             continue;
         }
-        previous_time = sample.time;
-        ++stats.samples;
-        if (sample.valid) {
-            ++stats.valid;
-        } else {
-            ++stats.empty;
-        }
-        callback(sample);
+        deliver(sample, previous_time, callback, stats);
     }
     return stats;
 }

@@ -9,6 +9,7 @@ a4d_module(objects
     src/pose_track.cpp
     src/tag_detector.cpp
     src/tag_family.cpp
+    src/tag_board_model.cpp
     src/tag_pose.cpp
   PUBLIC attention4d::engine attention4d::gaze attention4d::recordings Eigen3::Eigen opencv_core
   PRIVATE apriltag::apriltag apriltag::apriltag-utils opencv_calib3d nlohmann_json::nlohmann_json)

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(process_test process_test.cpp)
-target_link_libraries(process_test PRIVATE a4d_pipeline attention4d::recordings a4d_tag_board a4d_test_support GTest::gtest_main ZLIB::ZLIB nlohmann_json::nlohmann_json
+target_link_libraries(process_test PRIVATE a4d_pipeline attention4d::recordings a4d_test_support GTest::gtest_main ZLIB::ZLIB nlohmann_json::nlohmann_json
   opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(process_test PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
 add_dependencies(process_test a4d)

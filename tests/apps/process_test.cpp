@@ -24,7 +24,7 @@
 #include "attention4d/recordings/gzip_lines.hpp"
 #include "attention4d/recordings/tobii_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
-#include "tag_board.hpp"
+#include "attention4d/objects/tag_board_model.hpp"
 #include "synthetic_recording.hpp"
 #include "test_support.hpp"
 
@@ -50,16 +50,7 @@ Eigen::Vector3d fixated_at(double t) {
 }
 
 // The test board at twice its size: tags of 19 cm, big enough in a 640-pixel frame at 2.5 m.
-test::Board large_board() {
-    const TagFamily family("tag36h11");
-    test::Board board = test::make_board(family);
-    for (Vertex& v : board.model->vertices)
-        for (float& c : v.position) c *= 2;
-    finalize_parts(*board.model);
-    board.layout.tag_size *= 2;
-    for (auto& [id, pose] : board.layout.board_from_tag) pose.translation() *= 2;
-    return board;
-}
+TagBoardModel large_board() { return make_tag_board_model(TagFamily("tag36h11"), 0.48); }
 
 class ProcessCommand : public test::RenderingTest {
 protected:
@@ -68,7 +59,7 @@ protected:
         const std::string folder = test::temporary_folder("synthetic_tobii");
         DrawInstance room;
         room.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
-        const test::Board board = large_board();
+        const TagBoardModel board = large_board();
         DrawInstance board_instance;
         board_instance.model = renderer_->add_model(board.model);
         board_instance.object_id = 1;

@@ -14,7 +14,8 @@
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/objects/object_scene.hpp"
-#include "tag_board.hpp"
+#include "attention4d/objects/tag_board_model.hpp"
+#include "rendered_grey.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -161,7 +162,7 @@ using ObjectsInTheScene = test::RenderingTest;
 TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
     const std::string folder = test::temporary_folder("tag_tracked");
     const TagFamily family("tag36h11");
-    const test::Board board = test::make_board(family);
+    const TagBoardModel board = make_tag_board_model(family);
     write_glb(*board.model, folder + "/board.glb");
     // The object's frame is the board's own; its tags are where the board's layout puts them.
     std::string tags;

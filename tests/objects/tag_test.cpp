@@ -16,7 +16,8 @@
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/objects/tag_detector.hpp"
 #include "attention4d/objects/tag_pose.hpp"
-#include "tag_board.hpp"
+#include "attention4d/objects/tag_board_model.hpp"
+#include "rendered_grey.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -137,7 +138,7 @@ using RenderedBoard = test::RenderingTest;
 
 TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
     const TagFamily family("tag36h11");
-    const test::Board board = test::make_board(family);
+    const TagBoardModel board = make_tag_board_model(family);
     DrawInstance instance;
     instance.model = renderer_->add_model(board.model);
     const CalibratedCamera camera{{900, 900, 639.5, 359.5, 0, 1280, 720}, {}};

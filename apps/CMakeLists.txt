@@ -4,10 +4,14 @@ add_library(a4d_pipeline STATIC
   process_pipeline.cpp
   scene_loading.cpp
   synthetic_recording.cpp
+  synth_camera.cpp
+  synth_evaluation.cpp
+  synth_gaze_script.cpp
+  synth_scenarios.cpp
 )
 target_include_directories(a4d_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(a4d_pipeline PUBLIC attention4d::engine attention4d::gaze attention4d::objects attention4d::recordings attention4d::localization
-  PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
+target_link_libraries(a4d_pipeline PUBLIC nlohmann_json::nlohmann_json attention4d::engine attention4d::gaze attention4d::objects attention4d::recordings attention4d::localization
+  PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
 
 add_executable(a4d
   main.cpp

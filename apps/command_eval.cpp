@@ -6,25 +6,36 @@
 #include "attention4d/engine/error.hpp"
 #include "attention4d/recordings/trajectory_error.hpp"
 #include "commands.hpp"
+#include "synth_evaluation.hpp"
 
 namespace a4d::app {
 
-// `a4d eval --trajectory EST.tum --truth GT.tum [--sim3]`: absolute trajectory error (the part of
-// issue 8's a4d eval for plain trajectories; --result/--truth folders are still to come).
+// `a4d eval --result OUT --truth DIR`: a4d process's outputs against a4d synth's truth (gaze APE
+// and ATE per object, the floor and our ratio to it, hit accuracy, camera ATE and RPE).
+// `a4d eval --trajectory EST.tum --truth GT.tum [--sim3]`: absolute trajectory error of any
+// trajectory.
 void add_eval_command(CLI::App& app) {
     struct Options {
-        std::string trajectory, truth;
+        std::string result, trajectory, truth;
         bool sim3 = false, json = false;
         double max_difference = 0.01;
     };
     auto o = std::make_shared<Options>();
-    auto* command = app.add_subcommand("eval", "Absolute trajectory error of a TUM trajectory against the truth (Umeyama alignment)");
-    command->add_option("--trajectory", o->trajectory, "estimated trajectory (TUM: t tx ty tz qx qy qz qw)")->required();
-    command->add_option("--truth", o->truth, "ground-truth trajectory (TUM)")->required();
-    command->add_flag("--sim3", o->sim3, "align with scale too (monocular estimates)");
-    command->add_option("--max-time-difference", o->max_difference, "seconds within which poses pair up")->capture_default_str();
+    auto* command = app.add_subcommand("eval", "Accuracy against the truth: a4d process's result against a4d synth's truth, or a TUM trajectory's ATE");
+    auto* result = command->add_option("--result", o->result, "a4d process's output folder (with --truth: the a4d synth recording)");
+    auto* trajectory = command->add_option("--trajectory", o->trajectory, "estimated trajectory (TUM: t tx ty tz qx qy qz qw)");
+    result->excludes(trajectory);
+    command->add_option("--truth", o->truth, "the a4d synth recording (with --result) or a ground-truth TUM trajectory (with --trajectory)")->required();
+    command->add_flag("--sim3", o->sim3, "--trajectory: align with scale too (monocular estimates)");
+    command->add_option("--max-time-difference", o->max_difference, "--trajectory: seconds within which poses pair up")->capture_default_str();
     command->add_flag("--json", o->json, "print one JSON object");
     command->callback([o] {
+        if (!o->result.empty()) {
+            const SynthEvaluation e = evaluate_synthetic_result(o->result, o->truth);
+            std::printf("%s", o->json ? (to_json(e).dump(2) + "\n").c_str() : evaluation_table(e).c_str());
+            return;
+        }
+        if (o->trajectory.empty()) throw Error("a4d eval: give --result (a4d process's output) or --trajectory (a TUM file)");
         const TrajectoryError e = absolute_trajectory_error(read_tum(o->trajectory), read_tum(o->truth), o->sim3, o->max_difference);
         if (o->json) {
             const nlohmann::json out = {{"pairs", e.pairs}, {"alignment", o->sim3 ? "sim3" : "se3"}, {"ate_rmse_m", e.rmse_m},

@@ -4,6 +4,7 @@
 
 #include "attention4d/engine/error.hpp"
 #include "commands.hpp"
+#include "synth_scenarios.hpp"
 #include "synthetic_recording.hpp"
 
 namespace a4d::app {
@@ -12,7 +13,9 @@ void add_synth_command(CLI::App& app) {
     auto o = std::make_shared<SynthOptions>();
     auto size = std::make_shared<std::string>("1920x1080");
     auto* command = app.add_subcommand("synth", "Write a recording with known truth (Tobii Pro Glasses 3 layout, truth/ beside it)");
-    command->add_option("--scenario", o->scenario, "what happens in it (walk)")->capture_default_str();
+    std::string scenarios;
+    for (const std::string& name : synth_scenario_names()) scenarios += (scenarios.empty() ? "" : ", ") + name;
+    command->add_option("--scenario", o->scenario, "what happens in it: " + scenarios)->capture_default_str();
     command->add_option("--out", o->out, "the recording folder to write")->required();
     command->add_option("--seed", o->seed, "random seed (noise, fixations, blinks)")->capture_default_str();
     command->add_option("--duration", o->duration_s, "seconds")->capture_default_str();
@@ -22,11 +25,16 @@ void add_synth_command(CLI::App& app) {
     command->add_option("--imu-rate", o->imu_hz, "IMU samples per second")->capture_default_str();
     command->add_option("--gaze-noise", o->gaze_noise_deg, "angular gaze noise, degrees (1 sigma)")->capture_default_str();
     command->add_option("--gaze-bias", o->gaze_bias_deg, "constant calibration error, degrees")->capture_default_str();
+    command->add_option("--motion-blur", o->motion_blur_ms, "exposure time the video is blurred over, ms (0: sharp)")->capture_default_str();
+    command->add_option("--person", o->person_model, "glTF of a skinned person (a skin and a walk clip) who walks about, e.g. CesiumMan.glb");
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->callback([o, size] {
         char x = 0;
         std::istringstream in(*size);
         if (!(in >> o->width >> x >> o->height) || x != 'x') throw Error("--size must be WxH, e.g. 1920x1080, got '" + *size + "'");
+        if (!o->quiet && o->person_model.empty() && synth_scenario(o->scenario).person)
+            std::printf("note: scenario %s has a person walking about: give its model with --person (e.g. CesiumMan.glb); written without\n",
+                        o->scenario.c_str());
         const SynthSummary s = write_synthetic_recording(*o);
         if (!o->quiet) {
             std::printf("%s: %llu frames, %llu gaze samples (%llu valid), %llu IMU samples\ninitial pose: %s\n", o->out.c_str(),

@@ -4,22 +4,33 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
+#include <sstream>
 
-#include <opencv2/imgproc.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/engine/scene_merge.hpp"
+#include "attention4d/engine/skinning.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/objects/object_config.hpp"
+#include "attention4d/objects/object_scene.hpp"
+#include "attention4d/objects/tag_board_model.hpp"
 #include "attention4d/recordings/tobii_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
+#include "synth_camera.hpp"
+#include "synth_gaze_script.hpp"
+#include "synth_scenarios.hpp"
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 namespace a4d::app {
 
@@ -27,38 +38,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 const Eigen::Vector3d kGravity(0, -9.81, 0);  // the demo room is y-up
-
-// The demo's Tobii-like calibration (1920×1080, Brown distortion) scaled to the asked size.
-CalibratedCamera scene_camera(std::uint32_t width, std::uint32_t height) {
-    const double sx = width / 1920.0, sy = height / 1080.0;
-    return {{911.3 * sx, 910.8 * sy, (961.2 + 0.5) * sx - 0.5, (541.7 + 0.5) * sy - 0.5, 0, width, height},
-            {-0.052, 0.083, 0.0006, -0.0003, -0.041}};
-}
-
-// Glasses → camera as on a Tobii G3: glasses y up and x to the wearer's left, camera y down and
-// x right, the camera a little above and in front of the glasses' origin.
-Eigen::Isometry3d camera_from_glasses() {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.linear() = Eigen::Vector3d(-1, -1, 1).asDiagonal();
-    t.translation() = Eigen::Vector3d(0.0, -0.021, 0.012);
-    return t;
-}
-
-// The walk: still for the first second, then round the table anticlockwise seen from above;
-// the head turns towards a point wandering over the table. Every motion fades in over 1.5 s with
-// a quintic ramp, so the path is smooth to its second derivative: a velocity step would be an
-// acceleration impulse, which the IMU would integrate into a lasting velocity error.
-Pose walk_pose(double t) {
-    const double s = std::max(0.0, t - 1.0), fade = 1.5;
-    const double u = std::min(1.0, s / fade);
-    const double ramp = u * u * u * (10 - 15 * u + 6 * u * u);
-    const double walked = s < fade ? fade * u * u * u * u * (2.5 - 3 * u + u * u) : fade * 0.5 + (s - fade);  // ∫ ramp
-    const double phase = 2 * kPi / 24.0 * walked;
-    const Eigen::Vector3d eye(2.0 + 1.2 * std::sin(phase), 1.6 + ramp * 0.015 * std::sin(2 * kPi * 1.8 * s), 3.0 - 2.0 * std::cos(phase));
-    const Eigen::Vector3d target = Eigen::Vector3d(1.9, 0.9, 3.0) +
-                                   ramp * Eigen::Vector3d(0.5 * std::sin(0.7 * s), 0.2 * std::sin(0.45 * s), 0.6 * std::sin(0.5 * s));
-    return look_at(eye, target, {0, -1, 0});
-}
+constexpr double kPoseRate = 100.0;            // Hz of the objects' pose streams
 
 // IMU in the glasses frame from the path, plus white noise and a constant bias of a consumer
 // MEMS part.
@@ -69,156 +49,110 @@ struct ImuModel {
     double gyro_noise = 0.002;                       // rad/s per sample
 };
 
-ImuSample imu_at(double t, const Eigen::Isometry3d& glasses_from_camera, const ImuModel& model, std::mt19937& rng) {
-    std::normal_distribution<double> unit(0, 1);
-    ImuSample s = imu_on_path(walk_pose, t, glasses_from_camera, kGravity);
-    s.accel += model.accel_bias + model.accel_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    s.gyro += model.gyro_bias + model.gyro_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    return s;
+json tum_pose(const Eigen::Isometry3d& pose) {
+    const Eigen::Quaterniond q(pose.linear());
+    const Eigen::Vector3d p = pose.translation();
+    return {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
 }
 
-// A pinhole camera covering the distorted image (what the renderer draws), and the maps that
-// take it through the lens.
-struct LensRendering {
-    PinholeIntrinsics pinhole;
-    cv::Mat map_x, map_y;
-
-    explicit LensRendering(const CalibratedCamera& camera) {
-        const PinholeIntrinsics& k = camera.intrinsics;
-        double left = 0, right = 0, top = 0, bottom = 0;
-        const auto extend = [&](double u, double v) {
-            const Eigen::Vector3d ray = pixel_to_ray(camera, {u, v});
-            left = std::min(left, ray.x()), right = std::max(right, ray.x());
-            top = std::min(top, ray.y()), bottom = std::max(bottom, ray.y());
-        };
-        for (std::uint32_t u = 0; u < k.width; u += 8) extend(u, -0.5), extend(u, k.height - 0.5);
-        for (std::uint32_t v = 0; v < k.height; v += 8) extend(-0.5, v), extend(k.width - 0.5, v);
-        extend(k.width - 0.5, k.height - 0.5);
-        const double margin = 2.0;  // pixels, for bilinear sampling at the edges
-        pinhole.fx = k.fx, pinhole.fy = k.fy, pinhole.skew = 0;
-        pinhole.cx = -left * k.fx + margin, pinhole.cy = -top * k.fy + margin;
-        pinhole.width = static_cast<std::uint32_t>(std::ceil((right - left) * k.fx + 2 * margin));
-        pinhole.height = static_cast<std::uint32_t>(std::ceil((bottom - top) * k.fy + 2 * margin));
-        map_x.create(static_cast<int>(k.height), static_cast<int>(k.width), CV_32F);
-        map_y.create(static_cast<int>(k.height), static_cast<int>(k.width), CV_32F);
-        for (int v = 0; v < map_x.rows; ++v) {
-            for (int u = 0; u < map_x.cols; ++u) {
-                const Eigen::Vector3d ray = pixel_to_ray(camera, {double(u), double(v)});
-                map_x.at<float>(v, u) = static_cast<float>(pinhole.fx * ray.x() + pinhole.cx);
-                map_y.at<float>(v, u) = static_cast<float>(pinhole.fy * ray.y() + pinhole.cy);
-            }
-        }
-    }
-};
-
-// What the camera makes of the scene: the lens, vignetting (cos⁴-like falloff to 70% in the
-// corners), an exposure drifting ±15%, and sensor noise (σ = 2 of 255).
-cv::Mat camera_image(const IdPatch& rendered, const LensRendering& lens, double exposure, std::mt19937& rng) {
-    cv::Mat rgba(static_cast<int>(rendered.rect.height), static_cast<int>(rendered.rect.width), CV_8UC4,
-                 const_cast<std::uint32_t*>(rendered.colour.data()));
-    cv::Mat bgr, distorted;
-    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-    cv::remap(bgr, distorted, lens.map_x, lens.map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::Mat shaded(distorted.size(), CV_32FC3);
-    const double cx = distorted.cols / 2.0, cy = distorted.rows / 2.0, r2max = cx * cx + cy * cy;
-    std::normal_distribution<float> noise(0, 2.0f);
-    for (int v = 0; v < distorted.rows; ++v) {
-        const cv::Vec3b* in = distorted.ptr<cv::Vec3b>(v);
-        cv::Vec3f* out = shaded.ptr<cv::Vec3f>(v);
-        for (int u = 0; u < distorted.cols; ++u) {
-            const double r2 = ((u - cx) * (u - cx) + (v - cy) * (v - cy)) / r2max;
-            const float gain = static_cast<float>(exposure * (1.0 - 0.3 * r2 * r2));
-            for (int c = 0; c < 3; ++c) out[u][c] = in[u][c] * gain + noise(rng);
-        }
-    }
-    cv::Mat frame;
-    shaded.convertTo(frame, CV_8UC3);  // saturating
-    return frame;
+std::string pose_text(const Eigen::Isometry3d& pose) {
+    const Eigen::Quaterniond q(pose.linear());
+    char text[256];
+    std::snprintf(text, sizeof text, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", pose.translation().x(), pose.translation().y(),
+                  pose.translation().z(), q.x(), q.y(), q.z(), q.w());
+    return text;
 }
 
-// Gaze: fixations (0.2–0.7 s) on points of the scene in the middle of the view, 40 ms saccades
-// between them, a blink (0.1–0.2 s) every 3–6 s; the written pixel carries the angular noise and
-// bias, the truth keeps the exact one.
-class GazeScript {
-public:
-    GazeScript(OffscreenRenderer& renderer, const DrawList& scene, const CalibratedCamera& camera, const SynthOptions& o)
-        : lookup_(renderer, camera), scene_(scene), camera_(camera), options_(o), rng_(o.seed * 7919u + 1) {
-        next_blink_ = uniform(3, 6);
-    }
+void write_text(const std::string& path, const std::string& text) {
+    std::ofstream out(path);
+    out << text;
+    out.close();
+    if (!out) throw Error(path + ": could not write");
+}
 
-    struct Sample {
-        std::optional<Eigen::Vector2d> written;  // none: a blink
-        Eigen::Vector2d truth_pixel = Eigen::Vector2d::Zero();
-        std::optional<Eigen::Vector3d> target;   // the fixated world point (none in saccades and blinks)
-        const char* phase = "fixation";
-    };
-
-    Sample at(double t) {
-        const Pose pose = walk_pose(t);
-        if (t >= fixation_end_ || !target_) start_fixation(t, pose);
-        Sample s;
-        const Eigen::Vector3d to_target = pose.inverse() * *target_;
-        Eigen::Vector3d ray = to_target.normalized();
-        if (t < saccade_end_ && previous_) {
-            const Eigen::Vector3d from = (pose.inverse() * *previous_).normalized();
-            const double f = (t - saccade_start_) / (saccade_end_ - saccade_start_);
-            ray = Eigen::Quaterniond::Identity().slerp(f, Eigen::Quaterniond::FromTwoVectors(from, to_target.normalized())) * from;
-            s.phase = "saccade";
-        } else {
-            s.target = *target_;
+// The person's body as a joint stream (what a body estimator would give a4d process): the root
+// on the scenario's path, every joint the model's first clip turns, at the clip's time (looped).
+void write_person_joints(const SceneData& model, const SynthScenario& scenario, double duration, const std::string& path) {
+    if (model.skins.empty() || model.animations.empty()) throw Error("a4d synth: the person model needs a skin and an animation clip");
+    std::vector<int> turned;
+    for (const AnimationChannel& c : model.animations[0].channels)
+        if (c.path == AnimationChannel::Path::rotation && c.node >= 0) turned.push_back(c.node);
+    const double clip = std::max(model.animations[0].duration, 1e-3);
+    std::ofstream out(path);
+    for (std::uint64_t i = 0;; ++i) {
+        const double t = i / kPoseRate;
+        if (t > duration + 0.5) break;
+        const std::vector<Eigen::Matrix4d> locals = animated_locals(model, 0, std::fmod(t, clip));
+        json joints = json::object();
+        for (int node : turned) {
+            Eigen::Matrix3d r = locals[static_cast<std::size_t>(node)].topLeftCorner<3, 3>();
+            for (int c = 0; c < 3; ++c) r.col(c).normalize();  // T·R·S: the scale leaves with the columns' lengths
+            const Eigen::Quaterniond q(r);
+            joints[model.nodes[static_cast<std::size_t>(node)].name] = {q.x(), q.y(), q.z(), q.w()};
         }
-        s.truth_pixel = point_to_pixel(camera_, ray);
-        if (t >= next_blink_ && t < next_blink_ + blink_length_) {
-            s.phase = "blink";
-            s.target.reset();
-            return s;
-        }
-        if (t >= next_blink_ + blink_length_) {
-            next_blink_ = t + uniform(3, 6);
-            blink_length_ = uniform(0.1, 0.2);
-        }
-        s.written = point_to_pixel(camera_, perturbed(ray));
-        return s;
+        out << json{{"t", t}, {"object", "person"}, {"root", tum_pose(scenario.person_root(t))}, {"joints", joints}}.dump() << '\n';
     }
+    out.close();
+    if (!out) throw Error(path + ": could not write");
+}
 
-private:
-    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
-
-    Eigen::Vector3d perturbed(const Eigen::Vector3d& ray) {
-        std::normal_distribution<double> unit(0, 1);
-        const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(ray).normalized();  // image x
-        const Eigen::Vector3d down = ray.cross(right).normalized();
-        const double sigma = options_.gaze_noise_deg * kPi / 180, bias = options_.gaze_bias_deg * kPi / 180;
-        return (ray + right * (bias + sigma * unit(rng_)) + down * (sigma * unit(rng_))).normalized();
-    }
-
-    void start_fixation(double t, const Pose& pose) {
-        const PinholeIntrinsics& k = camera_.intrinsics;
-        for (int attempt = 0; attempt < 20; ++attempt) {
-            GazeQuery query;
-            query.pixel = {uniform(0.2, 0.8) * k.width, uniform(0.25, 0.75) * k.height};
-            query.world_from_camera = pose;
-            const GazeHit hit = lookup_.lookup(std::span<const GazeQuery>(&query, 1), scene_).front();
-            if (hit.status != GazeStatus::hit) continue;
-            previous_ = target_;
-            target_ = hit.world_point;
-            saccade_start_ = t;
-            saccade_end_ = previous_ ? t + 0.04 : t;
-            fixation_end_ = saccade_end_ + uniform(0.2, 0.7);
-            return;
-        }
-        throw Error("a4d synth: nothing in view to look at at t = " + std::to_string(t) + " s");
-    }
-
-    GazeHitLookup lookup_;
-    const DrawList& scene_;
-    CalibratedCamera camera_;
-    SynthOptions options_;
-    std::mt19937 rng_;
-    std::optional<Eigen::Vector3d> target_, previous_;
-    double fixation_end_ = 0, saccade_start_ = 0, saccade_end_ = 0;
-    double next_blink_ = 0, blink_length_ = 0.15;
+struct WorldFiles {
+    bool carried_board = false, person = false;
+    double tag_size = 0;
 };
+
+// map.glb (the room, with the board on its stand where the scenario has it), board.glb, the
+// objects for a4d process and for the truth, and the objects' pose streams.
+WorldFiles write_world(const SynthScenario& scenario, const SynthOptions& o) {
+    WorldFiles files;
+    const TagFamily family("tag36h11");
+    const TagBoardModel board = make_tag_board_model(family, 0.24);
+    files.tag_size = board.layout.tag_size;
+    const SceneData room = make_demo_room();
+    if (scenario.board == SynthBoard::in_map) {
+        write_glb(merge_scenes({{&room, Eigen::Isometry3d::Identity(), ""}, {board.model.get(), scenario.board_pose(0), "board"}}), o.out + "/map.glb");
+    } else {
+        write_glb(room, o.out + "/map.glb");
+    }
+    json process_objects = json::array(), truth_objects = json::array();
+    if (scenario.board == SynthBoard::carried) {
+        files.carried_board = true;
+        write_glb(*board.model, o.out + "/board.glb");
+        json tags = json::array();
+        for (const auto& [id, pose] : board.layout.board_from_tag) tags.push_back({{"id", id}, {"object_from_tag", tum_pose(pose)}});
+        process_objects.push_back({{"name", "board"}, {"model", "board.glb"}, {"category", "object"},
+                                   {"pose", {{"source", "apriltag"}, {"family", family.name()}, {"tag_size", board.layout.tag_size}, {"tags", tags}}}});
+        truth_objects.push_back({{"name", "board"}, {"model", "../board.glb"}, {"category", "object"},
+                                 {"pose", {{"source", "stream"}, {"file", "board_poses.jsonl"}, {"max_gap_s", 0.05}}}});
+        std::ofstream stream(o.out + "/truth/board_poses.jsonl");
+        Trajectory track;
+        for (std::uint64_t i = 0;; ++i) {
+            const double t = i / kPoseRate;
+            if (t > o.duration_s + 0.5) break;
+            const Pose pose = scenario.board_pose(t);
+            stream << json{{"t", t}, {"object", "board"}, {"pose", tum_pose(pose)}}.dump() << '\n';
+            track.push_back({t, pose});
+        }
+        stream.close();
+        if (!stream) throw Error(o.out + "/truth/board_poses.jsonl: could not write");
+        write_tum(track, o.out + "/truth/board.tum");
+    }
+    if (!o.person_model.empty()) {
+        files.person = true;
+        const std::string model_path = fs::absolute(o.person_model).string();
+        write_person_joints(load_gltf(model_path), scenario, o.duration_s, o.out + "/person_joints.jsonl");
+        process_objects.push_back({{"name", "person"}, {"model", model_path}, {"category", "human"},
+                                   {"pose", {{"source", "joints"}, {"file", "person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
+        truth_objects.push_back({{"name", "person"}, {"model", model_path}, {"category", "human"},
+                                 {"pose", {{"source", "joints"}, {"file", "../person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
+        Trajectory track;
+        for (std::uint64_t i = 0; i / kPoseRate <= o.duration_s + 0.5; ++i) track.push_back({i / kPoseRate, scenario.person_root(i / kPoseRate)});
+        write_tum(track, o.out + "/truth/person.tum");
+    }
+    write_text(o.out + "/objects.json", json{{"objects", process_objects}}.dump(2) + "\n");
+    write_text(o.out + "/truth/objects.json", json{{"objects", truth_objects}}.dump(2) + "\n");
+    return files;
+}
 
 }  // namespace
 
@@ -238,84 +172,144 @@ ImuSample imu_on_path(const std::function<Eigen::Isometry3d(double)>& world_from
 }
 
 SynthSummary write_synthetic_recording(const SynthOptions& o) {
-    if (o.scenario != "walk") throw Error("a4d synth: unknown scenario '" + o.scenario + "' (known: walk)");
+    const SynthScenario scenario = synth_scenario(o.scenario);
     if (o.out.empty()) throw Error("a4d synth: --out is required");
     if (o.duration_s <= 0 || o.fps <= 0 || o.gaze_hz <= 0 || o.imu_hz <= 0) throw Error("a4d synth: duration and rates must be positive");
     if (o.width < 64 || o.height < 48) throw Error("a4d synth: the scene camera must be at least 64x48");
+    if (o.motion_blur_ms < 0 || o.motion_blur_ms * 1e-3 > 1.0 / o.fps) throw Error("a4d synth: --motion-blur must be between 0 and a frame's time");
+    if (!o.person_model.empty() && !fs::exists(o.person_model)) throw Error(o.person_model + ": no such person model (--person)");
     fs::create_directories(o.out + "/truth");
-    const CalibratedCamera camera = scene_camera(o.width, o.height);
-    const Eigen::Isometry3d camera_from_glasses_pose = camera_from_glasses();
-    TobiiRecordingWriter writer(o.out, camera, camera_from_glasses_pose);
+    const CalibratedCamera camera = synth_scene_camera(o.width, o.height);
+    const Eigen::Isometry3d camera_from_glasses = synth_camera_from_glasses();
+    TobiiRecordingWriter writer(o.out, camera, camera_from_glasses);
+    const WorldFiles world = write_world(scenario, o);
 
+    // The world as it really is: the map as written, the objects as they really moved.
     auto context = Context::create();
     OffscreenRenderer renderer(*context);
-    const auto room = std::make_shared<SceneData>(make_demo_room());
-    write_glb(*room, o.out + "/map.glb");
-    DrawInstance map;
-    map.model = renderer.add_model(room);
-    const DrawList scene{map};
+    const ModelHandle map = renderer.add_model(std::make_shared<SceneData>(load_gltf(o.out + "/map.glb")));
+    ObjectScene scene(renderer, map);
+    std::map<std::uint32_t, std::string> names{{0, "map"}};
+    std::uint32_t board = 0, person = 0;
+    for (const ObjectSpec& spec : read_objects_file(o.out + "/truth/objects.json")) {
+        const std::uint32_t id = scene.add(spec);
+        names[id] = spec.name;
+        (spec.name == "board" ? board : person) = id;
+    }
 
     SynthSummary summary;
-    // The video: frames at the camera's rate through the lens.
+    // The video: each frame exposed over the blur time around its timestamp, through the lens.
     const LensRendering lens(camera);
     cv::VideoWriter video(o.out + "/scenevideo.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), o.fps,
                           cv::Size(static_cast<int>(o.width), static_cast<int>(o.height)));
     if (!video.isOpened()) throw Error(o.out + "/scenevideo.mp4: OpenCV's FFmpeg backend cannot write MPEG-4 video here");
     std::mt19937 rng(o.seed);
+    const int sub_frames = o.motion_blur_ms > 0 ? 3 : 1;
     Trajectory truth;
     const auto frames = static_cast<std::uint64_t>(std::floor(o.duration_s * o.fps + 1e-9));
     for (std::uint64_t i = 0; i < frames; ++i) {
         const double t = i / o.fps;
-        RenderView view;
-        view.intrinsics = lens.pinhole;
-        view.world_from_camera = walk_pose(t);
-        truth.push_back({t, view.world_from_camera});
+        truth.push_back({t, scenario.head(t)});
+        std::vector<IdPatch> exposed;
+        for (int k = 0; k < sub_frames; ++k) {
+            const double at = sub_frames == 1 ? t : t + (double(k) / (sub_frames - 1) - 0.5) * o.motion_blur_ms * 1e-3;
+            RenderView view;
+            view.intrinsics = lens.pinhole();
+            view.world_from_camera = scenario.head(at);
+            exposed.push_back(renderer.render_full(view, scene.draws_at(at), true));
+        }
         const double exposure = 1.0 + 0.15 * std::sin(2 * kPi * t / 7.0);
-        video.write(camera_image(renderer.render_full(view, scene, true), lens, exposure, rng));
+        video.write(lens.camera_image(exposed, exposure, rng));
         ++summary.frames;
         if (!o.quiet && i % 25 == 0) std::printf("synth: frame %llu/%llu\n", static_cast<unsigned long long>(i), static_cast<unsigned long long>(frames));
     }
     video.release();
     write_tum(truth, o.out + "/truth/camera.tum");
 
-    // Gaze, and its truth.
-    std::ofstream gaze_truth(o.out + "/truth/gaze.csv");
-    gaze_truth << "time_s,phase,truth_x_px,truth_y_px,written_x_px,written_y_px,target_x_m,target_y_m,target_z_m\n";
-    gaze_truth.precision(10);
-    GazeScript script(renderer, scene, camera, o);
+    // Gaze; the exact gaze point and the floor (the written pixel with the true poses) of each.
+    GazeHitLookup lookup(renderer, camera);
+    SynthGazeNoise noise{o.gaze_noise_deg, o.gaze_bias_deg, o.seed};
+    SynthGazeScript script(lookup, scene, scenario, board, person, camera, noise);
+    std::vector<SynthGazeSample> samples;
     for (std::uint64_t i = 0;; ++i) {
         const double t = 0.004 + i / o.gaze_hz;  // the eye tracker's clock starts a little after the video's
         if (t >= o.duration_s) break;
-        const GazeScript::Sample s = script.at(t);
-        writer.add_gaze(t, s.written);
-        ++summary.gaze_samples;
-        summary.valid_gaze_samples += s.written.has_value();
-        gaze_truth << t << ',' << s.phase << ',' << s.truth_pixel.x() << ',' << s.truth_pixel.y() << ',';
-        if (s.written) gaze_truth << s.written->x() << ',' << s.written->y();
-        else gaze_truth << ',';
-        if (s.target) gaze_truth << ',' << s.target->x() << ',' << s.target->y() << ',' << s.target->z() << '\n';
-        else gaze_truth << ",,,\n";
+        samples.push_back(script.at(t));
+    }
+    std::ofstream gaze_truth(o.out + "/truth/gaze.csv");
+    gaze_truth << "time_s,phase,truth_x_px,truth_y_px,written_x_px,written_y_px,target_x_m,target_y_m,target_z_m,"
+                  "status,object,gaze_x_m,gaze_y_m,gaze_z_m,floor_status,floor_object,floor_x_m,floor_y_m,floor_z_m\n";
+    gaze_truth.precision(10);
+    Trajectory camera_at_gaze;
+    const auto hit_fields = [&](const GazeHit& hit) {
+        std::ostringstream f;
+        f.precision(10);
+        f << to_string(hit.status) << ',';
+        if (hit.status == GazeStatus::hit) f << names[hit.object_id] << ',' << hit.world_point.x() << ',' << hit.world_point.y() << ',' << hit.world_point.z();
+        else f << ",,,";
+        return f.str();
+    };
+    const std::size_t batch = 512;
+    for (std::size_t first = 0; first < samples.size(); first += batch) {
+        const std::size_t n = std::min(batch, samples.size() - first);
+        std::vector<DrawList> draws(n);
+        std::vector<GazeQuery> exact(n), written(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const SynthGazeSample& s = samples[first + k];
+            draws[k] = scene.draws_at(s.time);
+            exact[k].world_from_camera = written[k].world_from_camera = scenario.head(s.time);
+            exact[k].draws = written[k].draws = &draws[k];
+            exact[k].pixel = s.truth_pixel;
+            exact[k].valid_gaze = s.written.has_value();
+            written[k].valid_gaze = s.written.has_value();
+            if (s.written) written[k].pixel = *s.written;
+        }
+        const std::vector<GazeHit> exact_hits = lookup.lookup(exact, draws.front());
+        const std::vector<GazeHit> floor_hits = lookup.lookup(written, draws.front());
+        for (std::size_t k = 0; k < n; ++k) {
+            const SynthGazeSample& s = samples[first + k];
+            writer.add_gaze(s.time, s.written);
+            camera_at_gaze.push_back({s.time, exact[k].world_from_camera});
+            ++summary.gaze_samples;
+            summary.valid_gaze_samples += s.written.has_value();
+            gaze_truth << s.time << ',' << s.phase << ',' << s.truth_pixel.x() << ',' << s.truth_pixel.y() << ',';
+            if (s.written) gaze_truth << s.written->x() << ',' << s.written->y() << ',';
+            else gaze_truth << ",,";
+            if (s.target) gaze_truth << s.target->x() << ',' << s.target->y() << ',' << s.target->z() << ',';
+            else gaze_truth << ",,,";
+            gaze_truth << hit_fields(exact_hits[k]) << ',' << hit_fields(floor_hits[k]) << '\n';
+        }
     }
     gaze_truth.close();
     if (!gaze_truth) throw Error(o.out + "/truth/gaze.csv: could not write");
+    write_tum(camera_at_gaze, o.out + "/truth/camera_at_gaze.tum");
 
-    const Eigen::Isometry3d glasses_from_camera = camera_from_glasses_pose.inverse();
+    const Eigen::Isometry3d glasses_from_camera = camera_from_glasses.inverse();
     const ImuModel imu;
+    std::normal_distribution<double> unit(0, 1);
     for (std::uint64_t i = 0;; ++i) {
         const double t = i / o.imu_hz;
         if (t > o.duration_s) break;
-        writer.add_imu(imu_at(t, glasses_from_camera, imu, rng));
+        ImuSample s = imu_on_path(scenario.head, t, glasses_from_camera, kGravity);
+        s.accel += imu.accel_bias + imu.accel_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        s.gyro += imu.gyro_bias + imu.gyro_noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        writer.add_imu(s);
         ++summary.imu_samples;
     }
     writer.finish(o.duration_s);
 
-    const Pose first = walk_pose(0);
-    const Eigen::Quaterniond q(first.linear());
-    char pose[256];
-    std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", first.translation().x(), first.translation().y(),
-                  first.translation().z(), q.x(), q.y(), q.z(), q.w());
-    summary.initial_pose = pose;
-    std::ofstream(o.out + "/truth/initial_pose.txt") << pose << '\n';
+    summary.initial_pose = pose_text(scenario.head(0));
+    write_text(o.out + "/truth/initial_pose.txt", summary.initial_pose + "\n");
+    const auto vector = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
+    const json description = {
+        {"scenario", scenario.name}, {"seed", o.seed}, {"duration_s", o.duration_s}, {"width", o.width}, {"height", o.height},
+        {"fps", o.fps}, {"gaze_hz", o.gaze_hz}, {"imu_hz", o.imu_hz}, {"gaze_noise_deg", o.gaze_noise_deg},
+        {"gaze_bias_deg", o.gaze_bias_deg}, {"motion_blur_ms", o.motion_blur_ms}, {"board", world.carried_board ? "carried" : scenario.board == SynthBoard::in_map ? "in_map" : "none"},
+        {"board_size_m", 0.24}, {"tag_size_m", world.tag_size}, {"person_model", o.person_model.empty() ? json(nullptr) : json(fs::absolute(o.person_model).string())},
+        {"gravity_world", vector(kGravity)}, {"imu_frame", "glasses"},
+        {"imu", {{"accel_bias", vector(imu.accel_bias)}, {"gyro_bias", vector(imu.gyro_bias)}, {"accel_noise", imu.accel_noise}, {"gyro_noise", imu.gyro_noise}}},
+        {"frames", summary.frames}, {"gaze_samples", summary.gaze_samples}, {"imu_samples", summary.imu_samples}};
+    write_text(o.out + "/truth/synth.json", description.dump(2) + "\n");
     return summary;
 }
 

@@ -1,11 +1,23 @@
 // `a4d synth`: a recording with known truth, written in the Tobii Pro Glasses 3 layout so that it
-// goes through the same readers as a real one. Scenario "walk": the bundled demo room, the
-// wearer standing still for a second (the IMU filter's start) and then walking around the table
-// (up to ~1 m/s, head turns below 60°/s); gaze at 100 Hz with fixations on what is in view,
-// saccades, blinks and angular noise; an IMU in the glasses frame with MEMS noise and bias; the
-// scene video rendered through the demo camera's lens distortion with vignetting and sensor noise
-// (a camera never sees the map's albedo). Truth in truth/: camera poses (TUM) and every gaze
-// sample's target.
+// goes through the same readers as a real one. The world: the bundled demo room (4 × 6 m,
+// furnished, generated in code), the paper's 0.24 m AprilTag board on a stand in the map or
+// carried about, and optionally a walking skinned person (any glTF with a skin and a clip).
+// The scenarios (synth_scenarios.hpp) are the paper's Table I experiments and a demo mix. Gaze at
+// 100 Hz (synth_gaze_script.hpp); an IMU in the glasses frame with MEMS noise and bias; the scene
+// video through the lens, with motion blur, vignetting, exposure drift and sensor noise
+// (synth_camera.hpp).
+//
+// The recording folder: recording.g3, gazedata.gz, imudata.gz, scenevideo.mp4 (Tobii G3), map.glb,
+// objects.json for `a4d process` (the carried board tracked by its AprilTags; the person driven by
+// person_joints.jsonl, as a body estimator's output would), board.glb. And truth/:
+//   camera.tum            camera → world at every frame
+//   camera_at_gaze.tum    … at every gaze sample's time
+//   objects.json          the objects as they really moved (board from board.tum's stream)
+//   board.tum, board_poses.jsonl, person.tum   object → world over time
+//   gaze.csv              per gaze sample: phase, exact and written pixel, the fixated target,
+//                         the exact gaze 3D point and its object, and the floor: the written
+//                         (noisy) pixel looked up with the true poses
+//   initial_pose.txt, synth.json (the options, the IMU's bias and noise)
 #pragma once
 
 #include <cstdint>
@@ -29,6 +41,8 @@ struct SynthOptions {
     double imu_hz = 100.0;
     double gaze_noise_deg = 0.5;
     double gaze_bias_deg = 0.0;  // a constant calibration error, to the right
+    double motion_blur_ms = 8.0;  // the exposure time the video is blurred over (0: sharp)
+    std::string person_model;     // glTF of a skinned person walking about (empty: none)
     bool quiet = false;
 };
 

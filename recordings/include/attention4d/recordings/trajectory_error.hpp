@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -22,5 +23,22 @@ struct TrajectoryError {
 // Throws a4d::Error when fewer than three poses pair up within `max_time_difference_s`.
 TrajectoryError absolute_trajectory_error(const Trajectory& estimate, const Trajectory& truth, bool with_scale,
                                           double max_time_difference_s = 0.01);
+
+// The same alignment for points already paired (estimate[k] ↔ truth[k]): the paper's ATE of gaze
+// points. Throws a4d::Error for fewer than three pairs or lists of different lengths.
+TrajectoryError aligned_point_error(const std::vector<Eigen::Vector3d>& estimate, const std::vector<Eigen::Vector3d>& truth, bool with_scale);
+
+// Relative pose error (Sturm et al. 2012): the drift of the estimated motion over `delta_s`
+// against the true motion over the same interval, for every estimated pose with a partner
+// `delta_s` later (within max_time_difference_s), both ends paired with the truth. No alignment
+// is needed: relative motions do not see the world frame.
+struct RelativePoseError {
+    std::size_t pairs = 0;
+    double delta_s = 0;
+    double translation_rmse_m = 0, rotation_rmse_deg = 0;
+};
+// Throws a4d::Error when no interval pairs up.
+RelativePoseError relative_pose_error(const Trajectory& estimate, const Trajectory& truth, double delta_s,
+                                      double max_time_difference_s = 0.01);
 
 }  // namespace a4d

@@ -26,6 +26,7 @@
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/objects/tag_board_model.hpp"
 #include "synthetic_recording.hpp"
+#include "cli_runner.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -134,14 +135,7 @@ std::string true_start_argument() {
 nlohmann::json read_summary(const std::string& out) { return read_json_file(out + "/summary.json", "summary"); }
 
 // Runs a4d process; returns its exit status, its output in `output`.
-int run_process(const std::string& arguments, std::string& output) {
-    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return -1;
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-    return WEXITSTATUS(pclose(pipe));
-}
+int run_process(const std::string& arguments, std::string& output) { return test::run_a4d("process " + arguments, output); }
 
 // A rough hint (12 cm and 4° off the truth) and a search around it: the run starts from the
 // best-matching pose and tracks as from the true one.

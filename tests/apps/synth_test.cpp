@@ -1,0 +1,214 @@
+// a4d synth's truth is self-consistent (the exact gaze pixel is the true point seen from the true
+// pose; the written IMU integrates back to the true path), a4d eval scores the truth as zero, and
+// short Table I scenarios run end to end: synth → process → eval, within bounds of the floor.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "attention4d/engine/json_file.hpp"
+#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
+#include "attention4d/recordings/gaze_readers.hpp"
+#include "attention4d/recordings/imu_readers.hpp"
+#include "attention4d/recordings/recording_folder.hpp"
+#include "attention4d/recordings/tum_trajectory.hpp"
+#include "cli_runner.hpp"
+#include "test_support.hpp"
+
+namespace a4d {
+namespace {
+
+// Writes a recording with a4d synth; returns its folder.
+std::string synthesize(const std::string& scenario, double seconds, const std::string& size) {
+    const std::string folder = test::temporary_folder("synth_" + scenario);
+    std::string output;
+    char duration[32];
+    std::snprintf(duration, sizeof duration, "%g", seconds);
+    const int status = test::run_a4d("synth --scenario " + scenario + " --duration " + duration + " --size " + size + " --out '" + folder + "'", output);
+    EXPECT_EQ(status, 0) << output;
+    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    return folder;
+}
+
+Eigen::Isometry3d pose_at(const Trajectory& trajectory, double time) {
+    for (const StampedPose& p : trajectory)
+        if (std::abs(p.time - time) < 1e-6) return p.pose;
+    ADD_FAILURE() << "no pose at " << time << " s";
+    return Eigen::Isometry3d::Identity();
+}
+
+TEST(SynthTruth, TheExactGazePixelIsTheTruePointSeenFromTheTruePose) {
+    const std::string folder = synthesize("static-walk", 3.0, "480x270");
+    const RecordingFolder recording = open_recording(folder);
+    const Trajectory camera = read_tum(folder + "/truth/camera_at_gaze.tum");
+    std::map<long, Eigen::Vector2d> written;  // by time in µs: what the eye tracker's file says
+    read_tobii_gaze(recording.gaze_file, recording.camera.intrinsics.width, recording.camera.intrinsics.height, [&](const GazeSample& s) {
+        if (s.valid) written[std::lround(s.time * 1e6)] = s.pixel;
+    });
+    CsvRows csv(folder + "/truth/gaze.csv");
+    const std::size_t time = csv.column("time_s"), phase = csv.column("phase"), truth_x = csv.column("truth_x_px"), written_x = csv.column("written_x_px"),
+                      target_x = csv.column("target_x_m"), gaze_x = csv.column("gaze_x_m"), object = csv.column("object");
+    std::vector<std::string> f;
+    std::size_t fixations = 0, rows = 0;
+    double worst_projection = 0, worst_written = 0, worst_target = 0;
+    while (csv.next(f)) {
+        ++rows;
+        const double t = csv.number(f, time);
+        if (!f[written_x].empty()) {
+            const auto found = written.find(std::lround(t * 1e6));
+            ASSERT_NE(found, written.end()) << "no gaze sample in gazedata.gz at " << t << " s";
+            const Eigen::Vector2d pixel(csv.number(f, written_x), csv.number(f, written_x + 1));
+            worst_written = std::max(worst_written, (found->second - pixel).norm());
+        }
+        if (f[phase] != "fixation") continue;
+        ++fixations;
+        const Eigen::Vector3d target(csv.number(f, target_x), csv.number(f, target_x + 1), csv.number(f, target_x + 2));
+        const Eigen::Vector2d exact(csv.number(f, truth_x), csv.number(f, truth_x + 1));
+        const Eigen::Vector2d seen = point_to_pixel(recording.camera, (pose_at(camera, t).inverse() * target).normalized());
+        worst_projection = std::max(worst_projection, (seen - exact).norm());
+        // The board is part of this map: the exact ray meets the map where the target is.
+        ASSERT_EQ(f[object], "map");
+        const Eigen::Vector3d gaze(csv.number(f, gaze_x), csv.number(f, gaze_x + 1), csv.number(f, gaze_x + 2));
+        worst_target = std::max(worst_target, (gaze - target).norm());
+    }
+    std::printf("%zu rows, %zu in fixations: projection within %.2g px, gazedata.gz within %.2g px, exact hits within %.2g mm of the targets\n",
+                rows, fixations, worst_projection, worst_written, 1e3 * worst_target);
+    EXPECT_EQ(rows, 300u);
+    EXPECT_GT(fixations, 200u);
+    EXPECT_LT(worst_projection, 0.01);
+    EXPECT_LT(worst_written, 0.01);
+    EXPECT_LT(worst_target, 1e-3);
+}
+
+// From the true state at 1.6 s, a second of the written IMU (its bias, from synth.json, removed)
+// carries the glasses to the true pose within what its white noise leaves: 0.02 m/s² a sample
+// at 100 Hz is σ ≈ 1.2 mm an axis after 1 s, the gyro's 0.002 rad/s tilts gravity into another
+// ~0.5 mm; the bound is 3σ of their sum (6 mm) and 0.05°. A wrong frame, sign or lever arm
+// would be centimetres to metres off.
+TEST(SynthTruth, TheWrittenImuIntegratesBackToTheTrajectory) {
+    const std::string folder = synthesize("dynamic-follow", 4.0, "320x180");
+    const RecordingFolder recording = open_recording(folder);
+    const nlohmann::json description = read_json_file(folder + "/truth/synth.json", "synth description");
+    const auto vector = [](const nlohmann::json& v) { return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()); };
+    const Eigen::Vector3d accel_bias = vector(description["imu"]["accel_bias"]), gyro_bias = vector(description["imu"]["gyro_bias"]);
+    const Eigen::Vector3d gravity = vector(description["gravity_world"]);
+    const std::vector<ImuSample> imu = read_all_imu(recording.imu_file, read_tobii_imu);
+    const Trajectory camera = read_tum(folder + "/truth/camera.tum");
+    // The IMU is in the glasses frame: world_from_imu = world_from_camera · camera_from_glasses.
+    const auto imu_pose = [&](double t) { return Eigen::Isometry3d(pose_at(camera, t) * recording.camera_from_glasses); };
+    const double start = 1.6, end = 2.6, h = 0.04;  // frame times; velocity by central difference of the frames
+    Eigen::Isometry3d pose = imu_pose(start);
+    Eigen::Vector3d velocity = (imu_pose(start + h).translation() - imu_pose(start - h).translation()) / (2 * h);
+    std::size_t used = 0;
+    for (std::size_t k = 0; k + 1 < imu.size(); ++k) {
+        if (imu[k].time < start - 1e-9 || imu[k + 1].time > end + 1e-9) continue;
+        const double dt = imu[k + 1].time - imu[k].time;
+        // Midpoint rule: the rate and force halfway through the step.
+        const Eigen::Vector3d gyro = 0.5 * (imu[k].gyro + imu[k + 1].gyro) - gyro_bias;
+        const Eigen::Vector3d force = 0.5 * (imu[k].accel + imu[k + 1].accel) - accel_bias;
+        const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(0.5 * gyro.norm() * dt, gyro.normalized()).toRotationMatrix();
+        const Eigen::Vector3d acceleration = pose.linear() * half_turn * force + gravity;
+        pose.translation() += velocity * dt + 0.5 * acceleration * dt * dt;
+        velocity += acceleration * dt;
+        pose.linear() = pose.linear() * half_turn * half_turn;
+        ++used;
+    }
+    const Eigen::Isometry3d truth = imu_pose(end);
+    const double position_error = (pose.translation() - truth.translation()).norm();
+    const double angle_error = Eigen::AngleAxisd(truth.linear().transpose() * pose.linear()).angle() * 180 / 3.14159265358979;
+    const double travelled = (truth.translation() - imu_pose(start).translation()).norm();
+    std::printf("%zu IMU steps over %.1f s (%.2f m travelled): %.2f mm and %.3f deg from the true pose\n", used, end - start, travelled,
+                1e3 * position_error, angle_error);
+    EXPECT_EQ(used, 100u);
+    EXPECT_GT(travelled, 0.2);
+    EXPECT_LT(position_error, 0.006);
+    EXPECT_LT(angle_error, 0.05);
+}
+
+nlohmann::json evaluate(const std::string& result, const std::string& truth) {
+    std::string output;
+    EXPECT_EQ(test::run_a4d("eval --json --result '" + result + "' --truth '" + truth + "'", output), 0) << output;
+    return nlohmann::json::parse(output);
+}
+
+// A result that maps every sample where the truth says: zero error, every label right.
+TEST(SynthEval, AResultEqualToTheTruthScoresZero) {
+    const std::string folder = synthesize("dynamic-still-1.5", 2.0, "320x180");
+    const std::string result = test::temporary_folder("synth_perfect_result");
+    std::filesystem::copy_file(folder + "/truth/camera.tum", result + "/trajectory.tum");
+    std::ofstream rows(result + "/gaze_hits.csv");
+    rows << "time_s,status,object,world_x_m,world_y_m,world_z_m\n";
+    CsvRows csv(folder + "/truth/gaze.csv");
+    const std::size_t time = csv.column("time_s"), status = csv.column("status"), object = csv.column("object"), x = csv.column("gaze_x_m");
+    std::vector<std::string> f;
+    while (csv.next(f)) rows << f[time] << ',' << f[status] << ',' << f[object] << ',' << f[x] << ',' << f[x + 1] << ',' << f[x + 2] << '\n';
+    rows.close();
+    const nlohmann::json e = evaluate(result, folder);
+    std::printf("%s\n", e.dump(2).c_str());
+    EXPECT_EQ(e["matched"], e["truth_samples"]);
+    EXPECT_EQ(e["hit_accuracy"].get<double>(), 1.0);
+    ASSERT_GE(e["gaze"].size(), 2u);  // all, board
+    for (const auto& group : e["gaze"]) {
+        EXPECT_GT(group["ours"]["samples"].get<int>(), 100) << group["object"];
+        EXPECT_EQ(group["unmapped"].get<int>(), 0);
+        EXPECT_LT(group["ours"]["ape_mean_m"].get<double>(), 1e-9);
+        EXPECT_LT(group["ours"]["ate_m"].get<double>(), 1e-6);
+        EXPECT_LT(group["ratio_to_floor"].get<double>(), 1e-6);
+        EXPECT_GT(group["floor"]["ape_mean_m"].get<double>(), 0.005) << "the floor carries the gaze noise";
+    }
+    EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 1e-6);
+    EXPECT_LT(e["camera_rpe"]["translation_rmse_m"].get<double>(), 1e-6);
+}
+
+// A scenario end to end, as the README's demo runs it.
+nlohmann::json synth_process_eval(const std::string& scenario, double seconds) {
+    const std::string folder = synthesize(scenario, seconds, "640x360");
+    const std::string out = test::temporary_folder("synth_out_" + scenario);
+    std::string pose;
+    std::getline(std::ifstream(folder + "/truth/initial_pose.txt"), pose);
+    std::string output;
+    const int status = test::run_a4d("process --recording '" + folder + "' --map '" + folder + "/map.glb' --objects '" + folder +
+                                         "/objects.json' --initial-pose \"" + pose + "\" --out '" + out + "' --quiet",
+                                     output);
+    EXPECT_EQ(status, 0) << output;
+    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    const nlohmann::json summary = read_json_file(out + "/summary.json", "summary");
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    EXPECT_EQ(summary["tracked_frames"], summary["frames"]);
+    const nlohmann::json e = evaluate(out, folder);
+    std::string table;
+    test::run_a4d("eval --result '" + out + "' --truth '" + folder + "'", table);
+    std::printf("%s", table.c_str());
+    EXPECT_EQ(e["matched"], e["truth_samples"]);
+    EXPECT_EQ(e["result_rows"], e["truth_samples"]) << "every gaze sample has its row";
+    return e;
+}
+
+TEST(SynthEndToEnd, StaticWalkMapsGazeNearTheFloor) {
+    const nlohmann::json e = synth_process_eval("static-walk", 4.0);
+    const auto& all = e["gaze"][0];
+    EXPECT_GT(all["ours"]["samples"].get<int>(), 300);
+    EXPECT_LT(all["ratio_to_floor"].get<double>(), 1.3);
+    EXPECT_GT(e["hit_accuracy"].get<double>(), 0.97);
+    EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
+}
+
+TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
+    const nlohmann::json e = synth_process_eval("dynamic-still-1.5", 4.0);
+    const nlohmann::json* board = nullptr;
+    for (const auto& group : e["gaze"])
+        if (group["object"] == "board") board = &group;
+    ASSERT_NE(board, nullptr) << e.dump(2);
+    EXPECT_GT((*board)["ours"]["samples"].get<int>(), 300);
+    EXPECT_LT((*board)["unmapped"].get<double>(), 0.05 * (*board)["fixation_samples"].get<double>());
+    EXPECT_LT((*board)["ratio_to_floor"].get<double>(), 1.3);
+    EXPECT_GT(e["hit_accuracy"].get<double>(), 0.97);
+    EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
+}
+
+}  // namespace
+}  // namespace a4d

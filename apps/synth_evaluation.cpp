@@ -226,4 +226,55 @@ std::string evaluation_table(const SynthEvaluation& e) {
     return text;
 }
 
+namespace {
+
+// Table I of Oishi et al. 2021: gaze APE of the proposed method (m), by scenario; the
+// feature-based baseline's (Paletta et al. 2013) 0.115 m is the static walking row's.
+const std::map<std::string, std::string>& paper_figures() {
+    static const std::map<std::string, std::string> figures{
+        {"static-walk", "0.034 ± 0.015 (baseline 0.115)"}, {"dynamic-still-1.0", "0.028"}, {"dynamic-still-1.5", "0.034"},
+        {"dynamic-still-2.0", "0.049"}, {"dynamic-still-2.5", "0.070"}, {"dynamic-follow", "0.046"}};
+    return figures;
+}
+
+}  // namespace
+
+std::string table_one_markdown(const std::string& folder) {
+    if (!fs::is_directory(folder)) throw Error(folder + ": no such folder (scripts/table1's output)");
+    std::vector<fs::path> scenarios;
+    for (const auto& entry : fs::directory_iterator(folder))
+        if (fs::exists(entry.path() / "recording" / "truth" / "gaze.csv")) scenarios.push_back(entry.path());
+    if (scenarios.empty()) throw Error(folder + ": no SCENARIO/recording/truth/gaze.csv in it (scripts/table1's output)");
+    // The paper's order, then any other scenario by name.
+    const auto rank = [](const fs::path& p) {
+        const std::vector<std::string> order{"static-walk", "dynamic-still-1.0", "dynamic-still-1.5", "dynamic-still-2.0", "dynamic-still-2.5", "dynamic-follow"};
+        const auto found = std::find(order.begin(), order.end(), p.filename().string());
+        return std::make_pair(static_cast<std::size_t>(found - order.begin()), p.filename().string());
+    };
+    std::sort(scenarios.begin(), scenarios.end(), [&](const fs::path& a, const fs::path& b) { return rank(a) < rank(b); });
+    std::string text =
+        "| scenario | localizer | gaze APE mean ± std (m) | gaze ATE (m) | floor APE (m) | ratio to floor | hit accuracy | unmapped | camera ATE (m) | paper APE (m) |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    char row[1024];
+    for (const fs::path& scenario : scenarios) {
+        std::vector<fs::path> results;
+        for (const auto& entry : fs::directory_iterator(scenario))
+            if (fs::exists(entry.path() / "gaze_hits.csv")) results.push_back(entry.path());
+        std::sort(results.begin(), results.end());
+        for (const fs::path& result : results) {
+            const SynthEvaluation e = evaluate_synthetic_result(result.string(), (scenario / "recording").string());
+            const GazeEvaluationGroup& all = e.groups.front();
+            const auto paper = paper_figures().find(scenario.filename().string());
+            std::snprintf(row, sizeof row, "| %s | %s | %.4f ± %.4f | %s | %.4f ± %.4f | %s | %.4f | %zu / %zu | %s | %s |\n",
+                          scenario.filename().c_str(), result.filename().c_str(), all.ours.ape_mean_m, all.ours.ape_std_m,
+                          all.ours.ate_m ? std::to_string(*all.ours.ate_m).substr(0, 6).c_str() : "-", all.floor.ape_mean_m, all.floor.ape_std_m,
+                          all.ratio ? std::to_string(*all.ratio).substr(0, 5).c_str() : "-", e.hit_accuracy, all.unmapped, all.fixation_samples,
+                          e.camera_ate ? std::to_string(e.camera_ate->rmse_m).substr(0, 6).c_str() : "-",
+                          paper == paper_figures().end() ? "" : paper->second.c_str());
+            text += row;
+        }
+    }
+    return text;
+}
+
 }  // namespace a4d::app

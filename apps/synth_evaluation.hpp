@@ -55,4 +55,8 @@ SynthEvaluation evaluate_synthetic_result(const std::string& result, const std::
 nlohmann::json to_json(const SynthEvaluation& evaluation);
 std::string evaluation_table(const SynthEvaluation& evaluation);
 
+// scripts/table1's table: every FOLDER/SCENARIO/LOCALIZER result (a folder with gaze_hits.csv)
+// against FOLDER/SCENARIO/recording, one Markdown row each, beside the paper's figures.
+std::string table_one_markdown(const std::string& folder);
+
 }  // namespace a4d::app

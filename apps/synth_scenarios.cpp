@@ -67,15 +67,23 @@ Pose static_walk_head(double t) {
     return look_at(eye, aim, kDown);
 }
 
-// A person walking round a circle of 0.55 m west of the table at 0.7 m/s, facing where they go.
-Pose person_on_circle(double t) {
-    const double angle = 0.7 / 0.55 * t;
-    const Eigen::Vector3d centre(0.85, 0, 1.5);
+// A person walking to and fro across the room north of the table (an ellipse of 1.2 × 0.25 m
+// round (2.0, 4.2), at up to 0.7 m/s), facing where they go: beyond the table from the south,
+// across the view from the north.
+Pose person_walking(double t) {
+    const double rate = 0.7 / 1.2;  // rad/s
+    const double angle = rate * t;
     Pose root = Pose::Identity();
-    root.translation() = centre + 0.55 * Eigen::Vector3d(std::cos(angle), 0, std::sin(angle));
-    const Eigen::Vector3d heading(-std::sin(angle), 0, std::cos(angle));  // d/dt of the position
+    root.translation() = Eigen::Vector3d(2.0 + 1.2 * std::cos(angle), 0, 4.2 + 0.25 * std::sin(angle));
+    const Eigen::Vector3d heading(-1.2 * std::sin(angle), 0, 0.25 * std::cos(angle));  // d/dt of the position, over the rate
     root.linear() = Eigen::AngleAxisd(std::atan2(heading.x(), heading.z()), Eigen::Vector3d::UnitY()).toRotationMatrix();
     return root;
+}
+
+// The demo's board, on the east wall by the shelf (the walk passes the stand's place).
+Pose board_on_east_wall(double) {
+    const Eigen::Vector3d centre(3.98, 1.45, 3.0);
+    return board_facing(centre, centre - Eigen::Vector3d::UnitX(), 0, 0);
 }
 
 // The carried board's path in front of a standing wearer: ±0.4 m across (6 s), ±8 cm up and down
@@ -125,7 +133,7 @@ const std::vector<std::string>& synth_scenario_names() {
 SynthScenario synth_scenario(const std::string& name) {
     for (double distance : {1.0, 1.5, 2.0, 2.5}) {
         SynthScenario s = dynamic_still(distance);
-        s.person_root = person_on_circle;
+        s.person_root = person_walking;
         if (s.name == name) return s;
     }
     SynthScenario s;
@@ -154,7 +162,7 @@ SynthScenario synth_scenario(const std::string& name) {
         s.head = walk_head;
         if (name == "demo") {
             s.board = SynthBoard::in_map;
-            s.board_pose = board_on_stand;
+            s.board_pose = board_on_east_wall;
             s.person = true;
         }
     } else {
@@ -162,7 +170,7 @@ SynthScenario synth_scenario(const std::string& name) {
         for (const std::string& n : synth_scenario_names()) known += (known.empty() ? "" : ", ") + n;
         throw Error("a4d synth: unknown scenario '" + name + "' (known: " + known + ")");
     }
-    s.person_root = person_on_circle;
+    s.person_root = person_walking;
     return s;
 }
 

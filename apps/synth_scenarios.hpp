@@ -5,7 +5,7 @@
 //   dynamic-follow       the wearer following the carried board at ~1.5 m round the room
 // where the wearer fixates points on the board, as the paper's subjects did; and
 //   walk                 round the table, looking at whatever is in view
-//   demo                 the walk with the board on its stand and a person walking about
+//   demo                 the walk, the board on a wall and a person walking about (--person)
 // Every head path starts still for a second (the IMU filter's start) and fades into motion with
 // a quintic ramp: it must be smooth to its second derivative, since the IMU is that derivative.
 #pragma once

@@ -29,7 +29,8 @@ find_path(A4D_STB_INCLUDE_DIR NAMES stb_image_write.h PATH_SUFFIXES stb REQUIRED
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
+find_package(embree 3 REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(apriltag 3 REQUIRED)
 

@@ -8,7 +8,7 @@
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/gaze/foveal_attention.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
-#include "embree_scene.hpp"
+#include "attention4d/gaze/embree_scene.hpp"
 
 namespace a4d::bench {
 
@@ -76,11 +76,11 @@ std::vector<BenchRecord> run_gaze_stage(Context& context, const BenchOptions& op
         }
 
         auto build_start = std::chrono::steady_clock::now();
-        oracle::EmbreeScene embree;
+        EmbreeScene embree;
         embree.add(*c.model, Eigen::Isometry3d::Identity());
         embree.commit();
         const double build_ms = ms_since(build_start);
-        std::vector<oracle::RayHit> rays(samples);
+        std::vector<RayHit> rays(samples);
         const auto cast_start = std::chrono::steady_clock::now();
         for (std::size_t i = 0; i < samples; ++i) {
             const Eigen::Vector3d direction = queries[i].world_from_camera.linear() * pixel_to_ray(camera, queries[i].pixel);

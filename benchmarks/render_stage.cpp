@@ -7,7 +7,7 @@
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
-#include "embree_scene.hpp"
+#include "attention4d/gaze/embree_scene.hpp"
 
 namespace a4d::bench {
 
@@ -50,7 +50,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
         stats = r.stats;
     }
 
-    oracle::EmbreeScene embree;
+    EmbreeScene embree;
     embree.add(*c.model, Eigen::Isometry3d::Identity());
     embree.commit();
     std::vector<double> embree_ms;

@@ -27,15 +27,7 @@ Eigen::Vector2d normalized_to_pixel(const Eigen::Vector2d& normalized, std::uint
     return {normalized.x() * width - 0.5, normalized.y() * height - 0.5};
 }
 
-GazeHitLookup::GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near, std::uint32_t batch)
-    : renderer_(renderer), camera_(std::move(camera)), near_(near), batch_(std::max<std::uint32_t>(1, batch)) {}
-
-void GazeHitLookup::set_aois(ModelHandle model, AoiLabels labels) {
-    labels.check_against(*renderer_.scene().model(model).data, "gaze lookup");
-    aois_[model] = std::move(labels);
-}
-
-bool GazeHitLookup::prepare(const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera) const {
+bool prepare_gaze_ray(const CalibratedCamera& camera, const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera) {
     if (!query.valid_gaze || !query.pixel.allFinite()) {
         hit.status = GazeStatus::invalid_gaze;
         return false;
@@ -44,15 +36,23 @@ bool GazeHitLookup::prepare(const GazeQuery& query, GazeHit& hit, Eigen::Vector3
         hit.status = GazeStatus::no_pose;
         return false;
     }
-    const PinholeIntrinsics& k = camera_.intrinsics;
+    const PinholeIntrinsics& k = camera.intrinsics;
     if (query.pixel.x() < -0.5 || query.pixel.y() < -0.5 || query.pixel.x() > k.width - 0.5 || query.pixel.y() > k.height - 0.5) {
         hit.status = GazeStatus::outside_image;
         return false;
     }
-    ray_camera = pixel_to_ray(camera_, query.pixel);
+    ray_camera = pixel_to_ray(camera, query.pixel);
     hit.ray = (query.world_from_camera.linear() * ray_camera).normalized();
     hit.status = GazeStatus::miss;  // until the render says otherwise
     return true;
+}
+
+GazeHitLookup::GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near, std::uint32_t batch)
+    : renderer_(renderer), camera_(std::move(camera)), near_(near), batch_(std::max<std::uint32_t>(1, batch)) {}
+
+void GazeHitLookup::set_aois(ModelHandle model, AoiLabels labels) {
+    labels.check_against(*renderer_.scene().model(model).data, "gaze lookup");
+    aois_[model] = std::move(labels);
 }
 
 std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, const DrawList& draws) {
@@ -75,7 +75,7 @@ std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, c
     };
     for (std::size_t i = 0; i < queries.size(); ++i) {
         Eigen::Vector3d ray_camera;
-        if (!prepare(queries[i], hits[i], ray_camera)) continue;
+        if (!prepare_gaze_ray(camera_, queries[i], hits[i], ray_camera)) continue;
         // A 1×1 pinhole window whose pixel centre (0, 0) lies on the ray: u = fx·x + cx = 0.
         PlacedView placed;
         placed.view.intrinsics = {k.fx, k.fy, -k.fx * ray_camera.x(), -k.fy * ray_camera.y(), 0, 1, 1};
@@ -96,23 +96,30 @@ void GazeHitLookup::intersect(const GazeQuery& query, const DrawList& draws, std
                               std::uint32_t texel, std::uint8_t category, GazeHit& hit) const {
     hit.object_id = object;
     hit.category = category;
-    hit.primitive = primitive;
     hit.texel = texel;
     // Which draw: the instance with that object id (ids are the caller's; the first match wins).
     std::size_t d = 0;
     while (d < draws.size() && draws[d].object_id != object) ++d;
     if (d == draws.size()) throw Error("gaze lookup: object id " + std::to_string(object) + " is not in the draw list");
-    hit.draw = static_cast<std::uint32_t>(d);
-    const SceneData& model = *renderer_.scene().model(draws[d].model).data;
+    const auto aoi = aois_.find(draws[d].model);
+    intersect_gaze_triangle(renderer_.scene().model(draws[d].model), draws[d], static_cast<std::uint32_t>(d), primitive, query,
+                            aoi != aois_.end() ? &aoi->second : nullptr, hit);
+}
+
+void intersect_gaze_triangle(const GpuModel& gpu_model, const DrawInstance& draw, std::uint32_t draw_index, std::uint32_t primitive,
+                             const GazeQuery& query, const AoiLabels* labels, GazeHit& hit) {
+    hit.primitive = primitive;
+    hit.draw = draw_index;
+    const SceneData& model = *gpu_model.data;
     // A skinned instance: the triangle where its pose put it, skinned as the vertex shader did.
-    const SkinPose* pose = draws[d].pose ? draws[d].pose.get() : renderer_.scene().model(draws[d].model).rest_pose.get();
+    const SkinPose* pose = draw.pose ? draw.pose.get() : gpu_model.rest_pose.get();
     Eigen::Vector3d corners[3];
     const Part* part = nullptr;
-    if (!posed_triangle(model, pose, primitive, corners, &part)) throw Error("gaze lookup: the render named a triangle the model lacks");
+    if (!posed_triangle(model, pose, primitive, corners, &part)) throw Error("gaze hit: triangle " + std::to_string(primitive) + " is not in the model");
 
     // Exact intersection with the triangle's plane (Möller–Trumbore, in the world frame). At a
     // silhouette pixel the ray may pass just outside the triangle; the barycentrics say so.
-    const Eigen::Isometry3d& world_from_model = draws[d].world_from_model;
+    const Eigen::Isometry3d& world_from_model = draw.world_from_model;
     Eigen::Vector3d world[3];
     for (int c = 0; c < 3; ++c) world[c] = world_from_model * corners[c];
     const Eigen::Vector3d origin = query.world_from_camera.translation();
@@ -136,7 +143,7 @@ void GazeHitLookup::intersect(const GazeQuery& query, const DrawList& draws, std
         const Vertex& v = model.vertices[model.indices[part->first_index + local * 3 + c] + static_cast<std::uint32_t>(part->vertex_offset)];
         hit.uv += hit.barycentric[c] * Eigen::Vector2d(v.uv[0], v.uv[1]);
     }
-    if (const auto aoi = aois_.find(draws[d].model); aoi != aois_.end()) hit.aoi = aoi->second.label(model, primitive, hit.uv);
+    if (labels) hit.aoi = labels->label(model, primitive, hit.uv);
     hit.status = GazeStatus::hit;
 }
 

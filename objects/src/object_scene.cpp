@@ -195,7 +195,7 @@ DrawList ObjectScene::draws_at(double time) const {
     return draws;
 }
 
-void ObjectScene::apply_aois(GazeHitLookup& lookup) const {
+void ObjectScene::apply_aois(GazeCaster& lookup) const {
     for (const Object& object : objects_) {
         if (object.aois.empty()) continue;
         const auto named = object.aois.find(object.spec.name);

@@ -15,7 +15,7 @@
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
-#include "embree_scene.hpp"
+#include "attention4d/gaze/embree_scene.hpp"
 #include "id_pass.h"
 #include "test_support.hpp"
 
@@ -182,7 +182,7 @@ TEST_P(RealModels, LoadAndRenderLikeEmbreeSeesThem) {
     view.near = radius * 0.01;
     const IdPatch image = renderer.render_full(view, {instance}, true);
 
-    oracle::EmbreeScene embree;
+    EmbreeScene embree;
     embree.add(shown, Eigen::Isometry3d::Identity());
     embree.commit();
     std::size_t covered = 0, agree = 0, both = 0;

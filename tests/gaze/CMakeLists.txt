@@ -33,3 +33,7 @@ gtest_discover_tests(aoi_metrics_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
 add_executable(gaze_hits_writer_test gaze_hits_writer_test.cpp)
 target_link_libraries(gaze_hits_writer_test PRIVATE attention4d::gaze attention4d::recordings a4d_test_support GTest::gtest_main)
 gtest_discover_tests(gaze_hits_writer_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(embree_gaze_caster_test embree_gaze_caster_test.cpp)
+target_link_libraries(embree_gaze_caster_test PRIVATE attention4d::gaze a4d_test_support GTest::gtest_main)
+gtest_discover_tests(embree_gaze_caster_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

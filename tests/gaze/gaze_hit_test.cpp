@@ -11,7 +11,7 @@
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "brute_force_ray_caster.hpp"
-#include "embree_scene.hpp"
+#include "attention4d/gaze/embree_scene.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -120,7 +120,7 @@ TEST_P(GazeOnRealModels, AgreeWithEmbree) {
     DrawList draws(1);
     draws[0].model = renderer_->add_model(model);
     draws[0].object_id = 1;
-    oracle::EmbreeScene embree;
+    EmbreeScene embree;
     embree.add(*model, Eigen::Isometry3d::Identity());
     embree.commit();
     const Eigen::AlignedBox3d box = model->bounds();

@@ -15,7 +15,7 @@
 #include "attention4d/engine/skinning.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/objects/object_scene.hpp"
-#include "embree_scene.hpp"
+#include "attention4d/gaze/embree_scene.hpp"
 #include "id_pass.h"
 #include "test_support.hpp"
 
@@ -102,7 +102,7 @@ TEST_P(SkinnedModels, GpuSkinningAndGazeHitsMatchTheCpuPosedMesh) {
         const double ratio = mean_edge_ratio(*model, *person.pose);
         EXPECT_NEAR(ratio, 1.0, 0.05) << "t = " << time;
         const SceneData posed = posed_copy(*model, *person.pose);
-        oracle::EmbreeScene embree;
+        EmbreeScene embree;
         embree.add(posed, Eigen::Isometry3d::Identity());
         embree.commit();
         const Eigen::AlignedBox3d box = posed.bounds();
@@ -213,7 +213,7 @@ TEST_F(ObjectsInMotion, AnAnimatedPersonIsHitWhereItsPoseAtTheSampleTimePutsIt) 
         if (hits[i].status != GazeStatus::hit || hits[i].object_id != walker) continue;
         ++on_person;
         EXPECT_EQ(hits[i].category, static_cast<std::uint8_t>(Category::human));
-        oracle::EmbreeScene embree;
+        EmbreeScene embree;
         embree.add(posed_copy(*object.data, *person.pose), person.world_from_model);
         embree.commit();
         const auto ray = embree.cast(eye.translation(), hits[i].ray);

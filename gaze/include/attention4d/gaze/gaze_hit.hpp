@@ -65,21 +65,45 @@ struct GazeHit {
     Eigen::Vector3d ray = Eigen::Vector3d::UnitZ();  // unit gaze direction, world frame
 };
 
-class GazeHitLookup {
+struct GpuModel;
+
+// The checks every gaze caster makes first: false (with the status set) when the sample has
+// nothing to cast; else true, `ray_camera` the camera-frame ray (z = 1), hit.ray the unit world
+// ray and the status miss until something is hit.
+bool prepare_gaze_ray(const CalibratedCamera& camera, const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera);
+
+// The exact hit of hit.ray (from the query's camera centre) on triangle `primitive` of draw
+// `draw_index` — where the draw's skin pose (or the model's rest pose) puts it: draw, primitive,
+// part, source triangle, points, barycentrics, UV, distance and AOI label (labels: null for
+// none). Status hit, unless the ray grazes the triangle's plane. Object id, category and texel
+// are left to the caller (the ID pass reads them; a ray caster knows them otherwise).
+void intersect_gaze_triangle(const GpuModel& model, const DrawInstance& draw, std::uint32_t draw_index, std::uint32_t primitive,
+                             const GazeQuery& query, const AoiLabels* labels, GazeHit& hit);
+
+// Anything that answers gaze queries with hits: the ID-pass lookup below (the default), or the
+// feature baseline's Embree ray caster (embree_gaze_caster.hpp).
+class GazeCaster {
+public:
+    virtual ~GazeCaster() = default;
+    // AOI definitions for the instances of a model: every hit on them carries its label.
+    virtual void set_aois(ModelHandle model, AoiLabels labels) = 0;
+    // One hit per query, in order, every one with a status (query.draws, else `draws`, is the scene).
+    virtual std::vector<GazeHit> lookup(std::span<const GazeQuery> queries, const DrawList& draws) = 0;
+};
+
+class GazeHitLookup : public GazeCaster {
 public:
     // The draw list's models must have been added to `renderer`. Samples are rendered in batches
     // of up to `batch` 1×1 windows per submission.
     GazeHitLookup(OffscreenRenderer& renderer, CalibratedCamera camera, double near = 0.02, std::uint32_t batch = 256);
 
     // AOI definitions for the instances of a model: every hit on them carries its label.
-    void set_aois(ModelHandle model, AoiLabels labels);
+    void set_aois(ModelHandle model, AoiLabels labels) override;
 
     // One hit per query, in order, every one with a status.
-    std::vector<GazeHit> lookup(std::span<const GazeQuery> queries, const DrawList& draws);
+    std::vector<GazeHit> lookup(std::span<const GazeQuery> queries, const DrawList& draws) override;
 
 private:
-    // Status checks and the ray; false when the sample needs no rendering.
-    bool prepare(const GazeQuery& query, GazeHit& hit, Eigen::Vector3d& ray_camera) const;
     void intersect(const GazeQuery& query, const DrawList& draws, std::uint32_t object, std::uint32_t primitive,
                    std::uint32_t texel, std::uint8_t category, GazeHit& hit) const;
 

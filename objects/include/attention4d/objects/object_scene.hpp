@@ -66,7 +66,7 @@ public:
     DrawList draws_at(double time) const;
     // Gives `lookup` the AOI definitions of every object that has them (the entry named after
     // the object, else the file's only entry).
-    void apply_aois(GazeHitLookup& lookup) const;
+    void apply_aois(GazeCaster& lookup) const;
     // One object's pose at `time`, or nullopt when it is absent then.
     std::optional<Eigen::Isometry3d> pose_at(const Object& object, double time) const;
 

@@ -1,29 +1,41 @@
-#include "embree_scene.hpp"
+#include "attention4d/gaze/embree_scene.hpp"
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include <embree3/rtcore.h>
 
-namespace a4d::oracle {
+namespace a4d {
 
-EmbreeScene::EmbreeScene() {
+namespace {
+
+// The device of the scenes alive, made by the first and released with the last.
+std::shared_ptr<void> shared_device() {
+    static std::mutex mutex;
+    static std::weak_ptr<void> current;
+    const std::lock_guard lock(mutex);
+    if (std::shared_ptr<void> device = current.lock()) return device;
     RTCDevice device = rtcNewDevice(nullptr);
     if (!device) throw std::runtime_error("Embree: rtcNewDevice failed");
-    device_ = device;
-    scene_ = rtcNewScene(device);
+    std::shared_ptr<void> shared(device, [](void* d) { rtcReleaseDevice(static_cast<RTCDevice>(d)); });
+    current = shared;
+    return shared;
 }
 
-EmbreeScene::~EmbreeScene() {
-    rtcReleaseScene(static_cast<RTCScene>(scene_));
-    rtcReleaseDevice(static_cast<RTCDevice>(device_));
-}
+RTCDevice device_of(const std::shared_ptr<void>& device) { return static_cast<RTCDevice>(device.get()); }
+
+}  // namespace
+
+EmbreeScene::EmbreeScene() : device_(shared_device()), scene_(rtcNewScene(device_of(device_))) {}
+
+EmbreeScene::~EmbreeScene() { rtcReleaseScene(static_cast<RTCScene>(scene_)); }
 
 void EmbreeScene::add(const SceneData& model, const Eigen::Isometry3d& world_from_model) {
     const std::uint32_t instance = instances_++;
     for (const Part& part : model.parts) {
-        RTCGeometry geometry = rtcNewGeometry(static_cast<RTCDevice>(device_), RTC_GEOMETRY_TYPE_TRIANGLE);
+        RTCGeometry geometry = rtcNewGeometry(device_of(device_), RTC_GEOMETRY_TYPE_TRIANGLE);
         auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                      3 * sizeof(float), part.vertex_count));
         const Eigen::Matrix4d world_from_part = world_from_model.matrix() * part.model_from_part;
@@ -46,7 +58,7 @@ void EmbreeScene::add(const SceneData& model, const Eigen::Isometry3d& world_fro
 
 void EmbreeScene::commit() { rtcCommitScene(static_cast<RTCScene>(scene_)); }
 
-RayHit EmbreeScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {
+RayHit EmbreeScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double near) const {
     const Eigen::Vector3d d = direction.normalized();
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -57,7 +69,7 @@ RayHit EmbreeScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
     query.ray.dir_x = static_cast<float>(d.x());
     query.ray.dir_y = static_cast<float>(d.y());
     query.ray.dir_z = static_cast<float>(d.z());
-    query.ray.tnear = 0.0f;
+    query.ray.tnear = static_cast<float>(near);
     query.ray.tfar = std::numeric_limits<float>::infinity();
     query.ray.mask = 0xFFFFFFFFu;
     query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -79,4 +91,4 @@ RayHit EmbreeScene::cast_pixel(const PinholeIntrinsics& k, const Pose& world_fro
     return cast(world_from_camera.translation(), direction);
 }
 
-}  // namespace a4d::oracle
+}  // namespace a4d

@@ -1,8 +1,10 @@
-// Embree ray casts on the same triangles the engine renders: the independent oracle for the ID
-// images (tests) and the CPU baseline for the render stage (benchmarks).
+// Embree ray casts on the same triangles the engine renders. Three users: the feature baseline's
+// gaze caster (embree_gaze_caster.hpp), the tests (the independent oracle for the ID images) and
+// the benchmarks (the CPU baseline for the render stage).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -10,7 +12,7 @@
 #include "attention4d/engine/camera.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
-namespace a4d::oracle {
+namespace a4d {
 
 struct RayHit {
     bool hit = false;
@@ -31,7 +33,9 @@ public:
     void add(const SceneData& model, const Eigen::Isometry3d& world_from_model);
     void commit();
 
-    RayHit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+    // The nearest hit along the ray at a distance of at least `near` (in units of the normalized
+    // direction).
+    RayHit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double near = 0.0) const;
     // The ray through pixel (column, row) of a camera, as the renderer samples it.
     RayHit cast_pixel(const PinholeIntrinsics& intrinsics, const Pose& world_from_camera, double column, double row) const;
 
@@ -40,10 +44,12 @@ private:
         std::uint32_t instance;
         std::uint32_t triangle_offset;
     };
-    void* device_ = nullptr;
+    // One Embree device for every scene alive (its thread pool is per device): the gaze caster
+    // builds a scene per posed person, and a device each would cost more than the build.
+    std::shared_ptr<void> device_;
     void* scene_ = nullptr;
     std::vector<GeometryInfo> geometries_;
     std::uint32_t instances_ = 0;
 };
 
-}  // namespace a4d::oracle
+}  // namespace a4d

@@ -2,6 +2,7 @@
 a4d_module(localization
   SOURCES
     src/error_state_filter.cpp
+    src/feature_localizer.cpp
     src/key_frame.cpp
     src/live_frame.cpp
     src/nid.cpp
@@ -10,7 +11,7 @@ a4d_module(localization
     src/still_interval.cpp
     src/visual_measurement.cpp
   PUBLIC attention4d::engine Eigen3::Eigen
-  PRIVATE Threads::Threads Ceres::ceres opencv_core opencv_imgproc opencv_calib3d)
+  PRIVATE Threads::Threads Ceres::ceres opencv_core opencv_imgproc opencv_calib3d opencv_features2d)
 a4d_embed_shaders(attention4d_localization
   ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp
   ${PROJECT_SOURCE_DIR}/shaders/nid_chunks.comp

@@ -12,43 +12,11 @@
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/localization/so3.hpp"
+#include "camera_effects.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
 namespace {
-
-// What a real camera does to the map's albedo: a shading gradient across the image, a gamma,
-// Gaussian noise and a blur.
-GreyImage relight(const GreyImage& image, double gamma, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> noise(0.0f, 5.0f / 255.0f);
-    GreyImage shaded = image;
-    for (std::uint32_t y = 0; y < image.height; ++y) {
-        for (std::uint32_t x = 0; x < image.width; ++x) {
-            const float shade = 0.75f + 0.45f * float(x) / image.width - 0.15f * float(y) / image.height;
-            float& p = shaded.pixels[std::size_t(y) * image.width + x];
-            p = std::clamp(std::pow(std::clamp(p * shade, 0.0f, 1.0f), float(gamma)) + noise(rng), 0.0f, 1.0f);
-        }
-    }
-    // Gaussian blur, σ = 1 px (separable, 7 taps).
-    const float taps[7] = {0.0044f, 0.054f, 0.242f, 0.3992f, 0.242f, 0.054f, 0.0044f};
-    GreyImage blurred = shaded;
-    for (int pass = 0; pass < 2; ++pass) {
-        const GreyImage source = blurred;
-        for (std::uint32_t y = 0; y < image.height; ++y) {
-            for (std::uint32_t x = 0; x < image.width; ++x) {
-                float sum = 0;
-                for (int t = -3; t <= 3; ++t) {
-                    const int xx = std::clamp(int(x) + (pass == 0 ? t : 0), 0, int(image.width) - 1);
-                    const int yy = std::clamp(int(y) + (pass == 1 ? t : 0), 0, int(image.height) - 1);
-                    sum += taps[t + 3] * source.at(std::uint32_t(xx), std::uint32_t(yy));
-                }
-                blurred.pixels[std::size_t(y) * image.width + x] = sum;
-            }
-        }
-    }
-    return blurred;
-}
 
 class NidTracking : public test::RenderingTest {
 protected:
@@ -63,16 +31,6 @@ protected:
         view.world_from_camera = pose;
         return render_grey(*renderer_, view, {room_});
     }
-    // Initial guesses 5 cm and 3° off the truth in random directions.
-    static Pose perturbed(const Pose& truth, std::mt19937& rng, double metres, double degrees) {
-        std::normal_distribution<double> normal(0.0, 1.0);
-        const Eigen::Vector3d dt = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * metres;
-        const Eigen::Vector3d dr = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized() * (degrees * kDegreesToRadians);
-        Pose guess = truth;
-        guess.translation() += dt;
-        guess.linear() = so3::exp(dr).toRotationMatrix() * truth.linear();
-        return guess;
-    }
     void expect_converges(bool relit, double offset_metres, double offset_degrees, double max_translation, double max_rotation_deg) {
         std::mt19937 rng(11);
         const std::vector<Pose> truths = {look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0}),
@@ -83,8 +41,8 @@ protected:
             for (int repeat = 0; repeat < 2; ++repeat, ++trial) {
                 NidTracker tracker(context(), *renderer_, {room_}, intrinsics_);
                 GreyImage live = render(truth);
-                if (relit) live = relight(live, trial % 2 ? 0.6 : 1.6, 100 + trial);
-                const Pose guess = perturbed(truth, rng, offset_metres, offset_degrees);
+                if (relit) live = test::relight(live, trial % 2 ? 0.6 : 1.6, 100 + trial);
+                const Pose guess = test::perturbed(truth, rng, offset_metres, offset_degrees);
                 const TrackingResult result = tracker.track(live, 0.0, guess);
                 const Eigen::Isometry3d error = truth.inverse() * result.world_from_camera;
                 const double et = error.translation().norm();

@@ -16,10 +16,10 @@
 
 #include "attention4d/engine/camera.hpp"
 #include "attention4d/engine/draw_list.hpp"
+#include "attention4d/localization/frame_localizer.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/nid_gpu.hpp"
-#include "attention4d/localization/visual_measurement.hpp"
 
 namespace a4d {
 
@@ -63,27 +63,15 @@ struct NidTrackerConfig {
     KeyFrameOptions key_frame;
 };
 
-enum class TrackingStatus { tracked, lost };
-
-struct TrackingResult {
-    double time = 0;  // the frame's time, as given
-    TrackingStatus status = TrackingStatus::lost;
-    bool recovered = false;  // lost from the guess, found by the recovery search
-    Pose world_from_camera = Pose::Identity();
-    TrackingQuality quality;
-    bool new_key_frame = false;
-    int evaluations = 0;  // NID + gradient evaluations over all levels
-};
-
-class NidTracker {
+class NidTracker : public FrameLocalizer {
 public:
     NidTracker(Context& context, OffscreenRenderer& renderer, DrawList map, PinholeIntrinsics intrinsics,
                NidTrackerConfig config = {});
-    ~NidTracker();
+    ~NidTracker() override;
 
     // `live` is the undistorted grey frame at the tracker's intrinsics; `initial_guess` its
     // camera-to-world pose guess (the IMU filter's prediction, or the last pose).
-    TrackingResult track(const GreyImage& live, double time, const Pose& initial_guess);
+    TrackingResult track(const GreyImage& live, double time, const Pose& initial_guess) override;
 
     const NidTrackerConfig& config() const { return config_; }
     std::size_t key_frames_rendered() const { return key_frames_rendered_; }

@@ -66,6 +66,10 @@ void add_process_command(CLI::App& app) {
     command->add_option("--hint-candidates", o->hint_candidates, "poses tried by the search")->capture_default_str();
     command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
     command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
+    command->add_option("--localizer", o->localizer,
+                        "nid: direct NID tracking, gaze through the ID pass; features: the paper's baseline (ORB + PnP, Embree gaze rays)")
+        ->check(CLI::IsMember({"nid", "features"}))
+        ->capture_default_str();
     command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
     command->add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
     command->add_flag("!--no-imu", o->use_imu, "track without the IMU even when the recording has one");

@@ -23,6 +23,7 @@
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/scene_merge.hpp"
 #include "attention4d/gaze/aoi_metrics.hpp"
+#include "attention4d/gaze/embree_gaze_caster.hpp"
 #include "attention4d/gaze/attention_export.hpp"
 #include "attention4d/gaze/event_tables.hpp"
 #include "attention4d/gaze/fixation_filter.hpp"
@@ -30,6 +31,7 @@
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/gaze/gaze_hits_writer.hpp"
 #include "attention4d/localization/error_state_filter.hpp"
+#include "attention4d/localization/feature_localizer.hpp"
 #include "attention4d/localization/live_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/objects/object_scene.hpp"
@@ -126,6 +128,20 @@ Pose relocalize(Context& context, OffscreenRenderer& renderer, const DrawList& m
     return best->world_from_camera;
 }
 
+// The localizer and the gaze caster `--localizer` names: the paper's C* (NID tracking, gaze
+// through the ID pass) or the baseline it compares against (ORB features and PnP, gaze rays
+// cast with Embree).
+std::unique_ptr<FrameLocalizer> make_localizer(const std::string& name, Context& context, OffscreenRenderer& renderer, const DrawList& map,
+                                               const PinholeIntrinsics& intrinsics) {
+    if (name == "nid") return std::make_unique<NidTracker>(context, renderer, map, intrinsics);
+    if (name == "features") return std::make_unique<FeatureLocalizer>(context, renderer, map, intrinsics);
+    throw Error("--localizer must be nid or features, got '" + name + "'");
+}
+std::unique_ptr<GazeCaster> make_gaze_caster(const std::string& localizer, OffscreenRenderer& renderer, const CalibratedCamera& camera) {
+    if (localizer == "features") return std::make_unique<EmbreeGazeCaster>(renderer.scene(), camera);
+    return std::make_unique<GazeHitLookup>(renderer, camera);
+}
+
 // Appends the filter's camera poses at the IMU samples it has taken since the last call (its
 // forward estimates, as it had them then).
 void sample_filter(const ErrorStateFilter& filter, const std::vector<ImuSample>& imu, std::size_t taken, std::size_t& sampled,
@@ -199,7 +215,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     LiveFrameUndistorter undistorter(recording.camera, tracking);
     DrawInstance map_instance;
     map_instance.model = map_model;
-    NidTracker tracker(*context, renderer, {map_instance}, tracking);
+    const std::unique_ptr<FrameLocalizer> tracker = make_localizer(o.localizer, *context, renderer, {map_instance}, tracking);
     cv::VideoCapture video(recording.video_file, cv::CAP_FFMPEG);
     if (!video.isOpened()) throw Error(recording.video_file + ": cannot open the scene video (FFmpeg)");
     const std::vector<double> pupil_times = read_frame_times(recording);  // empty for Tobii: the video's timestamps
@@ -292,11 +308,11 @@ ProcessSummary run_process(const ProcessOptions& o) {
             if (predicted.valid()) guess = predicted.world_from_camera, filter_guess = true;
         }
         std::optional<TraceScope> track_span(std::in_place, &trace, "track");
-        TrackingResult result = tracker.track(grey, time, guess);
+        TrackingResult result = tracker->track(grey, time, guess);
         if (result.status != TrackingStatus::tracked && filter_guess) {
             // The filter may have drifted (an IMU stretch it could not check): once more from
             // the frames' own motion, and the better of the two.
-            TrackingResult retry = tracker.track(grey, time, visual_guess);
+            TrackingResult retry = tracker->track(grey, time, visual_guess);
             retry.evaluations += result.evaluations;
             if (retry.status == TrackingStatus::tracked || retry.quality.final_nid < result.quality.final_nid) result = retry;
         }
@@ -336,13 +352,13 @@ ProcessSummary run_process(const ProcessOptions& o) {
 
     // Gaze samples → hits, attention, rows.
     const PoseLookup poses{tracked, imu_trajectory, o.max_pose_gap_s, o.imu_only_horizon_s};
-    GazeHitLookup lookup(renderer, recording.camera);
-    scene.apply_aois(lookup);
+    const std::unique_ptr<GazeCaster> lookup = make_gaze_caster(o.localizer, renderer, recording.camera);
+    scene.apply_aois(*lookup);
     if (!o.map_aoi.empty()) {
         const auto definitions = read_aoi_file(o.map_aoi);
         const auto named = definitions.find("map");
         if (named == definitions.end() && definitions.size() != 1) throw Error(o.map_aoi + ": no entry for model \"map\"");
-        lookup.set_aois(map_model, named != definitions.end() ? named->second : definitions.begin()->second);
+        lookup->set_aois(map_model, named != definitions.end() ? named->second : definitions.begin()->second);
     }
     FovealWeighting weighting;
     weighting.sigma_deg = o.foveal_sigma_deg;
@@ -384,7 +400,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
             scenes[i] = scene.draws_at(t);
             queries[i].draws = &scenes[i];
         }
-        std::vector<GazeHit> hits = lookup.lookup(queries, scenes.front());
+        std::vector<GazeHit> hits = lookup->lookup(queries, scenes.front());
         for (std::size_t i = 0; i < batch.size(); ++i)
             if (batch[i].malformed) hits[i].status = GazeStatus::malformed;
         std::vector<double> durations(batch.size());
@@ -528,6 +544,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     nlohmann::json out;
     out["recording"] = o.recording;
     out["format"] = to_string(recording.format);
+    out["localizer"] = o.localizer;
     out["frames"] = summary.frames;
     out["tracked_frames"] = summary.tracked_frames;
     out["tracking_success_rate"] = summary.frames ? double(summary.tracked_frames) / double(summary.frames) : 0.0;

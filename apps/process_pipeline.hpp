@@ -32,6 +32,9 @@ struct ProcessOptions {
     // tracks 2.5× faster than 640 (75 vs 255 ms a frame) within 3.0 mm mean / 6.8 mm worst of the
     // truth (640: 1.0 / 2.6 mm) — far inside what 0.5° of gaze noise moves a hit at 2 m (17 mm).
     std::uint32_t tracking_width = 320;
+    // "nid": the C* tracker and gaze through the ID pass; "features": the paper's baseline
+    // (ORB + PnP against rendered key frames, gaze rays cast with Embree).
+    std::string localizer = "nid";
     double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose (or IMU only)
     double imu_only_horizon_s = 0.5;                // with an IMU: gaze up to this long after the last tracked frame gets an IMU-only pose
     Eigen::Vector3d gravity_world = Eigen::Vector3d(0, -9.81, 0);  // the map's down (glTF: y up)

@@ -152,6 +152,57 @@ int run_process(const std::string& arguments, std::string& output) {
     return WEXITSTATUS(pclose(pipe));
 }
 
+// The paper's baseline on the same recording: ORB + PnP against key frames rendered from the
+// map, gaze rays cast with Embree (the board where its tags put it). Everything else — the IMU
+// filter, the rows, the books — is the same pipeline's.
+TEST_F(ProcessCommand, TheFeatureBaselineTracksTheSameRecording) {
+    const std::string recording = make_recording();
+    const std::string out = test::temporary_folder("process_features_out");
+    std::string output;
+    const int status = run_process("--recording '" + recording + "' --map demo --initial-pose " + true_start_argument() +
+                                       " --tracking-width 320 --localizer features --no-overlay --objects '" + recording +
+                                       "/objects.json' --out '" + out + "'",
+                                   output);
+    ASSERT_EQ(status, 0) << output;
+    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    const nlohmann::json summary = read_summary(out);
+    EXPECT_EQ(summary["localizer"], "features");
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    EXPECT_EQ(summary["gaze_samples"], gaze_samples_);
+    const Trajectory trajectory = read_tum(out + "/trajectory.tum");
+    double worst = 0, sum = 0;
+    for (const StampedPose& p : trajectory) {
+        const double error = (p.pose.translation() - truth_at(p.time).translation()).norm();
+        worst = std::max(worst, error);
+        sum += error;
+    }
+    std::printf("features: %zu of %d frames tracked, mean %.2f mm, worst %.2f mm from the truth\n", trajectory.size(), frames_,
+                1e3 * sum / std::max<std::size_t>(1, trajectory.size()), 1e3 * worst);
+    EXPECT_EQ(trajectory.size(), std::size_t(frames_));
+    EXPECT_LT(worst, 0.03);  // measured: mean 6.5 mm, worst 14.9 mm (nid: worst 3.5 mm)
+    // Every gaze sample a row; the hits near the fixated points.
+    CsvRows rows(out + "/gaze_hits.csv");
+    const std::size_t time = rows.column("time_s"), state = rows.column("status"), object = rows.column("object");
+    const std::size_t wx = rows.column("world_x_m"), wy = rows.column("world_y_m"), wz = rows.column("world_z_m");
+    std::vector<std::string> fields;
+    int count = 0, hits = 0, on_board = 0;
+    double worst_point = 0;
+    while (rows.next(fields)) {
+        ++count;
+        if (fields[state] != "hit") continue;
+        ++hits;
+        const double t = rows.number(fields, time);
+        on_board += fields[object] == "board";
+        const Eigen::Vector3d point(rows.number(fields, wx), rows.number(fields, wy), rows.number(fields, wz));
+        worst_point = std::max(worst_point, (point - fixated_at(t)).norm());
+    }
+    std::printf("features gaze: %d rows, %d hits (%d on the board), worst hit %.2f mm from the fixated point\n", count, hits, on_board,
+                1e3 * worst_point);
+    EXPECT_EQ(count, gaze_samples_);
+    EXPECT_EQ(hits, gaze_samples_ - 5);  // all but the blink
+    EXPECT_LT(worst_point, 0.02);  // measured 10.1 mm (nid: 1.5 mm on the map, 3.5 mm on the board)
+}
+
 // A rough hint (12 cm and 4° off the truth) and a search around it: the run starts from the
 // best-matching pose and tracks as from the true one.
 TEST_F(ProcessCommand, ARoughHintIsRefinedByASearch) {

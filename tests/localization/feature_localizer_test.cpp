@@ -121,10 +121,13 @@ TEST_F(FeatureLocalization, AFrameWithNothingToMatchIsLost) {
     EXPECT_EQ(localizer.track(grey, 0.29, truth).status, TrackingStatus::lost);
 }
 
-// The key frame is kept while the guess stays within 10 cm / 5° of it, and re-rendered past that.
-TEST_F(FeatureLocalization, ReRendersTheKeyFrameOnlyWhenTheGuessHasMoved) {
+// With the keeping policy the key frame is kept while the guess stays within 10 cm / 5° of it,
+// and re-rendered past that.
+TEST_F(FeatureLocalization, KeepsTheKeyFrameUntilTheGuessHasMovedWhenAsked) {
     const Pose truth = look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0});
-    FeatureLocalizer localizer(context(), *renderer_, {room_}, intrinsics_);
+    FeatureLocalizerConfig config;
+    config.key_frame_every_frame = false;
+    FeatureLocalizer localizer(context(), *renderer_, {room_}, intrinsics_, config);
     EXPECT_TRUE(localizer.track(render(truth), 0.0, truth).new_key_frame);
     Pose near = truth;
     near.translation() += Eigen::Vector3d(0.03, 0, 0);

@@ -7,8 +7,9 @@
 // inliers. Where C* (nid_tracker.hpp) aligns every pixel's intensity directly, this uses only
 // the corners both images agree on — the comparison the paper draws.
 //
-// Key frames are re-rendered when the guess has moved far enough from the key frame's pose (as
-// NidTracker does), and once more at the guess when a frame is lost against a stale key frame.
+// A key frame is rendered at every guess (measured better than keeping it while the guess stays
+// near, see the config); with the keeping policy, a frame lost against a stale key frame is
+// tried once more against one rendered at the guess.
 // A frame is lost when too few matches agree on one pose; there is no recovery search.
 //
 // Quality: `overlap` is the inlier share of the ratio-test matches. `final_nid` stays 0 (no NID
@@ -45,10 +46,15 @@ struct FeatureLocalizerConfig {
     // edge the corner's depth is either surface's, and half of them would be wrong.
     double max_relative_depth_step = 0.05;
     double near = 0.05;  // of the key-frame render, metres
-    // Key-frame policy: re-render when the guess is this far from the key frame's pose.
+    // Key-frame policy: a key frame rendered at every guess (the default), or kept while the
+    // guess stays within a distance and angle of its pose, as NidTracker keeps them. On the
+    // end-to-end test's 3 s walk (tests/apps/process_test.cpp, 320×240 from a 640×480 MP4) every
+    // frame: mean 6.5 mm, worst 14.9 mm from the truth; kept within 10 cm / 5°: mean 38 mm,
+    // worst 268 mm — the live frame then shares fewer corners, seen at other scales, with the
+    // key frame, and the pose jumps from frame to frame.
+    bool key_frame_every_frame = true;
     double key_frame_distance = 0.10;                         // metres
     double key_frame_angle = 5.0 * 3.14159265358979 / 180.0;  // radians
-    bool key_frame_every_frame = false;                       // re-render at every guess instead
 };
 
 class FeatureLocalizer : public FrameLocalizer {

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_library(a4d_localization_test_support STATIC synthetic_motion.cpp euroc_scenario.cpp camera_effects.cpp)
 target_include_directories(a4d_localization_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(a4d_localization_test_support PUBLIC attention4d::localization attention4d::recordings)
+target_link_libraries(a4d_localization_test_support PUBLIC attention4d::localization attention4d::recordings a4d_test_support)
 
 function(a4d_localization_test name)
   add_executable(${name} ${name}.cpp)

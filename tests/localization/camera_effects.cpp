@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/so3.hpp"
 
 namespace a4d::test {
@@ -47,6 +49,19 @@ Pose perturbed(const Pose& truth, std::mt19937& rng, double metres, double degre
     guess.translation() += dt;
     guess.linear() = so3::exp(dr).toRotationMatrix() * truth.linear();
     return guess;
+}
+
+void RoomFramesTest::SetUp() {
+    RenderingTest::SetUp();
+    room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
+    intrinsics_ = {250, 250, 159.5, 119.5, 0, 320, 240};
+}
+
+GreyImage RoomFramesTest::render(const Pose& pose) {
+    RenderView view;
+    view.intrinsics = intrinsics_;
+    view.world_from_camera = pose;
+    return render_grey(*renderer_, view, {room_});
 }
 
 }  // namespace a4d::test

@@ -6,7 +6,9 @@
 #include <random>
 
 #include "attention4d/engine/camera.hpp"
+#include "attention4d/engine/draw_list.hpp"
 #include "attention4d/localization/nid.hpp"
+#include "test_support.hpp"
 
 namespace a4d::test {
 
@@ -16,5 +18,15 @@ GreyImage relight(const GreyImage& image, double gamma, std::uint32_t seed);
 
 // The pose moved `metres` and turned `degrees` in random directions.
 Pose perturbed(const Pose& truth, std::mt19937& rng, double metres, double degrees);
+
+// The localizer tests' world: the demo room seen by a 320×240 camera (f = 250 px).
+class RoomFramesTest : public RenderingTest {
+protected:
+    void SetUp() override;
+    GreyImage render(const Pose& pose);
+
+    DrawInstance room_;
+    PinholeIntrinsics intrinsics_;
+};
 
 }  // namespace a4d::test

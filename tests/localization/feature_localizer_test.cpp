@@ -19,19 +19,8 @@
 namespace a4d {
 namespace {
 
-class FeatureLocalization : public test::RenderingTest {
+class FeatureLocalization : public test::RoomFramesTest {
 protected:
-    void SetUp() override {
-        test::RenderingTest::SetUp();
-        room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
-        intrinsics_ = {250, 250, 159.5, 119.5, 0, 320, 240};
-    }
-    GreyImage render(const Pose& pose) {
-        RenderView view;
-        view.intrinsics = intrinsics_;
-        view.world_from_camera = pose;
-        return render_grey(*renderer_, view, {room_});
-    }
     struct Errors {
         double worst_mm = 0, worst_deg = 0, mean_mm = 0;
         int lost = 0;
@@ -74,8 +63,6 @@ protected:
         return errors;
     }
 
-    DrawInstance room_;
-    PinholeIntrinsics intrinsics_;
 };
 
 TEST_F(FeatureLocalization, LocalizesFrom5cmAnd3Degrees) {

@@ -18,19 +18,8 @@
 namespace a4d {
 namespace {
 
-class NidTracking : public test::RenderingTest {
+class NidTracking : public test::RoomFramesTest {
 protected:
-    void SetUp() override {
-        test::RenderingTest::SetUp();
-        room_.model = renderer_->add_model(std::make_shared<SceneData>(make_demo_room()));
-        intrinsics_ = {250, 250, 159.5, 119.5, 0, 320, 240};
-    }
-    GreyImage render(const Pose& pose) {
-        RenderView view;
-        view.intrinsics = intrinsics_;
-        view.world_from_camera = pose;
-        return render_grey(*renderer_, view, {room_});
-    }
     void expect_converges(bool relit, double offset_metres, double offset_degrees, double max_translation, double max_rotation_deg) {
         std::mt19937 rng(11);
         const std::vector<Pose> truths = {look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0}),
@@ -57,8 +46,6 @@ protected:
         }
     }
 
-    DrawInstance room_;
-    PinholeIntrinsics intrinsics_;
 };
 
 TEST_F(NidTracking, ConvergesFrom5cmAnd3Degrees) { expect_converges(false, 0.05, 3.0, 0.005, 0.2); }

@@ -25,6 +25,7 @@ a4d_module(engine
     src/memory_allocator.cpp
     src/offscreen_renderer.cpp
     src/png_encoder.cpp
+    src/procedural_figure.cpp
     src/procedural_scenes.cpp
     src/scene_data.cpp
     src/scene_merge.cpp

@@ -1,5 +1,6 @@
 // Models built in code: analytic shapes for tests, meshes of a chosen triangle count for
-// benchmarks, and the bundled demo room (the project ships its generator, not third-party assets).
+// benchmarks, the bundled demo room, and a walking person for synthetic recordings on a machine
+// without third-party models (the project ships its generators, not third-party assets).
 #pragma once
 
 #include <cstdint>
@@ -23,5 +24,13 @@ SceneData make_sphere_mesh(std::uint32_t triangle_count, double radius = 1.0);
 // The bundled demo: a 4 × 6 × 2.6 m room (x across, y up, z along; floor at y = 0) with textured
 // walls, floor and ceiling, a table, shelves and boxes, rich in texture for NID tracking.
 SceneData make_demo_room();
+
+// A skinned person ~1.75 m tall walking on the spot, with CesiumMan's conventions (y up, feet at
+// the origin, facing +z): 15 joints (hips the root; spine, chest, neck, head; left_/right_
+// upper_arm, lower_arm, upper_leg, lower_leg, foot), one skin, a mesh of 300 triangles in
+// vertex colours (shirt, trousers, skin, shoes) over one UV atlas, knees, elbows, hips and
+// ankles blended half-and-half between their two joints, and one looping clip "Walk" (1.1 s;
+// rotations, and the hips' translation for their bob). The mesh is its own node, "body".
+SceneData make_walking_figure();
 
 }  // namespace a4d

@@ -1,3 +1,8 @@
+# The Khronos glTF-Validator (npm), installed by scripts/setup into .tools/, checks every .glb the
+# tests write (test::validate_gltf).
+find_program(A4D_NODE node REQUIRED)
+set(A4D_GLTF_VALIDATOR_MODULES "${PROJECT_SOURCE_DIR}/.tools/node_modules" CACHE PATH "node_modules holding gltf-validator")
+
 add_subdirectory(engine)
 add_subdirectory(localization)
 add_subdirectory(gaze)

@@ -1,7 +1,9 @@
 #include "attention4d/engine/gltf_writer.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include <tiny_gltf.h>
 
@@ -39,6 +41,100 @@ int add_accessor(tinygltf::Model& model, int view, int component_type, int type,
     accessor.normalized = normalized;
     model.accessors.push_back(accessor);
     return static_cast<int>(model.accessors.size() - 1);
+}
+
+// The nodes the file keeps as a hierarchy of their own: every joint and every animated node,
+// with their ancestors (whose transforms place them). Returns each scene node's index in the
+// file, -1 for nodes left out (a part's node is written with its mesh instead).
+std::vector<int> hierarchy_nodes(const SceneData& scene) {
+    std::vector<char> kept(scene.nodes.size(), 0);
+    auto keep = [&](int node) {
+        for (; node >= 0 && !kept[static_cast<std::size_t>(node)]; node = scene.nodes[static_cast<std::size_t>(node)].parent) {
+            kept[static_cast<std::size_t>(node)] = 1;
+        }
+    };
+    for (const Skin& skin : scene.skins)
+        for (int joint : skin.joints) keep(joint);
+    for (const Animation& animation : scene.animations)
+        for (const AnimationChannel& channel : animation.channels) keep(channel.node);
+    std::vector<int> index(scene.nodes.size(), -1);
+    int next = 0;
+    for (std::size_t n = 0; n < scene.nodes.size(); ++n)
+        if (kept[n]) index[n] = next++;
+    return index;
+}
+
+// A node's own transform as glTF writes it: its matrix, or the parts of T · R · S that are not
+// the identity (glTF allows one or the other, and an animated node must use TRS).
+void set_local_transform(const Node& source, tinygltf::Node& node) {
+    if (source.has_matrix) {
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) node.matrix.push_back(source.local(r, c));
+        return;
+    }
+    if (!source.translation.isZero(0)) node.translation = {source.translation.x(), source.translation.y(), source.translation.z()};
+    const Eigen::Quaterniond q = source.rotation.normalized();
+    if (!q.coeffs().isApprox(Eigen::Quaterniond::Identity().coeffs(), 0)) node.rotation = {q.x(), q.y(), q.z(), q.w()};
+    if (!source.scale.isOnes(0)) node.scale = {source.scale.x(), source.scale.y(), source.scale.z()};
+}
+
+// Each skin: its joints (as file nodes) and inverse bind matrices (float MAT4, column-major).
+void write_skins(const SceneData& scene, const std::vector<int>& file_node, tinygltf::Model& model) {
+    for (const Skin& skin : scene.skins) {
+        tinygltf::Skin out;
+        out.name = skin.name;
+        std::vector<float> matrices;
+        for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+            out.joints.push_back(file_node[static_cast<std::size_t>(skin.joints[j])]);
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) matrices.push_back(static_cast<float>(skin.inverse_bind[j](r, c)));
+        }
+        out.inverseBindMatrices = add_accessor(model, add_view(model, matrices.data(), matrices.size() * 4, 0),
+                                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, skin.joints.size());
+        model.skins.push_back(std::move(out));
+    }
+}
+
+// Each clip with its channels on written nodes; a sampler becomes keyframe times (with the
+// bounds glTF requires of an animation input) and values of the type its channel's path needs.
+void write_animations(const SceneData& scene, const std::vector<int>& file_node, tinygltf::Model& model) {
+    for (const Animation& animation : scene.animations) {
+        tinygltf::Animation out;
+        out.name = animation.name;
+        std::map<std::pair<int, int>, int> written;  // (our sampler, components) → the file's sampler
+        for (const AnimationChannel& channel : animation.channels) {
+            if (channel.node < 0 || channel.sampler < 0) continue;
+            const int components = channel.path == AnimationChannel::Path::rotation ? 4 : 3;
+            auto found = written.find({channel.sampler, components});
+            if (found == written.end()) {
+                const AnimationSampler& sampler = animation.samplers[static_cast<std::size_t>(channel.sampler)];
+                std::vector<float> times(sampler.times.begin(), sampler.times.end()), values;
+                for (const Eigen::Vector4d& v : sampler.values)
+                    for (int c = 0; c < components; ++c) values.push_back(static_cast<float>(v[c]));
+                if (times.empty()) continue;
+                tinygltf::AnimationSampler s;
+                s.input = add_accessor(model, add_view(model, times.data(), times.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                       TINYGLTF_TYPE_SCALAR, times.size(), {double(times.front())}, {double(times.back())});
+                s.output = add_accessor(model, add_view(model, values.data(), values.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                        components == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, sampler.values.size());
+                switch (sampler.interpolation) {
+                case AnimationSampler::Interpolation::linear: s.interpolation = "LINEAR"; break;
+                case AnimationSampler::Interpolation::step: s.interpolation = "STEP"; break;
+                case AnimationSampler::Interpolation::cubic_spline: s.interpolation = "CUBICSPLINE"; break;
+                }
+                out.samplers.push_back(std::move(s));
+                found = written.emplace(std::make_pair(channel.sampler, components), static_cast<int>(out.samplers.size() - 1)).first;
+            }
+            tinygltf::AnimationChannel c;
+            c.sampler = found->second;
+            c.target_node = file_node[static_cast<std::size_t>(channel.node)];
+            c.target_path = channel.path == AnimationChannel::Path::translation ? "translation"
+                            : channel.path == AnimationChannel::Path::rotation  ? "rotation"
+                                                                                : "scale";
+            out.channels.push_back(std::move(c));
+        }
+        if (!out.channels.empty()) model.animations.push_back(std::move(out));  // glTF requires at least one channel
+    }
 }
 
 }  // namespace
@@ -79,8 +175,21 @@ void write_glb(const SceneData& scene, const std::string& path) {
         model.materials.push_back(std::move(m));
     }
 
-    // One glTF mesh and node per part: the part's node name carries over (it is an AOI label).
+    // Joints and animated nodes first, as a hierarchy with their own transforms.
     tinygltf::Scene gltf_scene;
+    const std::vector<int> file_node = hierarchy_nodes(scene);
+    for (std::size_t n = 0; n < scene.nodes.size(); ++n) {
+        if (file_node[n] < 0) continue;
+        tinygltf::Node node;
+        node.name = scene.nodes[n].name;
+        set_local_transform(scene.nodes[n], node);
+        for (std::size_t child = 0; child < scene.nodes.size(); ++child)
+            if (scene.nodes[child].parent == static_cast<int>(n) && file_node[child] >= 0) node.children.push_back(file_node[child]);
+        if (scene.nodes[n].parent < 0) gltf_scene.nodes.push_back(file_node[n]);
+        model.nodes.push_back(std::move(node));
+    }
+
+    // One glTF mesh and node per part: the part's node name carries over (it is an AOI label).
     for (const Part& part : scene.parts) {
         std::vector<float> positions, uvs;
         std::vector<std::uint8_t> colors;
@@ -115,6 +224,25 @@ void write_glb(const SceneData& scene, const std::string& path) {
                 add_accessor(model, add_view(model, colors.data(), colors.size(), TINYGLTF_TARGET_ARRAY_BUFFER),
                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, part.vertex_count, {}, {}, true);
         }
+        if (part.skin >= 0) {
+            // Joints as indices into the skin's list; an unused slot names joint 0, as the
+            // validator expects of a zero weight.
+            std::vector<std::uint16_t> joints;
+            std::vector<float> weights;
+            for (std::uint32_t v = 0; v < part.vertex_count; ++v) {
+                const VertexSkin& skin = scene.vertex_skins[static_cast<std::size_t>(part.vertex_offset) + v];
+                for (int c = 0; c < 4; ++c) {
+                    joints.push_back(skin.weights[c] > 0 ? skin.joints[c] : 0);
+                    weights.push_back(std::max(skin.weights[c], 0.0f));
+                }
+            }
+            primitive.attributes["JOINTS_0"] =
+                add_accessor(model, add_view(model, joints.data(), joints.size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER),
+                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, part.vertex_count);
+            primitive.attributes["WEIGHTS_0"] =
+                add_accessor(model, add_view(model, weights.data(), weights.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                             TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, part.vertex_count);
+        }
         const std::uint32_t* indices = scene.indices.data() + part.first_index;
         primitive.indices =
             add_accessor(model, add_view(model, indices, part.index_count * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
@@ -128,13 +256,17 @@ void write_glb(const SceneData& scene, const std::string& path) {
         tinygltf::Node node;
         node.name = name;
         node.mesh = static_cast<int>(model.meshes.size() - 1);
-        if (!part.model_from_part.isIdentity()) {
+        if (part.skin >= 0) {
+            node.skin = part.skin;  // placed by its joints: glTF ignores a skinned mesh node's own transform
+        } else if (!part.model_from_part.isIdentity()) {
             for (int c = 0; c < 4; ++c)
                 for (int r = 0; r < 4; ++r) node.matrix.push_back(part.model_from_part(r, c));
         }
         model.nodes.push_back(std::move(node));
         gltf_scene.nodes.push_back(static_cast<int>(model.nodes.size() - 1));
     }
+    write_skins(scene, file_node, model);
+    write_animations(scene, file_node, model);
     model.scenes.push_back(gltf_scene);
     model.defaultScene = 0;
 

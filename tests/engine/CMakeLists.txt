@@ -4,6 +4,8 @@ add_library(a4d_test_support STATIC test_support.cpp)
 target_link_libraries(a4d_test_support PUBLIC attention4d::engine GTest::gtest PRIVATE ZLIB::ZLIB)
 target_include_directories(a4d_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(a4d_test_support PUBLIC A4D_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(a4d_test_support PRIVATE A4D_NODE="${A4D_NODE}" A4D_GLTF_VALIDATOR_MODULES="${A4D_GLTF_VALIDATOR_MODULES}"
+  A4D_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/tests/tools/validate_gltf.js")
 
 # One executable per test file; ctest runs each test case separately (gtest_discover_tests),
 # so a failure names its test and the suite runs in parallel on CI's two cores.
@@ -21,6 +23,7 @@ a4d_engine_test(gltf_loader_test nlohmann_json::nlohmann_json)
 a4d_engine_test(engine_units_test nlohmann_json::nlohmann_json)
 a4d_engine_test(png_encoder_test opencv_imgcodecs opencv_imgproc)
 a4d_engine_test(cli_test nlohmann_json::nlohmann_json)
-a4d_engine_test(procedural_figure_test)
 target_compile_definitions(cli_test PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
 add_dependencies(cli_test a4d)
+a4d_engine_test(procedural_figure_test)
+a4d_engine_test(skinned_gltf_export_test)

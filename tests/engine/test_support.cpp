@@ -69,6 +69,13 @@ void write_gzip_file(const std::string& path, const std::string& text) {
     if (written != static_cast<int>(text.size())) throw std::runtime_error("cannot write the test file " + path);
 }
 
+int validate_gltf(const std::vector<std::string>& files) {
+    std::string command = "NODE_PATH='" A4D_GLTF_VALIDATOR_MODULES "' '" A4D_NODE "' '" A4D_VALIDATE_GLTF_SCRIPT "'";
+    for (const std::string& file : files) command += " '" + file + "'";
+    std::fflush(stdout);  // the validator's lines follow the test's own in the log
+    return std::system(command.c_str());
+}
+
 std::string error_message(const std::function<void()>& f) {
     try {
         f();

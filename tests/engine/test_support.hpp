@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -61,6 +62,10 @@ void write_text_file(const std::string& path, const std::string& text);
 
 // Writes `text` gzip-compressed (test inputs in the Tobii formats).
 void write_gzip_file(const std::string& path, const std::string& text);
+
+// Runs the Khronos glTF-Validator on the files (its report goes to the test log); 0 when none
+// has errors.
+int validate_gltf(const std::vector<std::string>& files);
 
 // The message of the a4d::Error that `f` throws; "" when it throws none.
 std::string error_message(const std::function<void()>& f);

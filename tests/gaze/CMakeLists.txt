@@ -12,14 +12,8 @@ add_executable(aoi_labels_test aoi_labels_test.cpp)
 target_link_libraries(aoi_labels_test PRIVATE attention4d::gaze a4d_test_support GTest::gtest_main opencv_core opencv_imgcodecs)
 gtest_discover_tests(aoi_labels_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The Khronos glTF-Validator (npm), installed by scripts/setup into .tools/, checks every .glb written.
-find_program(A4D_NODE node REQUIRED)
-set(A4D_GLTF_VALIDATOR_MODULES "${PROJECT_SOURCE_DIR}/.tools/node_modules" CACHE PATH "node_modules holding gltf-validator")
 add_executable(attention_export_test attention_export_test.cpp)
 target_link_libraries(attention_export_test PRIVATE attention4d::gaze a4d_test_support GTest::gtest_main opencv_core opencv_imgcodecs)
-target_compile_definitions(attention_export_test PRIVATE A4D_NODE="${A4D_NODE}"
-  A4D_GLTF_VALIDATOR_MODULES="${A4D_GLTF_VALIDATOR_MODULES}"
-  A4D_VALIDATE_GLTF_SCRIPT="${PROJECT_SOURCE_DIR}/tests/tools/validate_gltf.js")
 gtest_discover_tests(attention_export_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(fixation_filter_test fixation_filter_test.cpp)

@@ -21,13 +21,6 @@
 namespace a4d {
 namespace {
 
-// Runs the Khronos glTF-Validator on the files; its output goes to the test log.
-int validate_gltf(const std::vector<std::string>& files) {
-    std::string command = "NODE_PATH='" A4D_GLTF_VALIDATOR_MODULES "' '" A4D_NODE "' '" A4D_VALIDATE_GLTF_SCRIPT "'";
-    for (const std::string& file : files) command += " '" + file + "'";
-    return std::system(command.c_str());
-}
-
 // A fixation's worth of attention on a block of texels of the quad (page 0 is 64 × 64).
 AttentionAccumulator block_attention(const SceneData& quad, std::uint32_t object) {
     AttentionAccumulator attention;
@@ -197,7 +190,7 @@ TEST_F(BakedGltf, BakedModelsAreValidGltf) {
     EXPECT_LT((cube.min() - expected.min()).norm(), 1e-5);
     EXPECT_LT((cube.max() - expected.max()).norm(), 1e-5);
     files.push_back(merged_path);
-    EXPECT_EQ(validate_gltf(files), 0) << "the Khronos glTF-Validator found errors (its report is above)";
+    EXPECT_EQ(test::validate_gltf(files), 0) << "the Khronos glTF-Validator found errors (its report is above)";
 }
 
 }  // namespace

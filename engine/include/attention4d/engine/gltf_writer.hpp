@@ -1,5 +1,7 @@
-// SceneData → a self-contained .glb (textures embedded as PNG). Used for the bundled demo map
-// and for synthetic maps; readable by any glTF tool and checked with the Khronos glTF-Validator.
+// SceneData → a self-contained .glb (textures embedded as PNG). Used for the bundled demo map,
+// for synthetic maps and for skinned people (skins, joint hierarchies and animation clips are
+// written too, so load_gltf gives back the same poses); readable by any glTF tool and checked
+// with the Khronos glTF-Validator.
 #pragma once
 
 #include <string>

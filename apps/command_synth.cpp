@@ -26,14 +26,14 @@ void add_synth_command(CLI::App& app) {
     command->add_option("--gaze-noise", o->gaze_noise_deg, "angular gaze noise, degrees (1 sigma)")->capture_default_str();
     command->add_option("--gaze-bias", o->gaze_bias_deg, "constant calibration error, degrees")->capture_default_str();
     command->add_option("--motion-blur", o->motion_blur_ms, "exposure time the video is blurred over, ms (0: sharp)")->capture_default_str();
-    command->add_option("--person", o->person_model, "glTF of a skinned person (a skin and a walk clip) who walks about, e.g. CesiumMan.glb");
+    command->add_option("--person", o->person_model, "a skinned person who walks about: \"figure\" (the project's own) or a glTF with a skin and a walk clip, e.g. CesiumMan.glb");
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->callback([o, size] {
         char x = 0;
         std::istringstream in(*size);
         if (!(in >> o->width >> x >> o->height) || x != 'x') throw Error("--size must be WxH, e.g. 1920x1080, got '" + *size + "'");
         if (!o->quiet && o->person_model.empty() && synth_scenario(o->scenario).person)
-            std::printf("note: scenario %s has a person walking about: give its model with --person (e.g. CesiumMan.glb); written without\n",
+            std::printf("note: scenario %s has a person walking about: give --person figure (or a skinned glTF); written without\n",
                         o->scenario.c_str());
         const SynthSummary s = write_synthetic_recording(*o);
         if (!o->quiet) {

@@ -139,11 +139,14 @@ WorldFiles write_world(const SynthScenario& scenario, const SynthOptions& o) {
     }
     if (!o.person_model.empty()) {
         files.person = true;
-        const std::string model_path = fs::absolute(o.person_model).string();
+        // The project's own figure goes into the recording; a user's model is referred to where it is.
+        const bool built_in = o.person_model == kBuiltInFigure;
+        if (built_in) write_glb(make_walking_figure(), o.out + "/person.glb");
+        const std::string model_path = built_in ? o.out + "/person.glb" : fs::absolute(o.person_model).string();
         write_person_joints(load_gltf(model_path), scenario, o.duration_s, o.out + "/person_joints.jsonl");
-        process_objects.push_back({{"name", "person"}, {"model", model_path}, {"category", "human"},
+        process_objects.push_back({{"name", "person"}, {"model", built_in ? "person.glb" : model_path}, {"category", "human"},
                                    {"pose", {{"source", "joints"}, {"file", "person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
-        truth_objects.push_back({{"name", "person"}, {"model", model_path}, {"category", "human"},
+        truth_objects.push_back({{"name", "person"}, {"model", built_in ? "../person.glb" : model_path}, {"category", "human"},
                                  {"pose", {{"source", "joints"}, {"file", "../person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
         Trajectory track;
         for (std::uint64_t i = 0; i / kPoseRate <= o.duration_s + 0.5; ++i) track.push_back({i / kPoseRate, scenario.person_root(i / kPoseRate)});
@@ -177,7 +180,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     if (o.duration_s <= 0 || o.fps <= 0 || o.gaze_hz <= 0 || o.imu_hz <= 0) throw Error("a4d synth: duration and rates must be positive");
     if (o.width < 64 || o.height < 48) throw Error("a4d synth: the scene camera must be at least 64x48");
     if (o.motion_blur_ms < 0 || o.motion_blur_ms * 1e-3 > 1.0 / o.fps) throw Error("a4d synth: --motion-blur must be between 0 and a frame's time");
-    if (!o.person_model.empty() && !fs::exists(o.person_model)) throw Error(o.person_model + ": no such person model (--person)");
+    if (!o.person_model.empty() && o.person_model != kBuiltInFigure && !fs::exists(o.person_model))
+        throw Error(o.person_model + ": no such person model (--person: a skinned glTF, or \"" + std::string(kBuiltInFigure) + "\" for the built-in one)");
     fs::create_directories(o.out + "/truth");
     const CalibratedCamera camera = synth_scene_camera(o.width, o.height);
     const Eigen::Isometry3d camera_from_glasses = synth_camera_from_glasses();
@@ -305,7 +309,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
         {"scenario", scenario.name}, {"seed", o.seed}, {"duration_s", o.duration_s}, {"width", o.width}, {"height", o.height},
         {"fps", o.fps}, {"gaze_hz", o.gaze_hz}, {"imu_hz", o.imu_hz}, {"gaze_noise_deg", o.gaze_noise_deg},
         {"gaze_bias_deg", o.gaze_bias_deg}, {"motion_blur_ms", o.motion_blur_ms}, {"board", world.carried_board ? "carried" : scenario.board == SynthBoard::in_map ? "in_map" : "none"},
-        {"board_size_m", 0.24}, {"tag_size_m", world.tag_size}, {"person_model", o.person_model.empty() ? json(nullptr) : json(fs::absolute(o.person_model).string())},
+        {"board_size_m", 0.24}, {"tag_size_m", world.tag_size}, {"person_model", o.person_model.empty() ? json(nullptr) : o.person_model == kBuiltInFigure ? json(kBuiltInFigure) : json(fs::absolute(o.person_model).string())},
         {"gravity_world", vector(kGravity)}, {"imu_frame", "glasses"},
         {"imu", {{"accel_bias", vector(imu.accel_bias)}, {"gyro_bias", vector(imu.gyro_bias)}, {"accel_noise", imu.accel_noise}, {"gyro_noise", imu.gyro_noise}}},
         {"frames", summary.frames}, {"gaze_samples", summary.gaze_samples}, {"imu_samples", summary.imu_samples}};

@@ -1,7 +1,8 @@
 // `a4d synth`: a recording with known truth, written in the Tobii Pro Glasses 3 layout so that it
 // goes through the same readers as a real one. The world: the bundled demo room (4 × 6 m,
 // furnished, generated in code), the paper's 0.24 m AprilTag board on a stand in the map or
-// carried about, and optionally a walking skinned person (any glTF with a skin and a clip).
+// carried about, and optionally a walking skinned person (the project's own figure, or any glTF
+// with a skin and a clip).
 // The scenarios (synth_scenarios.hpp) are the paper's Table I experiments and a demo mix. Gaze at
 // 100 Hz (synth_gaze_script.hpp); an IMU in the glasses frame with MEMS noise and bias; the scene
 // video through the lens, with motion blur, vignetting, exposure drift and sensor noise
@@ -42,9 +43,13 @@ struct SynthOptions {
     double gaze_noise_deg = 0.5;
     double gaze_bias_deg = 0.0;  // a constant calibration error, to the right
     double motion_blur_ms = 8.0;  // the exposure time the video is blurred over (0: sharp)
-    std::string person_model;     // glTF of a skinned person walking about (empty: none)
+    std::string person_model;     // glTF of a skinned person walking about, or kBuiltInFigure (empty: none)
     bool quiet = false;
 };
+
+// --person's name for the project's own skinned figure (engine's make_walking_figure), written
+// into the recording as person.glb.
+inline constexpr const char* kBuiltInFigure = "figure";
 
 struct SynthSummary {
     std::uint64_t frames = 0, gaze_samples = 0, valid_gaze_samples = 0, imu_samples = 0;

@@ -23,12 +23,12 @@ namespace a4d {
 namespace {
 
 // Writes a recording with a4d synth; returns its folder.
-std::string synthesize(const std::string& scenario, double seconds, const std::string& size) {
+std::string synthesize(const std::string& scenario, double seconds, const std::string& size, const std::string& options = "") {
     const std::string folder = test::temporary_folder("synth_" + scenario);
     std::string output;
     char duration[32];
     std::snprintf(duration, sizeof duration, "%g", seconds);
-    const int status = test::run_a4d("synth --scenario " + scenario + " --duration " + duration + " --size " + size + " --out '" + folder + "'", output);
+    const int status = test::run_a4d("synth --scenario " + scenario + " --duration " + duration + " --size " + size + " " + options + " --out '" + folder + "'", output);
     EXPECT_EQ(status, 0) << output;
     EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
     return folder;
@@ -165,8 +165,8 @@ TEST(SynthEval, AResultEqualToTheTruthScoresZero) {
 }
 
 // A scenario end to end, as the README's demo runs it.
-nlohmann::json synth_process_eval(const std::string& scenario, double seconds) {
-    const std::string folder = synthesize(scenario, seconds, "640x360");
+nlohmann::json synth_process_eval(const std::string& scenario, double seconds, const std::string& synth_options = "") {
+    const std::string folder = synthesize(scenario, seconds, "640x360", synth_options);
     const std::string out = test::temporary_folder("synth_out_" + scenario);
     std::string pose;
     std::getline(std::ifstream(folder + "/truth/initial_pose.txt"), pose);
@@ -207,6 +207,26 @@ TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
     EXPECT_LT((*board)["unmapped"].get<double>(), 0.05 * (*board)["fixation_samples"].get<double>());
     EXPECT_LT((*board)["ratio_to_floor"].get<double>(), 1.3);
     EXPECT_GT(e["hit_accuracy"].get<double>(), 0.97);
+    EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// The demo's mix with the project's own skinned figure walking about: the person is driven by the
+// joint stream the synth wrote, and gaze on it is mapped onto it.
+TEST(SynthEndToEnd, TheDemoMapsGazeOnTheWalkingFigure) {
+    const nlohmann::json e = synth_process_eval("demo", 6.0, "--person figure");
+    const nlohmann::json* person = nullptr;
+    for (const auto& group : e["gaze"])
+        if (group["object"] == "person") person = &group;
+    ASSERT_NE(person, nullptr) << "no fixation on the person: " << e.dump(2);
+    EXPECT_GT((*person)["ours"]["samples"].get<int>(), 20);
+    EXPECT_LT((*person)["ratio_to_floor"].get<double>(), 1.3);
+    EXPECT_GT(e["hit_accuracy"].get<double>(), 0.9);
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
 }
 

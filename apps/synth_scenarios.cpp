@@ -67,15 +67,15 @@ Pose static_walk_head(double t) {
     return look_at(eye, aim, kDown);
 }
 
-// A person walking to and fro across the room north of the table (an ellipse of 1.2 × 0.25 m
-// round (2.0, 4.2), at up to 0.7 m/s), facing where they go: beyond the table from the south,
-// across the view from the north.
+// A person walking to and fro along the west wall (a thin ellipse of 0.1 × 1.8 m round
+// (0.42, 2.4), at up to 0.7 m/s), facing where they go: beyond the table from the east side of
+// the walk, and never in the walk's way (it keeps 0.4 m west of it).
 Pose person_walking(double t) {
-    const double rate = 0.7 / 1.2;  // rad/s
+    const double rate = 0.7 / 1.8;  // rad/s
     const double angle = rate * t;
     Pose root = Pose::Identity();
-    root.translation() = Eigen::Vector3d(2.0 + 1.2 * std::cos(angle), 0, 4.2 + 0.25 * std::sin(angle));
-    const Eigen::Vector3d heading(-1.2 * std::sin(angle), 0, 0.25 * std::cos(angle));  // d/dt of the position, over the rate
+    root.translation() = Eigen::Vector3d(0.42 + 0.1 * std::cos(angle), 0, 2.4 + 1.8 * std::sin(angle));
+    const Eigen::Vector3d heading(-0.1 * std::sin(angle), 0, 1.8 * std::cos(angle));  // d/dt of the position, over the rate
     root.linear() = Eigen::AngleAxisd(std::atan2(heading.x(), heading.z()), Eigen::Vector3d::UnitY()).toRotationMatrix();
     return root;
 }

@@ -265,11 +265,16 @@ std::string table_one_markdown(const std::string& folder) {
             const SynthEvaluation e = evaluate_synthetic_result(result.string(), (scenario / "recording").string());
             const GazeEvaluationGroup& all = e.groups.front();
             const auto paper = paper_figures().find(scenario.filename().string());
+            const auto figure = [](const std::optional<double>& value, const char* format) {
+                char text[32] = "-";
+                if (value) std::snprintf(text, sizeof text, format, *value);
+                return std::string(text);
+            };
+            const std::optional<double> camera = e.camera_ate ? std::optional<double>(e.camera_ate->rmse_m) : std::nullopt;
             std::snprintf(row, sizeof row, "| %s | %s | %.4f ± %.4f | %s | %.4f ± %.4f | %s | %.4f | %zu / %zu | %s | %s |\n",
                           scenario.filename().c_str(), result.filename().c_str(), all.ours.ape_mean_m, all.ours.ape_std_m,
-                          all.ours.ate_m ? std::to_string(*all.ours.ate_m).substr(0, 6).c_str() : "-", all.floor.ape_mean_m, all.floor.ape_std_m,
-                          all.ratio ? std::to_string(*all.ratio).substr(0, 5).c_str() : "-", e.hit_accuracy, all.unmapped, all.fixation_samples,
-                          e.camera_ate ? std::to_string(e.camera_ate->rmse_m).substr(0, 6).c_str() : "-",
+                          figure(all.ours.ate_m, "%.4f").c_str(), all.floor.ape_mean_m, all.floor.ape_std_m, figure(all.ratio, "%.3f").c_str(),
+                          e.hit_accuracy, all.unmapped, all.fixation_samples, figure(camera, "%.4f").c_str(),
                           paper == paper_figures().end() ? "" : paper->second.c_str());
             text += row;
         }

@@ -65,7 +65,7 @@ void add_process_command(CLI::App& app) {
     command->add_option("--hint-angle", o->hint_angle_deg, "… and within this many degrees")->capture_default_str();
     command->add_option("--hint-candidates", o->hint_candidates, "poses tried by the search")->capture_default_str();
     command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
-    command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels")->capture_default_str();
+    command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels (default: 320 for nid, 960 for features)");
     command->add_option("--localizer", o->localizer,
                         "nid: direct NID tracking, gaze through the ID pass; features: the paper's baseline (ORB + PnP, Embree gaze rays)")
         ->check(CLI::IsMember({"nid", "features"}))

@@ -211,7 +211,9 @@ ProcessSummary run_process(const ProcessOptions& o) {
     };
 
     // Frames → tracked camera poses.
-    const PinholeIntrinsics tracking = tracking_intrinsics(recording.camera, o.tracking_width);
+    const std::uint32_t tracking_width =
+        o.tracking_width > 0 ? o.tracking_width : o.localizer == "features" ? std::min(960u, recording.camera.intrinsics.width) : 320u;
+    const PinholeIntrinsics tracking = tracking_intrinsics(recording.camera, tracking_width);
     LiveFrameUndistorter undistorter(recording.camera, tracking);
     DrawInstance map_instance;
     map_instance.model = map_model;
@@ -545,6 +547,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     out["recording"] = o.recording;
     out["format"] = to_string(recording.format);
     out["localizer"] = o.localizer;
+    out["tracking_width"] = tracking.width;
     out["frames"] = summary.frames;
     out["tracked_frames"] = summary.tracked_frames;
     out["tracking_success_rate"] = summary.frames ? double(summary.tracked_frames) / double(summary.frames) : 0.0;

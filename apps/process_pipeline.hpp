@@ -31,7 +31,12 @@ struct ProcessOptions {
     // Frames are tracked at this width (aspect kept). `a4d bench process`, 1920×1080 walk: 320 px
     // tracks 2.5× faster than 640 (75 vs 255 ms a frame) within 3.0 mm mean / 6.8 mm worst of the
     // truth (640: 1.0 / 2.6 mm) — far inside what 0.5° of gaze noise moves a hit at 2 m (17 mm).
-    std::uint32_t tracking_width = 320;
+    // 0: the localizer's own default — 320 for nid, 960 (or the frame's width, if smaller) for
+    // features: ORB needs pixels. Measured on scripts/table1's 1920×1080 recordings (ratio of
+    // gaze APE to the floor, camera ATE): dynamic-still-1.5 at 320 px 5.6×, 0.44 m; at 960 px
+    // 1.105×, 44 mm; at 1920 px 1.176×, 81 mm; static-walk at 960 px 1.000×, 1.7 mm; at 1920 px
+    // 1.004×, 107 mm (1500 ORB features spread thinner over the larger frame).
+    std::uint32_t tracking_width = 0;
     // "nid": the C* tracker and gaze through the ID pass; "features": the paper's baseline
     // (ORB + PnP against rendered key frames, gaze rays cast with Embree).
     std::string localizer = "nid";

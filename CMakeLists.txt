@@ -13,6 +13,10 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 option(A4D_BUILD_TESTS "Build the GoogleTest suite" ON)
+# `scripts/test --sanitize`: AddressSanitizer and UndefinedBehaviorSanitizer on every target of
+# the project (the Vulkan driver and other system libraries stay as Debian built them). Any UB
+# report aborts the program, so that a test fails on it instead of printing and passing.
+option(A4D_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -35,6 +39,10 @@ find_package(TIFF REQUIRED)
 find_package(apriltag 3 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+if(A4D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(shaders)
 add_subdirectory(engine)

@@ -17,6 +17,9 @@ option(A4D_BUILD_TESTS "Build the GoogleTest suite" ON)
 # the project (the Vulkan driver and other system libraries stay as Debian built them). Any UB
 # report aborts the program, so that a test fails on it instead of printing and passing.
 option(A4D_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# `scripts/fuzz`: the libFuzzer harnesses of tests/fuzz (clang only), every target built with
+# -fsanitize=fuzzer-no-link,address,undefined so that the readers' code is instrumented too.
+option(A4D_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -39,9 +42,15 @@ find_package(TIFF REQUIRED)
 find_package(apriltag 3 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
-if(A4D_SANITIZE)
+if(A4D_SANITIZE OR A4D_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(A4D_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "A4D_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(shaders)
@@ -57,6 +66,9 @@ add_subdirectory(apps)
 if(A4D_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(A4D_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installable package: find_package(attention4d) → attention4d::engine.

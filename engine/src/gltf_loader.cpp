@@ -271,6 +271,26 @@ void read_animations(const tinygltf::Model& model, const std::string& path, Scen
     }
 }
 
+// tinygltf hands an image in a buffer view to its decoder without checking that the view lies
+// inside its buffer: a .glb whose view runs past the buffer made stb read beyond it (found by
+// tests/fuzz/fuzz_gltf_loader). The check, then tinygltf's own decoder.
+bool decode_image_within_its_buffer(tinygltf::Image* image, const int index, std::string* error, std::string* warning, int width, int height,
+                                    const unsigned char* bytes, int size, void* model_being_loaded) {
+    const auto* model = static_cast<const tinygltf::Model*>(model_being_loaded);
+    if (image->bufferView >= 0) {
+        const auto& view = model->bufferViews.at(static_cast<std::size_t>(image->bufferView));  // tinygltf checked the index
+        const auto& buffer = model->buffers.at(static_cast<std::size_t>(view.buffer));
+        if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset) {
+            if (error) {
+                *error += "image " + std::to_string(index) + ": its buffer view (offset " + std::to_string(view.byteOffset) + ", " +
+                          std::to_string(view.byteLength) + " bytes) runs past its buffer (" + std::to_string(buffer.data.size()) + " bytes)\n";
+            }
+            return false;
+        }
+    }
+    return tinygltf::LoadImageData(image, index, error, warning, width, height, bytes, size, nullptr);
+}
+
 }  // namespace
 
 SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
@@ -283,6 +303,7 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
 
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
+    loader.SetImageLoader(decode_image_within_its_buffer, &model);
     std::string error, warning;
     bool ok = false;
     if (got == 4 && std::memcmp(magic, "glTF", 4) == 0) {

@@ -149,7 +149,7 @@ TEST_F(ProcessCommand, TheFeatureBaselineTracksTheSameRecording) {
                                        "/objects.json' --out '" + out + "'",
                                    output);
     ASSERT_EQ(status, 0) << output;
-    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
     const nlohmann::json summary = read_summary(out);
     EXPECT_EQ(summary["localizer"], "features");
     EXPECT_TRUE(summary["accounted"].get<bool>());
@@ -260,7 +260,7 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
     const int status = pclose(pipe);
     ASSERT_EQ(WEXITSTATUS(status), 0) << output;
-    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
 
     // The head: every frame tracked, within a centimetre of the truth.
     const Trajectory trajectory = read_tum(out + "/trajectory.tum");

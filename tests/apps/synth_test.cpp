@@ -30,7 +30,7 @@ std::string synthesize(const std::string& scenario, double seconds, const std::s
     std::snprintf(duration, sizeof duration, "%g", seconds);
     const int status = test::run_a4d("synth --scenario " + scenario + " --duration " + duration + " --size " + size + " " + options + " --out '" + folder + "'", output);
     EXPECT_EQ(status, 0) << output;
-    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
     return folder;
 }
 
@@ -175,7 +175,7 @@ nlohmann::json synth_process_eval(const std::string& scenario, double seconds, c
                                          "/objects.json' --initial-pose \"" + pose + "\" --out '" + out + "' --quiet",
                                      output);
     EXPECT_EQ(status, 0) << output;
-    EXPECT_NE(output.find("[validation] 0 errors"), std::string::npos) << output;
+    EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
     const nlohmann::json summary = read_json_file(out + "/summary.json", "summary");
     EXPECT_TRUE(summary["accounted"].get<bool>());
     EXPECT_EQ(summary["tracked_frames"], summary["frames"]);

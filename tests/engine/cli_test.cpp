@@ -35,7 +35,7 @@ CliRun run_a4d(const std::string& arguments) {
 
 // Every program run with A4D_VALIDATION=1 ends with "[validation] N errors, M warnings".
 void expect_validation_clean(const CliRun& r) {
-    EXPECT_NE(r.output.find("[validation] 0 errors"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("[vulkan validation]"), std::string::npos) << r.output;
 }
 

@@ -181,6 +181,7 @@ TEST(ExternalDevice, NoLeaksReportedWhenTheHostDestroysItsDevice) {
     std::printf("[validation] host messenger: %u errors, %u warnings\n", errors, warnings);
     for (const auto& m : messages) std::printf("[validation] %s\n", m.c_str());
     EXPECT_EQ(errors, 0u) << "objects leaked or misused on the host's device";
+    EXPECT_EQ(warnings, 0u);
 }
 
 TEST(ExternalDevice, MissingFeaturesAreNamed) {

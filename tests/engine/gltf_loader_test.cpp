@@ -1,5 +1,6 @@
 // glTF loading: the real sample models load and render, a written .glb round-trips, and damaged
 // or foreign files end in a SceneLoadError that names the file and the problem.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -123,6 +124,35 @@ TEST(GltfLoader, BufferViewPastItsBufferIsRefused) {
     const std::string folder = test::temporary_folder("gltf_view");
     const std::string path = write_triangle_gltf(folder, "view", [](nlohmann::json& g) { g["bufferViews"][1]["byteOffset"] = 40; });
     expect_load_error(path, "runs past the end of its buffer");
+}
+
+// A .glb whose texture lies in a buffer view running past its buffer: tinygltf would hand the
+// decoder the bytes beyond it (a heap overflow tests/fuzz/fuzz_gltf_loader found); refused with
+// the image and the sizes instead.
+TEST(GltfLoader, AnImageBeyondItsBufferIsRefused) {
+    const std::string folder = test::temporary_folder("gltf_image_view");
+    const std::string path = folder + "/quad.glb";
+    write_glb(make_textured_quad(0.5, 16), path);
+    std::string glb = read_file(path);
+    // GLB: a 12-byte header, then the JSON chunk (length, type, text padded with spaces to 4 bytes).
+    std::uint32_t json_length = 0;
+    std::memcpy(&json_length, &glb[12], 4);
+    nlohmann::json gltf = nlohmann::json::parse(glb.substr(20, json_length));
+    ASSERT_FALSE(gltf["images"].empty());
+    const int view = gltf["images"][0]["bufferView"].get<int>();
+    gltf["buffers"][0]["byteLength"] = gltf["bufferViews"][view].value("byteOffset", 0) + 16;  // the image's first 16 bytes only
+    std::string text = gltf.dump();
+    text.append((4 - text.size() % 4) % 4, ' ');
+    const std::string binary = glb.substr(20 + json_length);
+    const auto text_length = static_cast<std::uint32_t>(text.size());
+    const auto total = static_cast<std::uint32_t>(20 + text.size() + binary.size());
+    std::string edited = glb.substr(0, 8);
+    edited.append(reinterpret_cast<const char*>(&total), 4);
+    edited.append(reinterpret_cast<const char*>(&text_length), 4);
+    edited.append(glb, 16, 4);  // the chunk type "JSON"
+    edited += text + binary;
+    write_file(path, edited);
+    expect_load_error(path, "runs past its buffer");
 }
 
 TEST(GltfLoader, NonGltfFilesAreRefused) {

@@ -39,6 +39,9 @@ void expect_no_validation_errors(const ValidationLog& log) {
     std::printf("[validation] %u errors, %u warnings\n", log.error_count(), log.warning_count());
     for (const auto& message : log.messages()) std::printf("[validation] %s\n", message.c_str());
     EXPECT_EQ(log.error_count(), 0u) << "the Khronos validation layer reported errors (above)";
+    // Warnings too (synchronization hazards and best-practice slips arrive as warnings): the
+    // suite runs clean, and any message is a regression to look at.
+    EXPECT_EQ(log.warning_count(), 0u) << "the Khronos validation layer reported warnings (above)";
 }
 
 std::optional<std::string> data_dir() {

@@ -40,7 +40,7 @@ protected:
     std::unique_ptr<OffscreenRenderer> renderer_;
 };
 
-// Checks a validation log: prints its counts, fails on any error.
+// Checks a validation log: prints its counts, fails on any error or warning.
 void expect_no_validation_errors(const ValidationLog& log);
 
 // The real data folder (A4D_DATA_DIR, else ../shared/data beside the source tree), or nullopt.

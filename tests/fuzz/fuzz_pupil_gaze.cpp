@@ -1,0 +1,16 @@
+// Pupil Cloud gaze.csv (timestamp [ns], gaze x/y [px], worn, fixation and blink ids), with and
+// without the malformed-line handler.
+#include "attention4d/engine/error.hpp"
+#include "attention4d/recordings/gaze_readers.hpp"
+#include "fuzz_input.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string path = a4d::fuzz::write_input("gaze.csv", data, size);
+    std::size_t samples = 0;
+    try {
+        a4d::read_pupil_gaze(path, 1636035061000000000, [&](const a4d::GazeSample&) { ++samples; }, [](const std::string&) {});
+        a4d::read_pupil_gaze(path, 1636035061000000000, [&](const a4d::GazeSample&) { ++samples; });
+    } catch (const a4d::Error&) {
+    }
+    return 0;
+}

@@ -11,7 +11,13 @@ add_subdirectory(recordings)
 add_subdirectory(apps)
 
 # The installed CMake package works for an application outside this tree.
+# A sanitizer build's libraries need the sanitizers' runtimes in the consumer's link too.
+set(consumer_link_flags "")
+if(A4D_SANITIZE)
+  set(consumer_link_flags "-fsanitize=address,undefined")
+endif()
 add_test(NAME InstalledPackage.FindPackageAndRender
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DSCRATCH_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.cmake)
+                 -DSCRATCH_DIR=${PROJECT_BINARY_DIR}/install-test -DCONSUMER_LINK_FLAGS=${consumer_link_flags}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.cmake)
 set_tests_properties(InstalledPackage.FindPackageAndRender PROPERTIES TIMEOUT 600)

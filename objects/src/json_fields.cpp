@@ -51,11 +51,17 @@ void for_each_line(const std::string& path, const std::string& what,
         nlohmann::json j;
         try {
             j = nlohmann::json::parse(text);
-        } catch (const nlohmann::json::parse_error& e) {
+        } catch (const nlohmann::json::exception& e) {
+            // parse_error, and out_of_range for a number too large for a double (found by
+            // tests/fuzz/fuzz_pose_streams).
             throw Error(where + ": not a JSON object (" + e.what() + ")");
         }
         if (!j.is_object()) throw Error(where + ": each line must be a JSON object");
-        line(j, where);
+        try {
+            line(j, where);
+        } catch (const nlohmann::json::exception& e) {
+            throw Error(where + ": " + e.what());  // a key of the wrong type the line's reader did not check
+        }
     }
 }
 

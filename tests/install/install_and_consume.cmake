@@ -1,6 +1,6 @@
 # ctest -P script: installs the built project into a scratch prefix, then configures, builds and
 # runs tests/install/consumer against it with find_package(attention4d).
-# Inputs: BUILD_DIR, SOURCE_DIR, SCRATCH_DIR.
+# Inputs: BUILD_DIR, SOURCE_DIR, SCRATCH_DIR, CONSUMER_LINK_FLAGS (a sanitizer build's runtimes).
 file(REMOVE_RECURSE ${SCRATCH_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${SCRATCH_DIR}/prefix
                 RESULT_VARIABLE result OUTPUT_QUIET)
@@ -9,6 +9,7 @@ if(result)
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${SCRATCH_DIR}/build -G Ninja
                         -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${SCRATCH_DIR}/prefix
+                        "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_LINK_FLAGS}"
                 RESULT_VARIABLE result)
 if(result)
   message(FATAL_ERROR "configuring the consumer against the installed package failed")

@@ -110,6 +110,9 @@ TEST(PoseStreams, WorldAndCameraFrameLinesBecomeWorldTracks) {
     EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,2]})").find(at + "\"pose\": its quaternion has norm 2"), 0u);
     EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,1], "frame": "map"})").find(at + "\"frame\""), 0u);
     EXPECT_EQ(line_error(R"({"t": 1, "object": "a", "pose": [0,0,0,0,0,0,1], "confidence": 3})").find(at + "\"confidence\""), 0u);
+    // A number beyond a double's range (nlohmann's out_of_range, not a parse_error: found by
+    // tests/fuzz/fuzz_pose_streams) is refused like any malformed line.
+    EXPECT_EQ(line_error(R"({"t": 1e99999, "object": "a", "pose": [0,0,0,0,0,0,1]})").find(at + "not a JSON object"), 0u);
 }
 
 TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
@@ -153,6 +156,8 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
     EXPECT_NE(file_error(R"({"name": "a", "model": "cube.glb", "visible": [3, 1], )" + fixed + "}").find("\"visible\""),
               std::string::npos);
     EXPECT_NE(file_error(R"({"name": "a", "model": "cube.glb"})").find("('a'): \"pose\""), std::string::npos);
+    EXPECT_NE(file_error(R"({"name": "a", "model": "cube.glb", "visible": [2E14211, 3], )" + fixed + "}").find("not valid JSON"),
+              std::string::npos);  // found by tests/fuzz/fuzz_objects_file
 }
 
 using ObjectsInTheScene = test::RenderingTest;

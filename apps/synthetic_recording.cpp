@@ -55,14 +55,6 @@ json tum_pose(const Eigen::Isometry3d& pose) {
     return {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
 }
 
-std::string pose_text(const Eigen::Isometry3d& pose) {
-    const Eigen::Quaterniond q(pose.linear());
-    char text[256];
-    std::snprintf(text, sizeof text, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", pose.translation().x(), pose.translation().y(),
-                  pose.translation().z(), q.x(), q.y(), q.z(), q.w());
-    return text;
-}
-
 void write_text(const std::string& path, const std::string& text) {
     std::ofstream out(path);
     out << text;
@@ -302,7 +294,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     }
     writer.finish(o.duration_s);
 
-    summary.initial_pose = pose_text(scenario.head(0));
+    summary.initial_pose = tum_pose_text(scenario.head(0));
     write_text(o.out + "/truth/initial_pose.txt", summary.initial_pose + "\n");
     const auto vector = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
     const json description = {

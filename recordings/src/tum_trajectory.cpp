@@ -60,12 +60,16 @@ void write_tum(const Trajectory& trajectory, const std::string& path) {
     std::FILE* out = std::fopen(path.c_str(), "w");
     if (!out) throw Error(path + ": cannot open the trajectory file for writing");
     std::fprintf(out, "# timestamp tx ty tz qx qy qz qw\n");
-    for (const auto& p : trajectory) {
-        const Eigen::Quaterniond q(p.pose.linear());
-        const Eigen::Vector3d t = p.pose.translation();
-        std::fprintf(out, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.time, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-    }
+    for (const auto& p : trajectory) std::fprintf(out, "%.9f %s\n", p.time, tum_pose_text(p.pose).c_str());
     if (std::fclose(out) != 0) throw Error(path + ": writing the trajectory failed");
+}
+
+std::string tum_pose_text(const Eigen::Isometry3d& pose) {
+    const Eigen::Quaterniond q(pose.linear());
+    const Eigen::Vector3d t = pose.translation();
+    char text[256];
+    std::snprintf(text, sizeof text, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    return text;
 }
 
 }  // namespace a4d

@@ -123,14 +123,7 @@ protected:
 };
 
 // The true first pose as --initial-pose's argument.
-std::string true_start_argument() {
-    const Pose start = truth_at(0.0);
-    const Eigen::Quaterniond q(start.linear());
-    char pose[256];
-    std::snprintf(pose, sizeof pose, "\"%.9f %.9f %.9f %.9f %.9f %.9f %.9f\"", start.translation().x(), start.translation().y(),
-                  start.translation().z(), q.x(), q.y(), q.z(), q.w());
-    return pose;
-}
+std::string true_start_argument() { return "\"" + tum_pose_text(truth_at(0.0)) + "\""; }
 
 nlohmann::json read_summary(const std::string& out) { return read_json_file(out + "/summary.json", "summary"); }
 
@@ -196,12 +189,8 @@ TEST_F(ProcessCommand, ARoughHintIsRefinedByASearch) {
     Pose hint = truth_at(0.0);
     hint.translation() += Eigen::Vector3d(0.07, -0.05, 0.08);
     hint.linear() = hint.linear() * Eigen::AngleAxisd(4.0 * 3.14159265358979323846 / 180, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix();
-    const Eigen::Quaterniond q(hint.linear());
-    char pose[256];
-    std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", hint.translation().x(), hint.translation().y(),
-                  hint.translation().z(), q.x(), q.y(), q.z(), q.w());
     std::string output;
-    const int status = run_process("--recording '" + recording + "' --map demo --initial-pose \"" + std::string(pose) +
+    const int status = run_process("--recording '" + recording + "' --map demo --initial-pose \"" + tum_pose_text(hint) +
                                        "\" --hint-radius 0.15 --hint-angle 5 --tracking-width 320 --no-overlay --out '" + out + "'",
                                    output);
     ASSERT_EQ(status, 0) << output;
@@ -245,21 +234,12 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     const std::string out = test::temporary_folder("process_out");
     test::write_text_file(recording + "/room_aoi.json", R"({"models": [{"model": "map", "default": "room",
         "nodes": {"poster": "poster", "table": "table"}}]})");
-    const Pose start = truth_at(0.0);
-    const Eigen::Quaterniond q(start.linear());
-    char pose[256];
-    std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", start.translation().x(), start.translation().y(),
-                  start.translation().z(), q.x(), q.y(), q.z(), q.w());
-    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process --recording '" + recording + "' --map demo --initial-pose \"" +
-                                pose + "\" --tracking-width 320 --map-aoi '" + recording + "/room_aoi.json' --objects '" + recording +
-                                "/objects.json' --out '" + out + "' 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
     std::string output;
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-    const int status = pclose(pipe);
-    ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+    const int status = run_process("--recording '" + recording + "' --map demo --initial-pose " + true_start_argument() +
+                                       " --tracking-width 320 --map-aoi '" + recording + "/room_aoi.json' --objects '" + recording +
+                                       "/objects.json' --out '" + out + "'",
+                                   output);
+    ASSERT_EQ(status, 0) << output;
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
 
     // The head: every frame tracked, within a centimetre of the truth.
@@ -362,6 +342,7 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     FILE* ffprobe = popen(probe.c_str(), "r");
     ASSERT_NE(ffprobe, nullptr);
     std::string probed;
+    char buffer[4096];
     while (std::fgets(buffer, sizeof buffer, ffprobe)) probed += buffer;
     ASSERT_EQ(WEXITSTATUS(pclose(ffprobe)), 0) << "ffprobe (scripts/setup installs ffmpeg): " << probed;
     const nlohmann::json streams = nlohmann::json::parse(probed)["streams"];

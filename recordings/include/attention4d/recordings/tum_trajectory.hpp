@@ -27,4 +27,8 @@ Trajectory read_tum(const std::string& path);
 // Throws a4d::Error naming the file when it cannot be written.
 void write_tum(const Trajectory& trajectory, const std::string& path);
 
+// A pose as a TUM line writes it, "tx ty tz qx qy qz qw" (nanometre digits; also what
+// `a4d process --initial-pose` reads).
+std::string tum_pose_text(const Eigen::Isometry3d& pose);
+
 }  // namespace a4d

@@ -1,51 +1,14 @@
 #include <cstdio>
-#include <filesystem>
 #include <memory>
-#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
-#include "attention4d/engine/gltf_loader.hpp"
-#include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/trajectory_error.hpp"
 #include "commands.hpp"
 #include "synth_evaluation.hpp"
-#include "top_view_plot.hpp"
-
-namespace fs = std::filesystem;
 
 namespace a4d::app {
-
-namespace {
-
-// The top view of a result against a4d synth's truth: the map, the true and estimated camera
-// paths, the objects' true paths and the mapped gaze points.
-void plot_result(const std::string& result, const std::string& truth_argument, const std::string& png) {
-    const fs::path recording = fs::exists(fs::path(truth_argument) / "truth") ? fs::path(truth_argument) : fs::path(truth_argument).parent_path();
-    const auto positions = [](const Trajectory& trajectory) {
-        std::vector<Eigen::Vector3d> points;
-        for (const StampedPose& p : trajectory) points.push_back(p.pose.translation());
-        return points;
-    };
-    std::vector<PlotPath> paths;
-    std::vector<Eigen::Vector3d> gaze;
-    CsvRows csv(result + "/gaze_hits.csv");
-    const std::size_t status = csv.column("status"), x = csv.column("world_x_m");
-    std::vector<std::string> f;
-    while (csv.next(f))
-        if (f[status] == "hit") gaze.emplace_back(csv.number(f, x), csv.number(f, x + 1), csv.number(f, x + 2));
-    paths.push_back({gaze, {60, 200, 255}, "gaze points (mapped)", true});
-    for (const auto& [file, label, colour] : {std::tuple{"board.tum", "board (true)", Eigen::Vector3i(255, 140, 40)},
-                                              std::tuple{"person.tum", "person (true)", Eigen::Vector3i(200, 90, 230)}}) {
-        if (fs::exists(recording / "truth" / file)) paths.push_back({positions(read_tum((recording / "truth" / file).string())), colour, label});
-    }
-    paths.push_back({positions(read_tum((recording / "truth" / "camera.tum").string())), {80, 220, 80}, "camera (true)"});
-    if (fs::exists(result + "/trajectory.tum")) paths.push_back({positions(read_tum(result + "/trajectory.tum")), {60, 60, 255}, "camera (tracked)"});
-    write_top_view_plot(load_gltf((recording / "map.glb").string()), paths, png);
-}
-
-}  // namespace
 
 // `a4d eval --result OUT --truth DIR`: a4d process's outputs against a4d synth's truth (gaze APE
 // and ATE per object, the floor and our ratio to it, hit accuracy, camera ATE and RPE).
@@ -77,7 +40,7 @@ void add_eval_command(CLI::App& app) {
         if (o->truth.empty()) throw Error("a4d eval: --truth is required with --result and --trajectory");
         if (!o->result.empty()) {
             const SynthEvaluation e = evaluate_synthetic_result(o->result, o->truth);
-            if (!o->plot.empty()) plot_result(o->result, o->truth, o->plot);
+            if (!o->plot.empty()) write_evaluation_plot(o->result, o->truth, o->plot);
             std::printf("%s", o->json ? (to_json(e).dump(2) + "\n").c_str() : evaluation_table(e).c_str());
             return;
         }

@@ -5,12 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/json_file.hpp"
+#include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
+#include "synth_scenarios.hpp"
+#include "top_view_plot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -75,6 +79,18 @@ std::vector<ResultRow> read_gaze_hits(const std::string& path) {
     return rows;
 }
 
+// `a4d eval --truth`'s argument, the recording a4d synth wrote or its truth/ folder, as both.
+struct SynthFolders {
+    fs::path recording, truth;
+};
+SynthFolders synth_folders(const std::string& argument) {
+    const fs::path given(argument);
+    const SynthFolders folders = fs::exists(given / "truth" / "gaze.csv") ? SynthFolders{given, given / "truth"} : SynthFolders{given.parent_path(), given};
+    if (!fs::exists(folders.truth / "gaze.csv"))
+        throw Error(argument + ": not a recording a4d synth wrote (no truth/gaze.csv there or gaze.csv in it)");
+    return folders;
+}
+
 GazePointError point_error(const std::vector<Eigen::Vector3d>& estimate, const std::vector<Eigen::Vector3d>& truth) {
     GazePointError e;
     e.samples = estimate.size();
@@ -94,9 +110,7 @@ GazePointError point_error(const std::vector<Eigen::Vector3d>& estimate, const s
 }  // namespace
 
 SynthEvaluation evaluate_synthetic_result(const std::string& result, const std::string& truth_argument) {
-    const std::string truth = fs::exists(fs::path(truth_argument) / "truth" / "gaze.csv") ? (fs::path(truth_argument) / "truth").string() : truth_argument;
-    if (!fs::exists(fs::path(truth) / "gaze.csv"))
-        throw Error(truth_argument + ": not a recording a4d synth wrote (no truth/gaze.csv there or gaze.csv in it)");
+    const std::string truth = synth_folders(truth_argument).truth.string();
     SynthEvaluation e;
     const std::string description = truth + "/synth.json";
     if (fs::exists(description)) e.scenario = read_json_file(description, "a4d synth's description").value("scenario", "");
@@ -245,9 +259,9 @@ std::string table_one_markdown(const std::string& folder) {
     for (const auto& entry : fs::directory_iterator(folder))
         if (fs::exists(entry.path() / "recording" / "truth" / "gaze.csv")) scenarios.push_back(entry.path());
     if (scenarios.empty()) throw Error(folder + ": no SCENARIO/recording/truth/gaze.csv in it (scripts/table1's output)");
-    // The paper's order, then any other scenario by name.
+    // a4d synth's order (the paper's first), then any other folder by name.
     const auto rank = [](const fs::path& p) {
-        const std::vector<std::string> order{"static-walk", "dynamic-still-1.0", "dynamic-still-1.5", "dynamic-still-2.0", "dynamic-still-2.5", "dynamic-follow"};
+        const std::vector<std::string>& order = synth_scenario_names();
         const auto found = std::find(order.begin(), order.end(), p.filename().string());
         return std::make_pair(static_cast<std::size_t>(found - order.begin()), p.filename().string());
     };
@@ -280,6 +294,26 @@ std::string table_one_markdown(const std::string& folder) {
         }
     }
     return text;
+}
+
+void write_evaluation_plot(const std::string& result, const std::string& truth_argument, const std::string& png) {
+    const SynthFolders folders = synth_folders(truth_argument);
+    const auto positions = [](const Trajectory& trajectory) {
+        std::vector<Eigen::Vector3d> points;
+        for (const StampedPose& p : trajectory) points.push_back(p.pose.translation());
+        return points;
+    };
+    std::vector<Eigen::Vector3d> gaze;
+    for (const ResultRow& row : read_gaze_hits(result + "/gaze_hits.csv"))
+        if (row.mapped.hit) gaze.push_back(row.mapped.point);
+    std::vector<PlotPath> paths{{gaze, {60, 200, 255}, "gaze points (mapped)", true}};
+    for (const auto& [file, label, colour] : {std::tuple{"board.tum", "board (true)", Eigen::Vector3i(255, 140, 40)},
+                                              std::tuple{"person.tum", "person (true)", Eigen::Vector3i(200, 90, 230)}}) {
+        if (fs::exists(folders.truth / file)) paths.push_back({positions(read_tum((folders.truth / file).string())), colour, label});
+    }
+    paths.push_back({positions(read_tum((folders.truth / "camera.tum").string())), {80, 220, 80}, "camera (true)"});
+    if (fs::exists(result + "/trajectory.tum")) paths.push_back({positions(read_tum(result + "/trajectory.tum")), {60, 60, 255}, "camera (tracked)"});
+    write_top_view_plot(load_gltf((folders.recording / "map.glb").string()), paths, png);
 }
 
 }  // namespace a4d::app

@@ -55,6 +55,10 @@ SynthEvaluation evaluate_synthetic_result(const std::string& result, const std::
 nlohmann::json to_json(const SynthEvaluation& evaluation);
 std::string evaluation_table(const SynthEvaluation& evaluation);
 
+// `a4d eval --plot`: the top view (top_view_plot.hpp) of a result against the truth — the map,
+// the true and tracked camera paths, the objects' true paths, the mapped gaze points.
+void write_evaluation_plot(const std::string& result, const std::string& truth, const std::string& png);
+
 // scripts/table1's table: every FOLDER/SCENARIO/LOCALIZER result (a folder with gaze_hits.csv)
 // against FOLDER/SCENARIO/recording, one Markdown row each, beside the paper's figures.
 std::string table_one_markdown(const std::string& folder);

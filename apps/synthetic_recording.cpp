@@ -55,6 +55,14 @@ json tum_pose(const Eigen::Isometry3d& pose) {
     return {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
 }
 
+// An object's path at the pose streams' rate, over the recording and half a second beyond (so
+// that interpolation never runs out at its end).
+Trajectory sampled_path(const std::function<Pose(double)>& path, double duration) {
+    Trajectory samples;
+    for (std::uint64_t i = 0; i / kPoseRate <= duration + 0.5; ++i) samples.push_back({i / kPoseRate, path(i / kPoseRate)});
+    return samples;
+}
+
 void write_text(const std::string& path, const std::string& text) {
     std::ofstream out(path);
     out << text;
@@ -63,18 +71,16 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 // The person's body as a joint stream (what a body estimator would give a4d process): the root
-// on the scenario's path, every joint the model's first clip turns, at the clip's time (looped).
-void write_person_joints(const SceneData& model, const SynthScenario& scenario, double duration, const std::string& path) {
+// where `root` has it, every joint the model's first clip turns, at the clip's time (looped).
+void write_person_joints(const SceneData& model, const Trajectory& root, const std::string& path) {
     if (model.skins.empty() || model.animations.empty()) throw Error("a4d synth: the person model needs a skin and an animation clip");
     std::vector<int> turned;
     for (const AnimationChannel& c : model.animations[0].channels)
         if (c.path == AnimationChannel::Path::rotation && c.node >= 0) turned.push_back(c.node);
     const double clip = std::max(model.animations[0].duration, 1e-3);
     std::ofstream out(path);
-    for (std::uint64_t i = 0;; ++i) {
-        const double t = i / kPoseRate;
-        if (t > duration + 0.5) break;
-        const std::vector<Eigen::Matrix4d> locals = animated_locals(model, 0, std::fmod(t, clip));
+    for (const StampedPose& at : root) {
+        const std::vector<Eigen::Matrix4d> locals = animated_locals(model, 0, std::fmod(at.time, clip));
         json joints = json::object();
         for (int node : turned) {
             Eigen::Matrix3d r = locals[static_cast<std::size_t>(node)].topLeftCorner<3, 3>();
@@ -82,24 +88,18 @@ void write_person_joints(const SceneData& model, const SynthScenario& scenario, 
             const Eigen::Quaterniond q(r);
             joints[model.nodes[static_cast<std::size_t>(node)].name] = {q.x(), q.y(), q.z(), q.w()};
         }
-        out << json{{"t", t}, {"object", "person"}, {"root", tum_pose(scenario.person_root(t))}, {"joints", joints}}.dump() << '\n';
+        out << json{{"t", at.time}, {"object", "person"}, {"root", tum_pose(at.pose)}, {"joints", joints}}.dump() << '\n';
     }
     out.close();
     if (!out) throw Error(path + ": could not write");
 }
 
-struct WorldFiles {
-    bool carried_board = false, person = false;
-    double tag_size = 0;
-};
-
 // map.glb (the room, with the board on its stand where the scenario has it), board.glb, the
-// objects for a4d process and for the truth, and the objects' pose streams.
-WorldFiles write_world(const SynthScenario& scenario, const SynthOptions& o) {
-    WorldFiles files;
+// objects for a4d process and for the truth, and the objects' pose streams. Returns the board's
+// tag size.
+double write_world(const SynthScenario& scenario, const SynthOptions& o) {
     const TagFamily family("tag36h11");
     const TagBoardModel board = make_tag_board_model(family, 0.24);
-    files.tag_size = board.layout.tag_size;
     const SceneData room = make_demo_room();
     if (scenario.board == SynthBoard::in_map) {
         write_glb(merge_scenes({{&room, Eigen::Isometry3d::Identity(), ""}, {board.model.get(), scenario.board_pose(0), "board"}}), o.out + "/map.glb");
@@ -108,7 +108,6 @@ WorldFiles write_world(const SynthScenario& scenario, const SynthOptions& o) {
     }
     json process_objects = json::array(), truth_objects = json::array();
     if (scenario.board == SynthBoard::carried) {
-        files.carried_board = true;
         write_glb(*board.model, o.out + "/board.glb");
         json tags = json::array();
         for (const auto& [id, pose] : board.layout.board_from_tag) tags.push_back({{"id", id}, {"object_from_tag", tum_pose(pose)}});
@@ -116,37 +115,29 @@ WorldFiles write_world(const SynthScenario& scenario, const SynthOptions& o) {
                                    {"pose", {{"source", "apriltag"}, {"family", family.name()}, {"tag_size", board.layout.tag_size}, {"tags", tags}}}});
         truth_objects.push_back({{"name", "board"}, {"model", "../board.glb"}, {"category", "object"},
                                  {"pose", {{"source", "stream"}, {"file", "board_poses.jsonl"}, {"max_gap_s", 0.05}}}});
+        const Trajectory track = sampled_path(scenario.board_pose, o.duration_s);
         std::ofstream stream(o.out + "/truth/board_poses.jsonl");
-        Trajectory track;
-        for (std::uint64_t i = 0;; ++i) {
-            const double t = i / kPoseRate;
-            if (t > o.duration_s + 0.5) break;
-            const Pose pose = scenario.board_pose(t);
-            stream << json{{"t", t}, {"object", "board"}, {"pose", tum_pose(pose)}}.dump() << '\n';
-            track.push_back({t, pose});
-        }
+        for (const StampedPose& at : track) stream << json{{"t", at.time}, {"object", "board"}, {"pose", tum_pose(at.pose)}}.dump() << '\n';
         stream.close();
         if (!stream) throw Error(o.out + "/truth/board_poses.jsonl: could not write");
         write_tum(track, o.out + "/truth/board.tum");
     }
     if (!o.person_model.empty()) {
-        files.person = true;
         // The project's own figure goes into the recording; a user's model is referred to where it is.
         const bool built_in = o.person_model == kBuiltInFigure;
         if (built_in) write_glb(make_walking_figure(), o.out + "/person.glb");
         const std::string model_path = built_in ? o.out + "/person.glb" : fs::absolute(o.person_model).string();
-        write_person_joints(load_gltf(model_path), scenario, o.duration_s, o.out + "/person_joints.jsonl");
+        const Trajectory root = sampled_path(scenario.person_root, o.duration_s);
+        write_person_joints(load_gltf(model_path), root, o.out + "/person_joints.jsonl");
         process_objects.push_back({{"name", "person"}, {"model", built_in ? "person.glb" : model_path}, {"category", "human"},
                                    {"pose", {{"source", "joints"}, {"file", "person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
         truth_objects.push_back({{"name", "person"}, {"model", built_in ? "../person.glb" : model_path}, {"category", "human"},
                                  {"pose", {{"source", "joints"}, {"file", "../person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
-        Trajectory track;
-        for (std::uint64_t i = 0; i / kPoseRate <= o.duration_s + 0.5; ++i) track.push_back({i / kPoseRate, scenario.person_root(i / kPoseRate)});
-        write_tum(track, o.out + "/truth/person.tum");
+        write_tum(root, o.out + "/truth/person.tum");
     }
     write_text(o.out + "/objects.json", json{{"objects", process_objects}}.dump(2) + "\n");
     write_text(o.out + "/truth/objects.json", json{{"objects", truth_objects}}.dump(2) + "\n");
-    return files;
+    return board.layout.tag_size;
 }
 
 }  // namespace
@@ -178,7 +169,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     const CalibratedCamera camera = synth_scene_camera(o.width, o.height);
     const Eigen::Isometry3d camera_from_glasses = synth_camera_from_glasses();
     TobiiRecordingWriter writer(o.out, camera, camera_from_glasses);
-    const WorldFiles world = write_world(scenario, o);
+    const double tag_size = write_world(scenario, o);
 
     // The world as it really is: the map as written, the objects as they really moved.
     auto context = Context::create();
@@ -300,8 +291,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     const json description = {
         {"scenario", scenario.name}, {"seed", o.seed}, {"duration_s", o.duration_s}, {"width", o.width}, {"height", o.height},
         {"fps", o.fps}, {"gaze_hz", o.gaze_hz}, {"imu_hz", o.imu_hz}, {"gaze_noise_deg", o.gaze_noise_deg},
-        {"gaze_bias_deg", o.gaze_bias_deg}, {"motion_blur_ms", o.motion_blur_ms}, {"board", world.carried_board ? "carried" : scenario.board == SynthBoard::in_map ? "in_map" : "none"},
-        {"board_size_m", 0.24}, {"tag_size_m", world.tag_size}, {"person_model", o.person_model.empty() ? json(nullptr) : o.person_model == kBuiltInFigure ? json(kBuiltInFigure) : json(fs::absolute(o.person_model).string())},
+        {"gaze_bias_deg", o.gaze_bias_deg}, {"motion_blur_ms", o.motion_blur_ms}, {"board", scenario.board == SynthBoard::carried ? "carried" : scenario.board == SynthBoard::in_map ? "in_map" : "none"},
+        {"board_size_m", 0.24}, {"tag_size_m", tag_size}, {"person_model", o.person_model.empty() ? json(nullptr) : o.person_model == kBuiltInFigure ? json(kBuiltInFigure) : json(fs::absolute(o.person_model).string())},
         {"gravity_world", vector(kGravity)}, {"imu_frame", "glasses"},
         {"imu", {{"accel_bias", vector(imu.accel_bias)}, {"gyro_bias", vector(imu.gyro_bias)}, {"accel_noise", imu.accel_noise}, {"gyro_noise", imu.gyro_noise}}},
         {"frames", summary.frames}, {"gaze_samples", summary.gaze_samples}, {"imu_samples", summary.imu_samples}};

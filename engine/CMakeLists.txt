@@ -7,10 +7,12 @@ a4d_module(engine
     src/command_runner.cpp
     src/compute_pipeline.cpp
     src/context.cpp
+    src/decimal_text.cpp
     src/depth_to_z.cpp
     src/descriptors.cpp
     src/device_report.cpp
     src/error.cpp
+    src/fault_injection.cpp
     src/gltf_loader.cpp
     src/gltf_writer.cpp
     src/gpu_profiler.cpp
@@ -27,6 +29,7 @@ a4d_module(engine
     src/png_encoder.cpp
     src/procedural_figure.cpp
     src/procedural_scenes.cpp
+    src/row_file.cpp
     src/scene_data.cpp
     src/scene_merge.cpp
     src/shader_module.cpp

@@ -10,6 +10,7 @@
 #include <vulkan/vulkan.h>
 
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/fault_injection.hpp"
 #include "attention4d/engine/memory_allocator.hpp"
 
 namespace a4d {
@@ -389,6 +390,11 @@ void Context::finish_setup(const ContextOptions& /*options*/) {
 
 void Context::submit(const VkSubmitInfo2& submit, VkFence fence) {
     std::lock_guard lock(queue_mutex_);
+    // Injected: nothing is submitted, so the caller's fence is never signalled — callers throw
+    // before waiting on it, as they must after a real device loss.
+    if (fault_injection::fail_now(fault_injection::Site::queue_submit)) {
+        throw VulkanError(VK_ERROR_DEVICE_LOST, std::string("vkQueueSubmit2") + fault_injection::kInjectedNote);
+    }
     vk_check(vk_.vkQueueSubmit2(queue_, 1, &submit, fence), "vkQueueSubmit2");
 }
 

@@ -4,6 +4,7 @@
 
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/fault_injection.hpp"
 
 namespace a4d {
 
@@ -64,8 +65,11 @@ VkDeviceMemory MemoryAllocator::allocate_memory(VkDeviceSize size, std::uint32_t
     info.allocationSize = size;
     info.memoryTypeIndex = memory_type;
     VkDeviceMemory memory = VK_NULL_HANDLE;
-    vk_check(context_.vk().vkAllocateMemory(context_.device(), &info, nullptr, &memory),
-             ("vkAllocateMemory (" + std::to_string(size) + " bytes)").c_str());
+    const std::string what = "vkAllocateMemory (" + std::to_string(size) + " bytes)";
+    if (fault_injection::fail_now(fault_injection::Site::device_allocation)) {
+        throw VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY, what + fault_injection::kInjectedNote);
+    }
+    vk_check(context_.vk().vkAllocateMemory(context_.device(), &info, nullptr, &memory), what.c_str());
     *mapped = nullptr;
     if (is_host_visible(memory_type)) {
         const VkResult result = context_.vk().vkMapMemory(context_.device(), memory, 0, VK_WHOLE_SIZE, 0, mapped);

@@ -6,14 +6,15 @@
 //   object_id, object, category, aoi  what was hit (empty unless hit)
 //   part, primitive, source_triangle, texel   the triangle (model numbering, glTF file order) and ID texel
 //   world_x_m … world_z_m, model_x_m … model_z_m, distance_m   the exact hit point
-// Rows are whole lines written and flushed in order, so a run that stops leaves a valid file.
+// Rows are whole lines written in order (a RowFile), so a run that stops — an error, a signal, a
+// full disk — leaves a valid table.
 #pragma once
 
 #include <cstdint>
-#include <fstream>
 #include <functional>
 #include <string>
 
+#include "attention4d/engine/row_file.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 
 namespace a4d {
@@ -26,16 +27,16 @@ public:
     // Throws a4d::Error naming the file when it cannot be created.
     GazeHitsWriter(const std::string& path, Namer object_name = {}, Namer category_name = {});
 
-    // One row. Throws a4d::Error naming the file when the disk refuses the write.
+    // One row. Throws a4d::Error naming the file when the disk refuses it (rows are written in
+    // chunks: the error may come a few rows later, or at flush()).
     void write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source);
     void flush();
 
     std::uint64_t rows() const { return rows_; }
-    const std::string& path() const { return path_; }
+    const std::string& path() const { return out_.path(); }
 
 private:
-    std::string path_;
-    std::ofstream out_;
+    RowFile out_;
     Namer object_name_, category_name_;
     std::uint64_t rows_ = 0;
 };

@@ -9,6 +9,7 @@ add_library(a4d_pipeline STATIC
   synth_gaze_script.cpp
   synth_scenarios.cpp
   top_view_plot.cpp
+  tracking_log.cpp
 )
 target_include_directories(a4d_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(a4d_pipeline PUBLIC nlohmann_json::nlohmann_json attention4d::engine attention4d::gaze attention4d::objects attention4d::recordings attention4d::localization

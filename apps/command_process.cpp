@@ -77,6 +77,8 @@ void add_process_command(CLI::App& app) {
     command->add_option("--gravity", *gravity, "gravity in the map's frame, \"x y z\" m/s² (glTF maps are y-up)")->capture_default_str();
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
+    command->add_flag("--resume", o->resume,
+                      "continue the run in --out that stopped (an error, Ctrl-C, a kill): frames in its tracking.csv are kept, the rest tracked");
     command->callback([command, o, pose, gravity, config] {
         if (!config->empty()) apply_config(*command, *config);
         for (const auto& [name, value] : {std::pair<const char*, const std::string*>{"--recording", &o->recording}, {"--map", &o->map},

@@ -6,7 +6,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
+#include <algorithm>
 #include <limits>
 #include <map>
 #include <memory>
@@ -19,6 +19,8 @@
 #include "attention4d/engine/chrome_trace.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/fault_injection.hpp"
+#include "attention4d/engine/json_file.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/scene_merge.hpp"
@@ -40,6 +42,7 @@
 #include "attention4d/recordings/recording_folder.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "overlay_video.hpp"
+#include "tracking_log.hpp"
 #include "scene_loading.hpp"
 
 namespace fs = std::filesystem;
@@ -176,17 +179,154 @@ void progress(const ProcessOptions& o, const char* stage, std::uint64_t done, st
 
 }  // namespace
 
-ProcessSummary run_process(const ProcessOptions& o) {
-    if (o.initial_pose && !o.initial_pose->matrix().allFinite()) throw Error("--initial-pose is not a finite pose");
-    const auto wall_start = std::chrono::steady_clock::now();
+namespace {
+
+// Where a run is: the stage, the frames done, whether the gaze rows are all written.
+struct RunProgress {
+    std::string stage = "start-up";
+    std::uint64_t frames_done = 0;
+    bool gaze_done = false;
+};
+
+// The options a run's frames depend on: --resume continues only a run made with the same ones.
+// (The rest — AOIs, foveal sigma, I-VT, clock offset, overlay — shape only the later stages,
+// which a resumed run does again whole, so they may change.)
+const char* const kFrameSettings[] = {"recording", "map", "objects", "localizer", "tracking_width", "use_imu", "initial_pose",
+                                      "hint_radius_m", "hint_angle_deg", "hint_candidates", "gravity"};
+
+nlohmann::json run_settings(const ProcessOptions& o) {
+    nlohmann::json settings;
+    settings["recording"] = o.recording;
+    settings["map"] = o.map;
+    settings["objects"] = o.objects;
+    settings["localizer"] = o.localizer;
+    settings["tracking_width"] = o.tracking_width;  // as given (0: the localizer's default)
+    settings["use_imu"] = o.use_imu;
+    settings["initial_pose"] = o.initial_pose ? nlohmann::json(tum_pose_text(*o.initial_pose)) : nlohmann::json();
+    settings["hint_radius_m"] = o.hint_radius_m;
+    settings["hint_angle_deg"] = o.hint_angle_deg;
+    settings["hint_candidates"] = o.hint_candidates;
+    settings["gravity"] = {o.gravity_world.x(), o.gravity_world.y(), o.gravity_world.z()};
+    settings["map_aoi"] = o.map_aoi;
+    settings["clock_offset_s"] = o.clock_offset_s;
+    settings["foveal_sigma_deg"] = o.foveal_sigma_deg;
+    settings["ivt_threshold_deg_s"] = o.ivt_threshold_deg_s;
+    return settings;
+}
+
+// --resume: the run in `out` (its summary.json, when there is one) had the same frame settings.
+void check_resumable(const std::string& out, const nlohmann::json& settings) {
+    const std::string path = out + "/summary.json";
+    if (!fs::exists(path)) return;  // killed before it wrote one: tracking.csv's own checks remain
+    const nlohmann::json before = read_json_file(path, "summary of the run to resume");
+    if (!before.is_object() || !before.contains("settings")) {
+        throw Error(path + ": says nothing of the run's settings (an older version's?): rerun without --resume");
+    }
+    for (const char* key : kFrameSettings) {
+        const nlohmann::json was = before["settings"].value(key, nlohmann::json());
+        if (was != settings[key]) {
+            throw Error(path + ": the run there had " + key + " = " + was.dump() + ", this one " + settings[key].dump() +
+                        ": --resume continues a run with the same frame settings (or rerun without --resume)");
+        }
+    }
+}
+
+// The outputs of an earlier run in `out` go first, so that whatever is there when a run stops is
+// this run's; tracking.csv stays when the run resumes from it.
+void clear_outputs(const std::string& out, bool keep_tracking) {
+    for (const char* name : {"gaze_hits.csv", "fixations.csv", "aoi_metrics.csv", "trajectory.tum", "trajectory_imu.tum", "overlay.mp4",
+                             "profile.json", "attention"}) {
+        fs::remove_all(out + "/" + name);
+    }
+    if (!keep_tracking) fs::remove(out + "/tracking.csv");
+}
+
+// summary.json written whole or not at all (a temporary file renamed over it).
+void write_summary_file(const std::string& out, const nlohmann::json& summary) {
+    const std::string path = out + "/summary.json", temporary = path + ".partial";
+    {
+        std::ofstream file(temporary);
+        file << summary.dump(2) << '\n';
+        file.flush();
+        if (!file) {
+            fs::remove(temporary);
+            throw Error(path + ": could not write (disk full?)");
+        }
+    }
+    std::error_code error;
+    fs::rename(temporary, path, error);
+    if (error) throw Error(path + ": could not write (" + error.message() + ")");
+}
+
+// The rows of a table on disk (lines after the header); 0 when it is not there.
+std::uint64_t rows_on_disk(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::uint64_t lines = 0;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) lines += std::count(buffer, buffer + in.gcount(), '\n');
+    return lines > 0 ? lines - 1 : 0;
+}
+
+// The summary of a run that an error stopped: what it says, the stage and frame it stopped in,
+// what the tables hold (whole rows only), and how to go on. Best effort: the disk may be what failed.
+void write_failure_summary(const ProcessOptions& o, const nlohmann::json& settings, const std::string& message, const RunProgress& at,
+                           const ProcessSummary& summary, double last_frame_time, const std::vector<std::string>& notes) {
+    const std::uint64_t frames_done = rows_on_disk(o.out + "/tracking.csv");
+    const std::uint64_t rows = rows_on_disk(o.out + "/gaze_hits.csv");
+    nlohmann::json out;
+    out["state"] = "failed";
+    out["interrupted"] = true;
+    out["error"] = message;
+    out["stopped_in"] = at.stage;
+    if (at.stage == "frames") {
+        out["stopped_at_frame"] = at.frames_done;
+        out["stopped_at_s"] = last_frame_time;
+    }
+    out["frames"] = frames_done;  // whole rows of tracking.csv: what --resume keeps
+    out["tracked_frames"] = summary.tracked_frames;
+    out["gaze_samples"] = summary.gaze_samples;  // read so far
+    out["gaze_rows"] = rows;                     // whole rows of gaze_hits.csv
+    out["accounted"] = at.gaze_done && rows == summary.gaze_samples;
+    out["resume"] = "a4d process with the same options and --resume: " +
+                    (frames_done > 0 ? "frames 0-" + std::to_string(frames_done - 1) + " of tracking.csv are kept, the rest tracked"
+                                     : std::string("no frame was done: all are tracked")) +
+                    ", the gaze mapped again whole";
+    out["warnings"] = notes;
+    out["settings"] = settings;
+    try {
+        write_summary_file(o.out, out);
+    } catch (const Error& e) {
+        std::fprintf(stderr, "a4d: %s\n", e.what());
+    }
+    if (!o.quiet) {
+        std::fprintf(stderr, "a4d: stopped in %s after %llu frames; %s/summary.json says where; --resume continues from there\n",
+                     at.stage.c_str(), static_cast<unsigned long long>(frames_done), o.out.c_str());
+    }
+}
+
+// What a run has done so far, shared by the stages and by the summary of a run that fails.
+struct RunState {
+    std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
+    nlohmann::json settings;
+    ChromeTrace trace;
+    ProcessSummary summary;
+    RunProgress at;
+    std::vector<std::string> notes;
+    double last_frame_time = 0;
+};
+
+ProcessSummary process(const ProcessOptions& o, RunState& run) {
+    const auto wall_start = run.wall_start;
     auto seconds_since = [](std::chrono::steady_clock::time_point t) {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
     auto stopped = [&] { return o.stop && o.stop->load(); };
-    ChromeTrace trace;
-    ProcessSummary summary;
-    fs::create_directories(o.out);
-
+    ChromeTrace& trace = run.trace;
+    ProcessSummary& summary = run.summary;
+    RunProgress& progress_at = run.at;
+    std::vector<std::string>& notes = run.notes;
+    double& last_frame_time = run.last_frame_time;
+    const nlohmann::json& settings = run.settings;
     const RecordingFolder recording = open_recording(o.recording);
     if (recording.video_file.empty()) throw Error(o.recording + ": no scene video: nothing to track the head with");
 
@@ -225,7 +365,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     Trajectory tracked;
     // The IMU (Tobii: imudata.gz, in the glasses frame, which recording.g3 places the camera in).
     std::vector<ImuSample> imu;
-    std::vector<std::string> notes = recording.warnings;
+    notes.insert(notes.end(), recording.warnings.begin(), recording.warnings.end());
     if (o.use_imu && !recording.imu_file.empty()) {
         TraceScope span(&trace, "read imu");
         if (recording.format == RecordingFormat::tobii_g3) {
@@ -245,10 +385,15 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::size_t next_imu = 0;
     Trajectory imu_trajectory;  // the filter's camera poses at IMU rate
     std::size_t imu_sampled = 0;  // IMU samples whose pose is in imu_trajectory (or was not to be had)
-    std::ofstream tracking_csv(o.out + "/tracking.csv");
-    if (!tracking_csv) throw Error(o.out + "/tracking.csv: cannot create");
-    tracking_csv << std::setprecision(10);
-    tracking_csv << "frame,time_s,status,recovered,new_key_frame,final_nid,overlap,iterations,evaluations\n";
+    // tracking.csv: fresh, or (--resume) the frames a run before finished, replayed below.
+    std::vector<TrackingRow> done_frames;
+    std::optional<TrackingLog> tracking_log;
+    if (o.resume && fs::exists(o.out + "/tracking.csv")) {
+        tracking_log.emplace(TrackingLog::resume(o.out + "/tracking.csv", done_frames));
+        if (!o.quiet) std::printf("resuming: %zu frames done before are replayed, not tracked again\n", done_frames.size());
+    } else {
+        tracking_log.emplace(o.out + "/tracking.csv");
+    }
     // The first pose: the given one, or the first frame in which anchor tags (fixed objects with
     // tags) are seen; frames before that are lost.
     if (!o.initial_pose && !scene.has_anchors()) {
@@ -260,13 +405,19 @@ ProcessSummary run_process(const ProcessOptions& o) {
     bool tag_tracked = false;
     for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == ObjectPoseSource::apriltag;
     stage_span.reset();
-    double last_frame_time = 0;
+    progress_at.stage = "frames";
     cv::Mat frame;
+    std::uint64_t undecodable = 0;
+    std::optional<Pose> logged_key_frame;  // the key frame pose tracking.csv last has
     const auto frames_start = std::chrono::steady_clock::now();
     while (!stopped()) {
+        // grab() false: the stream's end; a frame grabbed but not decoded is one bad frame, its
+        // row says so and the run goes on (its gaze gets a pose from the frames around it).
+        bool decoded = false;
         {
             TraceScope decode(&trace, "decode");
-            if (!video.read(frame)) break;
+            if (!video.grab()) break;
+            decoded = video.retrieve(frame) && !frame.empty() && !fault_injection::fail_now(fault_injection::Site::video_frame);
         }
         TraceScope span(&trace, "frame");
         const std::uint64_t index = summary.frames++;
@@ -276,19 +427,89 @@ ProcessSummary run_process(const ProcessOptions& o) {
             time = pupil_times[index];
         }
         last_frame_time = time;
+        TrackingRow row;
+        row.frame = index;
+        row.time = time;
+        // The IMU up to this frame.
+        while (next_imu < imu.size() && imu[next_imu].time <= time) filter.add_imu(imu[next_imu++]);
+        // A tracked frame: its pose, the filter's update, the velocity for the next guess.
+        const auto accept = [&](const Pose& world_from_camera, const TrackingQuality& quality) {
+            ++summary.tracked_frames;
+            tracked.push_back({time, world_from_camera});
+            if (!imu.empty()) filter.add_visual(VisualMeasurement::from_tracking(time, world_from_camera, quality));
+            before = have_previous ? previous : world_from_camera;
+            previous = world_from_camera;
+            have_two = have_previous;
+            have_previous = true;
+        };
         // The distorted frame in 8-bit grey, for the tag detector: made once, when first needed.
         cv::Mat grey_frame;
         const auto grey8 = [&]() -> const cv::Mat& {
             if (grey_frame.empty()) cv::cvtColor(frame, grey_frame, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
             return grey_frame;
         };
+        const auto finish_frame = [&] {
+            sample_filter(filter, imu, next_imu, imu_sampled, imu_trajectory);
+            progress_at.frames_done = index + 1;
+            if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
+        };
+        if (index < done_frames.size()) {
+            // Done by the run before: the same frame (its time says so), replayed — its pose into
+            // the trajectory and the filter, its tags into the objects' tracks — not tracked again.
+            const TrackingRow& done = done_frames[index];
+            if (std::abs(done.time - time) > 1e-6) {
+                throw Error(o.out + "/tracking.csv: frame " + std::to_string(index) + " is at " + std::to_string(done.time) +
+                            " s there but at " + std::to_string(time) + " s in " + recording.video_file +
+                            ": not this recording's run (rerun without --resume)");
+            }
+            if (done.status != "not_located") located = true;
+            if (done.status == "tracked") {
+                if (tag_tracked && decoded) scene.observe_frame(time, grey8(), *done.world_from_camera, recording.camera);
+                TrackingQuality quality;
+                quality.final_nid = done.final_nid.value_or(0.0);
+                quality.overlap = done.overlap.value_or(1.0);
+                accept(*done.world_from_camera, quality);
+            } else {
+                have_two = false;
+            }
+            finish_frame();
+            continue;
+        }
+        if (index == done_frames.size() && index > 0) {
+            // The first frame not done before: the localizer as the run before left it.
+            LocalizerState state;
+            for (const TrackingRow& done : done_frames)
+                if (done.key_frame_pose) state.key_frame_pose = done.key_frame_pose;
+            state.key_frame_due = done_frames.back().key_frame_due;
+            tracker->restore(state);
+            logged_key_frame = state.key_frame_pose;
+        }
+        // The row, with the localizer's state after the frame (its key frame's pose when new).
+        const auto log_row = [&] {
+            const LocalizerState state = tracker->state();
+            row.key_frame_due = state.key_frame_due;
+            const auto same = [](const std::optional<Pose>& a, const std::optional<Pose>& b) {
+                return a.has_value() == b.has_value() && (!a || a->matrix() == b->matrix());
+            };
+            if (!same(state.key_frame_pose, logged_key_frame)) row.key_frame_pose = logged_key_frame = state.key_frame_pose;
+            tracking_log->append(row);
+        };
+        if (!decoded) {
+            row.status = "undecodable";
+            log_row();
+            if (++undecodable <= 20) notes.push_back(recording.video_file + ": frame " + std::to_string(index) + " (" + std::to_string(time) +
+                                                     " s) could not be decoded: left out, its gaze posed from the frames around it");
+            if (undecodable <= 3 && !o.quiet) std::fprintf(stderr, "a4d: warning: %s\n", notes.back().c_str());
+            have_two = false;
+            finish_frame();
+            continue;
+        }
         std::optional<TraceScope> undistort_span(std::in_place, &trace, "undistort");
         const GreyImage grey = undistorter.undistort(frame.data, static_cast<std::uint32_t>(frame.cols), static_cast<std::uint32_t>(frame.rows),
                                                      frame.channels(), frame.step[0]);
         undistort_span.reset();
-        // The IMU up to this frame; the filter's prediction as the guess, else constant velocity
-        // from the last two tracked frames, else the given pose.
-        while (next_imu < imu.size() && imu[next_imu].time <= time) filter.add_imu(imu[next_imu++]);
+        // The guess: the filter's prediction when there is an IMU, else constant velocity from
+        // the last two tracked frames, else the given pose.
         if (located && index == 0 && o.initial_pose && o.hint_radius_m > 0) {
             TraceScope search(&trace, "relocalization search");
             previous = before = relocalize(*context, renderer, {map_instance}, tracking, grey, time, *o.initial_pose, o);
@@ -296,7 +517,9 @@ ProcessSummary run_process(const ProcessOptions& o) {
         if (!located) {
             const auto anchor = scene.locate_camera(grey8(), recording.camera);
             if (!anchor) {
-                tracking_csv << index << ',' << time << ",not_located,0,0,,,0,0\n";
+                row.status = "not_located";
+                log_row();
+                finish_frame();
                 continue;
             }
             before = previous = *anchor;
@@ -319,40 +542,40 @@ ProcessSummary run_process(const ProcessOptions& o) {
             if (retry.status == TrackingStatus::tracked || retry.quality.final_nid < result.quality.final_nid) result = retry;
         }
         track_span.reset();
-        tracking_csv << index << ',' << time << ',' << (result.status == TrackingStatus::tracked ? "tracked" : "lost") << ','
-                     << result.recovered << ',' << result.new_key_frame << ',' << result.quality.final_nid << ',' << result.quality.overlap
-                     << ',' << result.quality.iterations << ',' << result.evaluations << '\n';
-        if (result.status == TrackingStatus::tracked) {
+        const bool good = result.status == TrackingStatus::tracked;
+        row.status = good ? "tracked" : "lost";
+        row.recovered = result.recovered;
+        row.new_key_frame = result.new_key_frame;
+        row.final_nid = result.quality.final_nid;
+        row.overlap = result.quality.overlap;
+        row.iterations = result.quality.iterations;
+        row.evaluations = result.evaluations;
+        if (good) row.world_from_camera = result.world_from_camera;
+        log_row();
+        if (good) {
             // Tag-tracked objects: their tags in this frame, carried to the world by its pose.
             if (tag_tracked) {
                 TraceScope tags(&trace, "apriltags");
                 scene.observe_frame(time, grey8(), result.world_from_camera, recording.camera);
             }
-            ++summary.tracked_frames;
-            tracked.push_back({time, result.world_from_camera});
-            if (!imu.empty()) filter.add_visual(VisualMeasurement::from_tracking(time, result.world_from_camera, result.quality));
-            before = have_previous ? previous : result.world_from_camera;
-            previous = result.world_from_camera;
-            have_two = have_previous;
-            have_previous = true;
+            accept(result.world_from_camera, result.quality);
         } else {
             have_two = false;  // after a loss the velocity is unknown
         }
-        sample_filter(filter, imu, next_imu, imu_sampled, imu_trajectory);
-        if (index % 25 == 0) progress(o, "frames", index + 1, frame_total, seconds_since(frames_start));
+        finish_frame();
     }
+    if (undecodable > 0) notes.push_back(std::to_string(undecodable) + " frames of " + recording.video_file + " could not be decoded");
     if (summary.frames == 0 && !stopped()) throw Error(recording.video_file + ": no frame could be decoded (damaged or not a video FFmpeg reads)");
     progress(o, "frames", summary.frames, std::max<std::uint64_t>(frame_total, summary.frames), seconds_since(frames_start), true);
     // The IMU after the last frame: the filter propagates on (IMU-only poses, within the horizon).
     while (next_imu < imu.size()) filter.add_imu(imu[next_imu++]);
     sample_filter(filter, imu, next_imu, imu_sampled, imu_trajectory);
-    tracking_csv.flush();
-    if (!tracking_csv) throw Error(o.out + "/tracking.csv: could not write");
     scene.smooth_tracks();
     write_tum(tracked, o.out + "/trajectory.tum");
     if (!imu.empty()) write_tum(imu_trajectory, o.out + "/trajectory_imu.tum");
 
     // Gaze samples → hits, attention, rows.
+    progress_at.stage = "gaze";
     const PoseLookup poses{tracked, imu_trajectory, o.max_pose_gap_s, o.imu_only_horizon_s};
     const std::unique_ptr<GazeCaster> lookup = make_gaze_caster(o.localizer, renderer, recording.camera);
     scene.apply_aois(*lookup);
@@ -476,9 +699,11 @@ ProcessSummary run_process(const ProcessOptions& o) {
     flush();
     progress(o, "gaze", summary.gaze_samples, std::max<std::uint64_t>(gaze_total, summary.gaze_samples), seconds_since(gaze_start), true);
     rows.flush();
+    progress_at.gaze_done = true;
     summary.interrupted = stopped();
 
     // Fixations (world frame) and the tables.
+    progress_at.stage = "fixations and metrics";
     stage_span.emplace(&trace, "fixations and metrics");
     IvtSettings ivt;
     ivt.threshold_deg_s = o.ivt_threshold_deg_s;
@@ -498,6 +723,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
                           aoi_metrics(fixations, targets, sample_targets, sample_durations, 0.0, std::max(duration, 1e-3)), object_name);
 
     // Attention: float pages, heatmaps and baked models, the map's and each object's.
+    progress_at.stage = "attention outputs";
     stage_span.emplace(&trace, "attention outputs");
     HeatmapStyle style;
     style.blur_texels = 2;
@@ -535,6 +761,7 @@ ProcessSummary run_process(const ProcessOptions& o) {
     if (o.overlay && summary.interrupted) notes.push_back("interrupted: overlay.mp4 was not written");
     if (o.overlay && !summary.interrupted) {
         TraceScope span(&trace, "overlay video");
+        progress_at.stage = "overlay video";
         write_overlay_video(recording.video_file, pupil_times, o.out + "/overlay.mp4", recording.camera, tracking, tracked, scene, renderer,
                             overlay_samples);
     }
@@ -543,7 +770,9 @@ ProcessSummary run_process(const ProcessOptions& o) {
     std::uint64_t accounted = 0;
     for (const auto& [status, count] : statuses) accounted += count;
     const double wall = seconds_since(wall_start);
+    progress_at.stage = "summary";
     nlohmann::json out;
+    out["state"] = summary.interrupted ? "interrupted" : "finished";
     out["recording"] = o.recording;
     out["format"] = to_string(recording.format);
     out["localizer"] = o.localizer;
@@ -573,10 +802,9 @@ ProcessSummary run_process(const ProcessOptions& o) {
     out["out_of_order_gaze_samples"] = out_of_order;
     out["gaze_samples_after_video"] = after_video;
     out["warnings"] = notes;
-    std::ofstream summary_file(o.out + "/summary.json");
-    summary_file << out.dump(2) << '\n';
-    if (!summary_file) throw Error(o.out + "/summary.json: could not write");
+    out["settings"] = settings;
     trace.write(o.out + "/profile.json");
+    write_summary_file(o.out, out);
     if (!o.quiet) {
         std::printf("%llu frames (%llu tracked), %llu gaze samples → %s/gaze_hits.csv; %zu fixations; %.1f s wall, real-time factor %.2f\n",
                     static_cast<unsigned long long>(summary.frames), static_cast<unsigned long long>(summary.tracked_frames),
@@ -588,6 +816,27 @@ ProcessSummary run_process(const ProcessOptions& o) {
                     " rows out (summary.json has the counts)");
     }
     return summary;
+}
+
+}  // namespace
+
+ProcessSummary run_process(const ProcessOptions& o) {
+    if (o.initial_pose && !o.initial_pose->matrix().allFinite()) throw Error("--initial-pose is not a finite pose");
+    RunState run;
+    fs::create_directories(o.out);
+    run.settings = run_settings(o);
+    if (o.resume) check_resumable(o.out, run.settings);
+    clear_outputs(o.out, o.resume);
+    // Written first, so that a run killed outright (SIGKILL, power) leaves a summary saying so.
+    write_summary_file(o.out, {{"state", "running"}, {"settings", run.settings}});
+    try {
+        return process(o, run);
+    } catch (const AccountingError&) {
+        throw;  // the outputs and summary.json are written: the books are what is wrong
+    } catch (const std::exception& e) {
+        write_failure_summary(o, run.settings, e.what(), run.at, run.summary, run.last_frame_time, run.notes);
+        throw;
+    }
 }
 
 }  // namespace a4d::app

@@ -49,6 +49,9 @@ struct ProcessOptions {
     bool quiet = false;
     bool overlay = true;                            // write overlay.mp4
     const std::atomic<bool>* stop = nullptr;        // set (Ctrl-C): finish the outputs and end
+    // Continue the run in `out` that stopped (an error, Ctrl-C, a kill): the frames tracking.csv
+    // has are replayed, not tracked again; the rest is done as in a fresh run.
+    bool resume = false;
 };
 
 struct ProcessSummary {

@@ -1,6 +1,7 @@
 #include "attention4d/engine/fault_injection.hpp"
 
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -17,6 +18,7 @@ constexpr std::array<const char*, 3> kSiteNames{"allocation", "submit", "frame"}
 struct Plan {
     std::array<std::uint64_t, kSiteNames.size()> fail_at{};  // 0: never
     std::map<std::string, std::uint64_t> disk_space;
+    bool report = false;
 };
 
 std::uint64_t parse_count(const std::string& text, const std::string& item) {
@@ -39,6 +41,10 @@ Plan parse(const char* text) {
     std::istringstream items(text);
     for (std::string item; std::getline(items, item, ',');) {
         if (item.empty()) continue;
+        if (item == "report") {
+            plan.report = true;
+            continue;
+        }
         const std::size_t equals = item.find('=');
         if (equals == std::string::npos) throw Error("A4D_FAULT_INJECTION: '" + item + "': expected NAME=VALUE");
         const std::string name = item.substr(0, equals), value = item.substr(equals + 1);
@@ -55,7 +61,7 @@ Plan parse(const char* text) {
             plan.disk_space[value.substr(0, colon)] = parse_count(value.substr(colon + 1), item);
             known = true;
         }
-        if (!known) throw Error("A4D_FAULT_INJECTION: '" + item + "': unknown site (allocation, submit, frame, disk_full)");
+        if (!known) throw Error("A4D_FAULT_INJECTION: '" + item + "': unknown site (allocation, submit, frame, disk_full, report)");
     }
     return plan;
 }
@@ -76,6 +82,15 @@ State& state() {
     return s;
 }
 
+void print_report() {
+    State& s = state();
+    std::lock_guard lock(s.mutex);
+    if (!s.plan.report) return;
+    std::fprintf(stderr, "[fault injection]");
+    for (std::size_t i = 0; i < kSiteNames.size(); ++i) std::fprintf(stderr, " %s=%llu", kSiteNames[i], static_cast<unsigned long long>(s.calls[i]));
+    std::fprintf(stderr, "\n");
+}
+
 void load(State& s, const char* text) {
     s.plan = Plan{};
     s.problem.clear();
@@ -86,6 +101,8 @@ void load(State& s, const char* text) {
         s.problem = e.what();
     }
     s.loaded = true;
+    static bool registered = false;
+    if (s.plan.report && !registered) registered = std::atexit(print_report) == 0;
 }
 
 const Plan& loaded_plan(State& s) {

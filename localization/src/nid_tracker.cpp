@@ -128,6 +128,22 @@ void NidTracker::render_key_frame_at(const Pose& pose) {
     ++key_frames_rendered_;
 }
 
+LocalizerState NidTracker::state() const {
+    LocalizerState state;
+    if (has_key_frame_) state.key_frame_pose = key_pose_;
+    state.key_frame_due = key_frame_due_;
+    return state;
+}
+
+void NidTracker::restore(const LocalizerState& state) {
+    if (state.key_frame_pose) {
+        render_key_frame_at(*state.key_frame_pose);
+    } else {
+        has_key_frame_ = false;
+    }
+    key_frame_due_ = state.key_frame_due;
+}
+
 TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose& guess) {
     const Pose initial_guess = orthonormalized(guess);
     const Eigen::Isometry3d key_from_guess = key_pose_.inverse() * initial_guess;

@@ -5,8 +5,8 @@
 
 namespace a4d::test {
 
-int run_a4d(const std::string& arguments, std::string& output) {
-    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' " + arguments + " 2>&1";
+int run_a4d(const std::string& arguments, std::string& output, const std::string& environment) {
+    const std::string command = "A4D_VALIDATION=1 " + environment + " '" A4D_CLI "' " + arguments + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) return -1;
     char buffer[4096];

@@ -6,7 +6,8 @@
 
 namespace a4d::test {
 
-// Runs `a4d ARGUMENTS` through the shell; returns its exit status, stdout and stderr in `output`.
-int run_a4d(const std::string& arguments, std::string& output);
+// Runs `a4d ARGUMENTS` through the shell, with `environment` ("NAME=value …") added to its
+// environment; returns its exit status, stdout and stderr in `output`.
+int run_a4d(const std::string& arguments, std::string& output, const std::string& environment = "");
 
 }  // namespace a4d::test

@@ -2,7 +2,9 @@
 // path into a Tobii Pro Glasses 3 folder (recording.g3 with its calibration, an MP4 scene video,
 // gazedata.gz with fixations on known points and a blink). The outputs are checked against the
 // truth: the trajectory, every gaze row, the hit points, the fixations, the books.
+#include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <filesystem>
@@ -405,7 +407,9 @@ TEST_F(ProcessCommand, DamagedGazeIsNamedAndEveryLineKeepsItsRow) {
     int row = 0;
     while (rows.next(fields)) {
         ++row;
-        if (row == 100) EXPECT_EQ(fields[status_column], "malformed");
+        if (row == 100) {
+            EXPECT_EQ(fields[status_column], "malformed");
+        }
         if (rows.number(fields, time_column) > 3.25) ++late[fields[status_column]];
     }
     EXPECT_EQ(row, int(lines.size()));
@@ -455,6 +459,193 @@ TEST_F(ProcessCommand, CtrlCEndsCleanlyWithConsistentOutputs) {
     EXPECT_EQ(read_tum(out + "/trajectory.tum").size(), summary["tracked_frames"].get<std::size_t>());
     EXPECT_FALSE(std::filesystem::exists(out + "/overlay.mp4"));
     std::printf("interrupted at %.2f s: %d rows, %zu frames tracked\n", stopped_at, count, summary["tracked_frames"].get<std::size_t>());
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+std::string file_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// A table as its lines split at commas (tracking.csv and these gaze rows have no quoted fields).
+// Fails the test unless it is whole: ends with a newline, every row as wide as the header.
+std::vector<std::vector<std::string>> whole_table(const std::string& path) {
+    const std::string text = file_text(path);
+    std::vector<std::vector<std::string>> lines;
+    EXPECT_TRUE(!text.empty() && text.back() == '\n') << path << ": does not end at a whole row";
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> fields;
+        std::istringstream split(line + ",");
+        for (std::string field; std::getline(split, field, ',');) fields.push_back(field);
+        if (!lines.empty()) {
+            EXPECT_EQ(fields.size(), lines.front().size()) << path << ": a row of another width: " << line;
+        }
+        lines.push_back(std::move(fields));
+    }
+    return lines;
+}
+
+std::size_t column_of(const std::vector<std::vector<std::string>>& table, const std::string& name) {
+    const auto& header = table.at(0);
+    const auto found = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(found, header.end()) << name;
+    return static_cast<std::size_t>(found - header.begin());
+}
+
+// The outputs of a run that was stopped and resumed against those of a run that never was: every
+// frame once, in order, with the same status and pose (a resumed run restores the tracker's key
+// frame and replays the filter, so it goes on as the uninterrupted run did, to rounding); a row
+// for every gaze sample with the same status and hit point.
+void expect_same_run(const std::string& out, const std::string& reference, int frames, int samples) {
+    const nlohmann::json summary = read_summary(out);
+    EXPECT_EQ(summary["state"], "finished");
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    EXPECT_EQ(summary["gaze_rows"].get<int>(), samples);
+    const auto tracking = whole_table(out + "/tracking.csv"), expected_tracking = whole_table(reference + "/tracking.csv");
+    ASSERT_EQ(tracking.size(), std::size_t(frames) + 1);
+    ASSERT_EQ(expected_tracking.size(), tracking.size());
+    const std::size_t frame = column_of(tracking, "frame"), status = column_of(tracking, "status"), tx = column_of(tracking, "tx");
+    double worst = 0;
+    for (int i = 1; i <= frames; ++i) {
+        EXPECT_EQ(tracking[i][frame], std::to_string(i - 1));
+        EXPECT_EQ(tracking[i][status], expected_tracking[i][status]) << "frame " << i - 1;
+        if (tracking[i][status] != "tracked") continue;
+        for (std::size_t c = tx; c < tx + 7; ++c) worst = std::max(worst, std::abs(std::stod(tracking[i][c]) - std::stod(expected_tracking[i][c])));
+    }
+    EXPECT_LT(worst, 1e-9) << "the resumed run's poses left the uninterrupted run's";
+    const auto rows = whole_table(out + "/gaze_hits.csv"), expected_rows = whole_table(reference + "/gaze_hits.csv");
+    ASSERT_EQ(rows.size(), std::size_t(samples) + 1);
+    ASSERT_EQ(expected_rows.size(), rows.size());
+    const std::size_t row_status = column_of(rows, "status"), wx = column_of(rows, "world_x_m");
+    double worst_hit = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        EXPECT_EQ(rows[i][0], expected_rows[i][0]) << "row " << i;  // time_s
+        EXPECT_EQ(rows[i][row_status], expected_rows[i][row_status]) << "row " << i;
+        if (rows[i][row_status] != "hit") continue;
+        for (std::size_t c = wx; c < wx + 3; ++c) worst_hit = std::max(worst_hit, std::abs(std::stod(rows[i][c]) - std::stod(expected_rows[i][c])));
+    }
+    EXPECT_LT(worst_hit, 1e-9);
+    std::printf("  resumed: %d frames, %d rows; poses within %.1e m, hits within %.1e m of the uninterrupted run\n", frames, samples, worst,
+                worst_hit);
+}
+
+// Failures part-way — a device allocation refused, the device lost at a submission, the disk
+// full under tracking.csv or gaze_hits.csv (injected: A4D_FAULT_INJECTION), and a real SIGKILL —
+// each end the run with its error named and the validation layer silent; summary.json says the
+// run failed and where; the tables hold whole rows, as many as summary.json says; and --resume
+// finishes the run as if nothing had happened. An undecodable frame does not stop a run at all.
+TEST_F(ProcessCommand, FailuresPartWayLoseNothingAndResumeFinishesTheRun) {
+    const std::string recording = make_recording();
+    const std::string arguments = "process --recording '" + recording + "' --map demo --objects '" + recording + "/objects.json' --initial-pose " +
+                                  true_start_argument() + " --tracking-width 160 --no-overlay --out ";
+    // The uninterrupted run, counting how often each fault site is reached.
+    const std::string reference = test::temporary_folder("process_reference");
+    std::string output;
+    ASSERT_EQ(test::run_a4d(arguments + "'" + reference + "'", output, "A4D_FAULT_INJECTION=report"), 0) << output;
+    std::smatch counted;
+    ASSERT_TRUE(std::regex_search(output, counted, std::regex("\\[fault injection\\] allocation=([0-9]+) submit=([0-9]+) frame=([0-9]+)")))
+        << output;
+    const long allocations = std::stol(counted[1]), submissions = std::stol(counted[2]);
+    EXPECT_EQ(std::stol(counted[3]), frames_);
+    ASSERT_TRUE(read_summary(reference)["accounted"].get<bool>());
+
+    struct Fault {
+        std::string plan, stage, error;
+    };
+    // Half-way through the run's allocations and submissions lands among the frames (each frame
+    // renders a key frame now and then and submits its NID evaluations).
+    const std::vector<Fault> faults{
+        {"allocation=" + std::to_string(allocations / 2), "frames", "failed: VK_ERROR_OUT_OF_DEVICE_MEMORY"},
+        {"submit=" + std::to_string(submissions / 2), "frames", "vkQueueSubmit2 (injected by A4D_FAULT_INJECTION) failed: VK_ERROR_DEVICE_LOST"},
+        {"disk_full=tracking.csv:9000", "frames", "tracking.csv: the disk refused a write (No space left on device)"},
+        {"disk_full=gaze_hits.csv:9000", "gaze", "gaze_hits.csv: the disk refused a write (No space left on device)"},
+    };
+    for (const Fault& fault : faults) {
+        SCOPED_TRACE(fault.plan);
+        const std::string out = test::temporary_folder("process_fault");
+        output.clear();
+        EXPECT_EQ(test::run_a4d(arguments + "'" + out + "'", output, "A4D_FAULT_INJECTION=" + fault.plan), 1) << output;
+        EXPECT_NE(output.find(fault.error), std::string::npos) << output;
+        EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
+        const nlohmann::json summary = read_summary(out);
+        EXPECT_EQ(summary["state"], "failed");
+        EXPECT_TRUE(summary["interrupted"].get<bool>());
+        EXPECT_NE(summary["error"].get<std::string>().find(fault.error), std::string::npos);
+        EXPECT_EQ(summary["stopped_in"], fault.stage);
+        EXPECT_FALSE(summary["accounted"].get<bool>());
+        const auto tracking = whole_table(out + "/tracking.csv");
+        EXPECT_EQ(tracking.size() - 1, summary["frames"].get<std::size_t>());
+        for (std::size_t i = 1; i < tracking.size(); ++i) EXPECT_EQ(tracking[i][0], std::to_string(i - 1));
+        if (fault.stage == "gaze") {
+            // The rows that made it are the uninterrupted run's first ones, whole.
+            const auto rows = whole_table(out + "/gaze_hits.csv"), expected = whole_table(reference + "/gaze_hits.csv");
+            EXPECT_EQ(rows.size() - 1, summary["gaze_rows"].get<std::size_t>());
+            EXPECT_GT(rows.size(), 1u);
+            EXPECT_LT(rows.size(), expected.size());
+            for (std::size_t i = 0; i < rows.size() && i < expected.size(); ++i) EXPECT_EQ(rows[i], expected[i]) << "row " << i;
+        } else {
+            EXPECT_LT(tracking.size() - 1, std::size_t(frames_)) << "the fault came after the frames";
+            EXPECT_FALSE(std::filesystem::exists(out + "/gaze_hits.csv"));
+        }
+        std::printf("%s: stopped in %s after %zu frames, %d gaze rows on disk\n", fault.plan.c_str(), summary["stopped_in"].get<std::string>().c_str(),
+                    tracking.size() - 1, summary["gaze_rows"].get<int>());
+        output.clear();
+        ASSERT_EQ(test::run_a4d(arguments + "'" + out + "' --resume", output), 0) << output;
+        EXPECT_NE(output.find("resuming: " + std::to_string(tracking.size() - 1) + " frames done before"), std::string::npos) << output;
+        expect_same_run(out, reference, frames_, gaze_samples_);
+    }
+
+    {
+        SCOPED_TRACE("SIGKILL");
+        const std::string out = test::temporary_folder("process_killed");
+        // Killed outright once 30 frames are on disk: no handler runs, summary.json still says
+        // "running", tracking.csv may end in a part row.
+        const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' " + arguments + "'" + out + "' > '" + out + ".log' 2>&1 & child=$!; " +
+                                    "while [ \"$(cat '" + out + "/tracking.csv' 2>/dev/null | wc -l)\" -lt 31 ] && kill -0 $child 2>/dev/null; do sleep 0.02; done; " +
+                                    "kill -KILL $child; wait $child";
+        const int status = std::system(command.c_str());
+        ASSERT_TRUE(WIFEXITED(status));
+        ASSERT_EQ(WEXITSTATUS(status), 128 + SIGKILL) << file_text(out + ".log");
+        EXPECT_EQ(read_summary(out)["state"], "running");
+        output.clear();
+        ASSERT_EQ(test::run_a4d(arguments + "'" + out + "' --resume", output), 0) << output;
+        EXPECT_NE(output.find("resuming: "), std::string::npos) << output;
+        expect_same_run(out, reference, frames_, gaze_samples_);
+    }
+
+    {
+        SCOPED_TRACE("an undecodable frame");
+        const std::string out = test::temporary_folder("process_bad_frame");
+        output.clear();
+        ASSERT_EQ(test::run_a4d(arguments + "'" + out + "'", output, "A4D_FAULT_INJECTION=frame=30"), 0) << output;
+        EXPECT_NE(output.find("scenevideo.mp4: frame 29 (1.160000 s) could not be decoded"), std::string::npos) << output;
+        const nlohmann::json summary = read_summary(out);
+        EXPECT_EQ(summary["state"], "finished");
+        EXPECT_TRUE(summary["accounted"].get<bool>());
+        EXPECT_EQ(summary["gaze_rows"].get<int>(), gaze_samples_);
+        EXPECT_EQ(summary["tracked_frames"].get<int>(), frames_ - 1);
+        const auto tracking = whole_table(out + "/tracking.csv");
+        ASSERT_EQ(tracking.size(), std::size_t(frames_) + 1);
+        EXPECT_EQ(tracking[30][column_of(tracking, "status")], "undecodable");
+        // Its gaze is posed from the frames either side, 80 ms apart.
+        const auto rows = whole_table(out + "/gaze_hits.csv");
+        int near_it = 0;
+        for (std::size_t i = 1; i < rows.size(); ++i) {
+            const double t = std::stod(rows[i][0]);
+            if (t < 1.12 || t > 1.20) continue;
+            ++near_it;
+            EXPECT_EQ(rows[i][column_of(rows, "pose_source")], "tracked") << t;
+        }
+        EXPECT_GE(near_it, 7);
+    }
 }
 
 }  // namespace

@@ -6,6 +6,9 @@
 //   frame=N                  the N-th scene video frame (1-based) cannot be decoded
 //   disk_full=FILE:BYTES     the output file named FILE (its name, no folder) takes only BYTES
 //                            bytes: writes past them fail with ENOSPC, as on a full disk
+//   report                   at exit, print how often each site was called (to stderr:
+//                            "[fault injection] allocation=A submit=S frame=F"), so that a test
+//                            can aim a fault at the middle of a run
 // Unset (every normal run), each site costs a lock and an increment (sites are per allocation,
 // per submission, per frame, per output file). A malformed value is
 // an error at the first site that asks, naming the variable.

@@ -72,6 +72,8 @@ public:
     // `live` is the undistorted grey frame at the tracker's intrinsics; `initial_guess` its
     // camera-to-world pose guess (the IMU filter's prediction, or the last pose).
     TrackingResult track(const GreyImage& live, double time, const Pose& initial_guess) override;
+    LocalizerState state() const override;
+    void restore(const LocalizerState& state) override;
 
     const NidTrackerConfig& config() const { return config_; }
     std::size_t key_frames_rendered() const { return key_frames_rendered_; }

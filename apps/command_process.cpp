@@ -70,6 +70,11 @@ void add_process_command(CLI::App& app) {
                         "nid: direct NID tracking, gaze through the ID pass; features: the paper's baseline (ORB + PnP, Embree gaze rays)")
         ->check(CLI::IsMember({"nid", "features"}))
         ->capture_default_str();
+    command->add_option("--max-pose-gap", o->max_pose_gap_s, "gaze between tracked frames further apart than this many seconds gets no tracked pose")
+        ->capture_default_str();
+    command->add_option("--imu-horizon", o->imu_only_horizon_s,
+                        "with an IMU: gaze up to this many seconds after the last tracked frame gets the filter's pose (pose_source imu_only); 0: none")
+        ->capture_default_str();
     command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
     command->add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
     command->add_flag("!--no-imu", o->use_imu, "track without the IMU even when the recording has one");

@@ -32,6 +32,7 @@
 #include "attention4d/gaze/foveal_attention.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/gaze/gaze_hits_writer.hpp"
+#include "attention4d/localization/blank_frame.hpp"
 #include "attention4d/localization/error_state_filter.hpp"
 #include "attention4d/localization/feature_localizer.hpp"
 #include "attention4d/localization/live_frame.hpp"
@@ -209,6 +210,8 @@ nlohmann::json run_settings(const ProcessOptions& o) {
     settings["gravity"] = {o.gravity_world.x(), o.gravity_world.y(), o.gravity_world.z()};
     settings["map_aoi"] = o.map_aoi;
     settings["clock_offset_s"] = o.clock_offset_s;
+    settings["max_pose_gap_s"] = o.max_pose_gap_s;
+    settings["imu_only_horizon_s"] = o.imu_only_horizon_s;
     settings["foveal_sigma_deg"] = o.foveal_sigma_deg;
     settings["ivt_threshold_deg_s"] = o.ivt_threshold_deg_s;
     return settings;
@@ -401,13 +404,17 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
     }
     Pose before = o.initial_pose.value_or(Pose::Identity()), previous = before;
     bool located = o.initial_pose.has_value();
+    // Constant velocity needs two tracked frames in a row: a frame not tracked in between (lost,
+    // blank, undecodable) starts the count again, or the first frame after a gap would take the
+    // whole gap's motion for one frame's and throw the next guess that far.
     bool have_previous = false, have_two = false;
+    const auto forget_velocity = [&] { have_previous = have_two = false; };
     bool tag_tracked = false;
     for (const auto& object : scene.objects()) tag_tracked |= object.spec.pose.source == ObjectPoseSource::apriltag;
     stage_span.reset();
     progress_at.stage = "frames";
     cv::Mat frame;
-    std::uint64_t undecodable = 0;
+    std::uint64_t undecodable = 0, blank_frames = 0;
     std::optional<Pose> logged_key_frame;  // the key frame pose tracking.csv last has
     const auto frames_start = std::chrono::steady_clock::now();
     while (!stopped()) {
@@ -470,7 +477,7 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
                 quality.overlap = done.overlap.value_or(1.0);
                 accept(*done.world_from_camera, quality);
             } else {
-                have_two = false;
+                forget_velocity();
             }
             finish_frame();
             continue;
@@ -500,7 +507,7 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
             if (++undecodable <= 20) notes.push_back(recording.video_file + ": frame " + std::to_string(index) + " (" + std::to_string(time) +
                                                      " s) could not be decoded: left out, its gaze posed from the frames around it");
             if (undecodable <= 3 && !o.quiet) std::fprintf(stderr, "a4d: warning: %s\n", notes.back().c_str());
-            have_two = false;
+            forget_velocity();
             finish_frame();
             continue;
         }
@@ -524,6 +531,16 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
             }
             before = previous = *anchor;
             located = true;
+        }
+        if (is_blank_frame(grey)) {
+            // Nothing to see (the lens covered): not tracked, the localizer left as it was (its
+            // key frame where the view was last seen); the IMU carries the pose.
+            row.status = "blank";
+            log_row();
+            ++blank_frames;
+            forget_velocity();
+            finish_frame();
+            continue;
         }
         const Pose visual_guess = have_two ? Pose(previous * (before.inverse() * previous)) : previous;
         Pose guess = visual_guess;
@@ -560,10 +577,14 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
             }
             accept(result.world_from_camera, result.quality);
         } else {
-            have_two = false;  // after a loss the velocity is unknown
+            forget_velocity();
         }
         finish_frame();
     }
+    if (blank_frames > 0) {
+        notes.push_back(std::to_string(blank_frames) + " frames were blank (black, white or flat: a covered lens?): not tracked");
+    }
+    summary.blank_frames = blank_frames;
     if (undecodable > 0) notes.push_back(std::to_string(undecodable) + " frames of " + recording.video_file + " could not be decoded");
     if (summary.frames == 0 && !stopped()) throw Error(recording.video_file + ": no frame could be decoded (damaged or not a video FFmpeg reads)");
     progress(o, "frames", summary.frames, std::max<std::uint64_t>(frame_total, summary.frames), seconds_since(frames_start), true);
@@ -779,6 +800,7 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
     out["tracking_width"] = tracking.width;
     out["frames"] = summary.frames;
     out["tracked_frames"] = summary.tracked_frames;
+    out["blank_frames"] = summary.blank_frames;
     out["tracking_success_rate"] = summary.frames ? double(summary.tracked_frames) / double(summary.frames) : 0.0;
     out["gaze_samples"] = summary.gaze_samples;
     out["gaze_rows"] = summary.rows;

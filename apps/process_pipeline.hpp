@@ -55,7 +55,7 @@ struct ProcessOptions {
 };
 
 struct ProcessSummary {
-    std::uint64_t frames = 0, tracked_frames = 0, gaze_samples = 0, rows = 0;
+    std::uint64_t frames = 0, tracked_frames = 0, blank_frames = 0, gaze_samples = 0, rows = 0;
     bool interrupted = false;
 };
 

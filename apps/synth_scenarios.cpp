@@ -50,6 +50,20 @@ Pose walk_head(double t) {
     return look_at(eye, target, kDown);
 }
 
+// A look over the shoulder from `start`: the head turns `amplitude` radians about the vertical
+// through the camera and back in `duration` seconds (the turn sin² of the time: its rate is
+// smooth, zero at both ends, π·amplitude/duration at its peak).
+std::function<Pose(double)> with_shoulder_check(std::function<Pose(double)> head, double start, double duration, double amplitude) {
+    return [head = std::move(head), start, duration, amplitude](double t) {
+        Pose pose = head(t);
+        const double u = (t - start) / duration;
+        if (u <= 0 || u >= 1) return pose;
+        const double s = std::sin(kPi * u);
+        pose.linear() = Eigen::AngleAxisd(amplitude * s * s, Eigen::Vector3d::UnitY()).toRotationMatrix() * pose.linear();
+        return pose;
+    };
+}
+
 // The board on its stand in the free north half of the room, facing south.
 const Eigen::Vector3d kStandCentre(2.0, 1.3, 5.0);
 Pose board_on_stand(double) { return board_facing(kStandCentre, kStandCentre - Eigen::Vector3d::UnitZ(), 0, 0); }
@@ -126,7 +140,7 @@ constexpr double kBoardAhead = 1.0;   // rad
 
 const std::vector<std::string>& synth_scenario_names() {
     static const std::vector<std::string> names{"static-walk", "dynamic-still-1.0", "dynamic-still-1.5", "dynamic-still-2.0",
-                                                "dynamic-still-2.5", "dynamic-follow", "walk", "demo"};
+                                                "dynamic-still-2.5", "dynamic-follow", "walk", "demo", "tracking-loss"};
     return names;
 }
 
@@ -165,6 +179,11 @@ SynthScenario synth_scenario(const std::string& name) {
             s.board_pose = board_on_east_wall;
             s.person = true;
         }
+    } else if (name == "tracking-loss") {
+        // 100° out and back in a second: 200°/s on average, 314°/s at the peak.
+        s.head = with_shoulder_check(walk_head, 7.0, 1.0, 100.0 * kPi / 180.0);
+        s.dark = {{4.0, 5.0}};
+        s.fast_turns = {{7.0, 8.0}};
     } else {
         std::string known;
         for (const std::string& n : synth_scenario_names()) known += (known.empty() ? "" : ", ") + n;

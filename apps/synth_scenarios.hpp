@@ -6,12 +6,16 @@
 // where the wearer fixates points on the board, as the paper's subjects did; and
 //   walk                 round the table, looking at whatever is in view
 //   demo                 the walk, the board on a wall and a person walking about (--person)
+//   tracking-loss        the walk with the lens covered for a second (black frames, 4–5 s) and a
+//                        look over the shoulder (7–8 s: 100° and back, 200°/s on average) — for
+//                        the tracker's loss and recovery; 10 s or more
 // Every head path starts still for a second (the IMU filter's start) and fades into motion with
 // a quintic ramp: it must be smooth to its second derivative, since the IMU is that derivative.
 #pragma once
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "attention4d/engine/camera.hpp"
@@ -28,6 +32,9 @@ struct SynthScenario {
     bool gaze_on_board = false;              // fixations on points of the board; else on what is in view
     bool person = false;                     // its story has a person (the model from --person) walking about
     std::function<Pose(double)> person_root; // where a person walks (any scenario, with --person): model frame → world
+    // Stretches [from, to) of the video that are black — a hand over the lens; the head, the IMU
+    // and the gaze go on — and of a fast head turn (for synth.json; the head path has it).
+    std::vector<std::pair<double, double>> dark, fast_turns;
 };
 
 // Throws a4d::Error listing the known names.

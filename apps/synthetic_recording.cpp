@@ -1,5 +1,6 @@
 #include "synthetic_recording.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -197,6 +198,17 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     for (std::uint64_t i = 0; i < frames; ++i) {
         const double t = i / o.fps;
         truth.push_back({t, scenario.head(t)});
+        if (std::any_of(scenario.dark.begin(), scenario.dark.end(), [t](const auto& d) { return t >= d.first && t < d.second; })) {
+            // The lens covered: black but for the sensor's noise.
+            cv::Mat dark(static_cast<int>(o.height), static_cast<int>(o.width), CV_8UC3, cv::Scalar::all(0));
+            cv::Mat noise(dark.size(), CV_32FC3);
+            cv::RNG sensor(rng());
+            sensor.fill(noise, cv::RNG::NORMAL, 0.0, 2.0);
+            noise.convertTo(dark, CV_8UC3);  // negative noise saturates at 0
+            video.write(dark);
+            ++summary.frames;
+            continue;
+        }
         std::vector<IdPatch> exposed;
         for (int k = 0; k < sub_frames; ++k) {
             const double at = sub_frames == 1 ? t : t + (double(k) / (sub_frames - 1) - 0.5) * o.motion_blur_ms * 1e-3;
@@ -295,7 +307,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
         {"board_size_m", 0.24}, {"tag_size_m", tag_size}, {"person_model", o.person_model.empty() ? json(nullptr) : o.person_model == kBuiltInFigure ? json(kBuiltInFigure) : json(fs::absolute(o.person_model).string())},
         {"gravity_world", vector(kGravity)}, {"imu_frame", "glasses"},
         {"imu", {{"accel_bias", vector(imu.accel_bias)}, {"gyro_bias", vector(imu.gyro_bias)}, {"accel_noise", imu.accel_noise}, {"gyro_noise", imu.gyro_noise}}},
-        {"frames", summary.frames}, {"gaze_samples", summary.gaze_samples}, {"imu_samples", summary.imu_samples}};
+        {"frames", summary.frames}, {"gaze_samples", summary.gaze_samples}, {"imu_samples", summary.imu_samples},
+        {"dark_s", scenario.dark}, {"fast_turns_s", scenario.fast_turns}};
     write_text(o.out + "/truth/synth.json", description.dump(2) + "\n");
     return summary;
 }

@@ -53,7 +53,7 @@ TrackingLog TrackingLog::resume(const std::string& path, std::vector<TrackingRow
         if (row.frame != done.size()) throw fail("frame " + std::to_string(row.frame) + " where frame " + std::to_string(done.size()) + " was due");
         row.time = rows.number(fields, time);
         row.status = fields[status];
-        if (row.status != "tracked" && row.status != "lost" && row.status != "not_located" && row.status != "undecodable") {
+        if (row.status != "tracked" && row.status != "lost" && row.status != "blank" && row.status != "not_located" && row.status != "undecodable") {
             throw fail("unknown status '" + row.status + "'");
         }
         row.recovered = rows.integer(fields, recovered) != 0;

@@ -1,8 +1,9 @@
 // tracking.csv: one row per scene video frame, written as the frame is done — the run's record of
 // what each frame gave, and what `a4d process --resume` continues from. Columns:
 //   frame, time_s                     the frame (0-based, in decode order) and its time
-//   status                            tracked, lost, not_located (before anchor tags were seen),
-//                                     undecodable (the decoder gave no picture)
+//   status                            tracked, lost, blank (nothing to see: a covered lens),
+//                                     not_located (before anchor tags were seen), undecodable
+//                                     (the decoder gave no picture)
 //   recovered, new_key_frame          0/1: the tracker's recovery search found it; a key frame was rendered
 //   final_nid, overlap, iterations, evaluations   the match (empty/0 unless tracked or lost)
 //   tx, ty, tz, qx, qy, qz, qw        camera → world of tracked frames (empty otherwise), in numbers

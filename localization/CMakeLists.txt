@@ -1,6 +1,7 @@
 # Camera pose over time: the IMU error-state filter now; the C* NID tracker joins it (issue 3).
 a4d_module(localization
   SOURCES
+    src/blank_frame.cpp
     src/error_state_filter.cpp
     src/feature_localizer.cpp
     src/key_frame.cpp

@@ -1,6 +1,7 @@
 // a4d synth's truth is self-consistent (the exact gaze pixel is the true point seen from the true
 // pose; the written IMU integrates back to the true path), a4d eval scores the truth as zero, and
 // short Table I scenarios run end to end: synth → process → eval, within bounds of the floor.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -228,6 +229,147 @@ TEST(SynthEndToEnd, TheDemoMapsGazeOnTheWalkingFigure) {
     EXPECT_LT((*person)["ratio_to_floor"].get<double>(), 1.3);
     EXPECT_GT(e["hit_accuracy"].get<double>(), 0.9);
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// A frame of tracking.csv and how far its pose is from the truth (NaN unless tracked).
+struct FrameOutcome {
+    double time = 0;
+    std::string status;
+    bool recovered = false;
+    double error_m = std::nan("");
+};
+
+std::vector<FrameOutcome> frame_outcomes(const std::string& out, const Trajectory& truth) {
+    CsvRows rows(out + "/tracking.csv");
+    const std::size_t frame = rows.column("frame"), time = rows.column("time_s"), status = rows.column("status"),
+                      recovered = rows.column("recovered"), tx = rows.column("tx"), ty = rows.column("ty"), tz = rows.column("tz");
+    std::vector<FrameOutcome> outcomes;
+    std::vector<std::string> fields;
+    while (rows.next(fields)) {
+        FrameOutcome o;
+        o.time = rows.number(fields, time);
+        o.status = fields[status];
+        o.recovered = fields[recovered] == "1";
+        if (o.status == "tracked") {
+            const Eigen::Vector3d p(rows.number(fields, tx), rows.number(fields, ty), rows.number(fields, tz));
+            o.error_m = (p - truth.at(static_cast<std::size_t>(rows.integer(fields, frame))).pose.translation()).norm();
+        }
+        outcomes.push_back(o);
+    }
+    return outcomes;
+}
+
+struct GazeRow {
+    double time;
+    std::string status, pose_source;
+};
+
+std::vector<GazeRow> gaze_rows(const std::string& out) {
+    CsvRows rows(out + "/gaze_hits.csv");
+    const std::size_t time = rows.column("time_s"), status = rows.column("status"), source = rows.column("pose_source");
+    std::vector<GazeRow> result;
+    std::vector<std::string> fields;
+    while (rows.next(fields)) result.push_back({rows.number(fields, time), fields[status], fields[source]});
+    return result;
+}
+
+// What a run made of the lens covered (4–5 s) and the look over the shoulder (7–8 s): the dark
+// frames blank, tracking back within a second of the dark and of the turn, no tracked frame
+// more than 3 cm from the truth, the dark's gaze on IMU-only poses within `horizon` s of the last
+// tracked frame (none without the IMU) and no_pose after. Returns the gaze rows' times that got
+// IMU-only poses.
+std::vector<double> expect_loss_handled(const std::string& out, const Trajectory& truth, double horizon, const char* label) {
+    const std::vector<FrameOutcome> frames = frame_outcomes(out, truth);
+    double last_before_dark = -1, first_after_dark = -1, first_after_turn = -1, worst = 0;
+    int lost_in_turn = 0;
+    for (const FrameOutcome& f : frames) {
+        if (f.time >= 4.0 && f.time < 5.0) {
+            EXPECT_EQ(f.status, "blank") << f.time;
+            continue;
+        }
+        if (f.status != "tracked") {
+            EXPECT_TRUE(f.time >= 7.0 && f.time < 9.0) << "lost at " << f.time << " s, away from the dark and the turn";
+            lost_in_turn += f.time >= 7.0 && f.time < 9.0;
+            continue;
+        }
+        worst = std::max(worst, f.error_m);
+        if (f.time < 4.0) last_before_dark = f.time;
+        if (f.time >= 5.0 && first_after_dark < 0) first_after_dark = f.time;
+        if (f.time >= 8.0 && first_after_turn < 0) first_after_turn = f.time;
+    }
+    EXPECT_LT(worst, 0.03) << "a frame called tracked is off the truth";
+    EXPECT_TRUE(first_after_dark >= 5.0 && first_after_dark < 6.0) << "tracking did not come back within a second of the dark";
+    EXPECT_TRUE(first_after_turn >= 8.0 && first_after_turn < 9.0) << "tracking did not come back within a second of the turn";
+    std::vector<double> imu_only;
+    int no_pose = 0;
+    for (const GazeRow& row : gaze_rows(out)) {
+        if (row.time <= last_before_dark || row.time >= first_after_dark) continue;
+        EXPECT_NE(row.pose_source, "tracked") << "gaze at " << row.time << " s posed across the dark";
+        if (row.pose_source == "imu_only") {
+            imu_only.push_back(row.time);
+            EXPECT_LE(row.time - last_before_dark, horizon + 1e-9) << row.time;
+        } else {
+            EXPECT_EQ(row.pose_source, "none");
+            EXPECT_TRUE(row.status == "no_pose" || row.status == "invalid_gaze") << row.status;
+            no_pose += row.status == "no_pose";
+        }
+    }
+    std::printf("%s: last tracked %.2f s, back at %.2f s after the dark, %d frames lost in the turn (back at %.2f s), tracked frames within "
+                "%.1f mm of the truth; the dark's gaze: %zu rows imu_only, %d no_pose\n",
+                label, last_before_dark, first_after_dark, lost_in_turn, first_after_turn, 1e3 * worst, imu_only.size(), no_pose);
+    return imu_only;
+}
+
+// The tracking-loss recording: a walk with a second of black frames (a hand over the
+// lens) and a one-second look over the shoulder at 200°/s.
+TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
+    const std::string folder = synthesize("tracking-loss", 11.0, "640x360");
+    const Trajectory truth = read_tum(folder + "/truth/camera.tum");
+    std::string pose;
+    std::getline(std::ifstream(folder + "/truth/initial_pose.txt"), pose);
+    const std::string arguments = "process --recording '" + folder + "' --map '" + folder + "/map.glb' --initial-pose \"" + pose + "\" --quiet --no-overlay";
+    const std::string out = test::temporary_folder("synth_out_loss");
+    std::string output;
+    ASSERT_EQ(test::run_a4d(arguments + " --out '" + out + "'", output), 0) << output;
+    EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
+    const nlohmann::json summary = read_json_file(out + "/summary.json", "summary");
+    EXPECT_TRUE(summary["accounted"].get<bool>());
+    EXPECT_EQ(summary["blank_frames"].get<int>(), 25);
+    const std::vector<double> bridged = expect_loss_handled(out, truth, 0.5, "with the IMU");
+    EXPECT_GE(bridged.size(), 40u) << "half a second of 100 Hz gaze on IMU-only poses (less a blink)";
+    // The IMU-only poses: the filter carried on from the last tracked frame without a picture.
+    const Trajectory truth_at_gaze = read_tum(folder + "/truth/camera_at_gaze.tum");
+    double worst_bridge = 0;
+    int compared = 0;
+    for (const StampedPose& p : read_tum(out + "/trajectory_imu.tum")) {
+        if (p.time < 3.96 || p.time > 3.96 + 0.5) continue;
+        Eigen::Isometry3d true_pose;
+        if (!interpolate_pose(truth_at_gaze, p.time, true_pose, 0.02)) continue;
+        worst_bridge = std::max(worst_bridge, (p.pose.translation() - true_pose.translation()).norm());
+        ++compared;
+    }
+    std::printf("IMU-only poses over the first 0.5 s of the dark: %d within %.1f mm of the truth\n", compared, 1e3 * worst_bridge);
+    EXPECT_GT(compared, 40);
+    EXPECT_LT(worst_bridge, 0.05);
+
+    // The horizon is the user's: --resume keeps the frames (the horizon only shapes the gaze).
+    output.clear();
+    ASSERT_EQ(test::run_a4d(arguments + " --out '" + out + "' --resume --imu-horizon 0.2", output), 0) << output;
+    const std::vector<double> shorter = expect_loss_handled(out, truth, 0.2, "--imu-horizon 0.2");
+    EXPECT_LT(shorter.size(), bridged.size());
+    EXPECT_GE(shorter.size(), 15u);
+
+    // Without the IMU: nothing bridges the dark; the recovery search finds the view again.
+    const std::string without = test::temporary_folder("synth_out_loss_no_imu");
+    output.clear();
+    ASSERT_EQ(test::run_a4d(arguments + " --no-imu --out '" + without + "'", output), 0) << output;
+    EXPECT_TRUE(expect_loss_handled(without, truth, 0.5, "without the IMU").empty());
 }
 
 }  // namespace

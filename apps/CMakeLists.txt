@@ -2,6 +2,7 @@
 add_library(a4d_pipeline STATIC
   overlay_video.cpp
   process_pipeline.cpp
+  run_record.cpp
   scene_loading.cpp
   synthetic_recording.cpp
   synth_camera.cpp

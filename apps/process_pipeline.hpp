@@ -6,6 +6,9 @@
 // lost stretch longer than the IMU may bridge), the scene with
 // every object where it was then, the exact hit, foveal attention. Then fixations in the world
 // frame, their targets, the AOI metrics, and the attention outputs.
+// A run that stops part-way (an error, Ctrl-C, a kill) leaves whole rows and a summary.json that
+// says where (run_record.hpp); --resume replays the frames tracking.csv holds (tracking_log.hpp)
+// and goes on as the run would have.
 #pragma once
 
 #include <atomic>

@@ -22,6 +22,7 @@
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/scene_merge.hpp"
+#include "attention4d/engine/table_text.hpp"
 #include "attention4d/gaze/aoi_metrics.hpp"
 #include "attention4d/gaze/embree_gaze_caster.hpp"
 #include "attention4d/gaze/attention_export.hpp"
@@ -36,6 +37,7 @@
 #include "attention4d/localization/live_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/objects/object_scene.hpp"
+#include "attention4d/recordings/event_readers.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording_folder.hpp"
@@ -593,6 +595,29 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
     progress_at.gaze_done = true;
     summary.interrupted = stopped();
 
+    // The recording's events (sync-port signals, annotations) on the video's clock, as they are.
+    progress_at.stage = "events";
+    std::uint64_t events = 0;
+    if (!recording.events_file.empty()) {
+        RowFile events_csv(o.out + "/events.csv", "time_s,type,name,value,detail\n");
+        std::uint64_t bad_event_lines = 0;
+        const MalformedLineCallback on_bad_event = [&](const std::string& message) {
+            if (++bad_event_lines <= 20) notes.push_back(message + " (event left out)");
+        };
+        const EventCallback write_event = [&](const RecordingEvent& event) {
+            events_csv.append(shortest_decimal(event.time + o.clock_offset_s) + ',' + csv_field(event.type) + ',' + csv_field(event.name) + ',' +
+                              (event.value ? shortest_decimal(*event.value) : std::string()) + ',' + csv_field(event.detail) + '\n');
+            ++events;
+        };
+        const EventReadStatistics read_events = recording.format == RecordingFormat::tobii_g3
+                                                    ? read_tobii_events(recording.events_file, write_event, on_bad_event)
+                                                    : read_pupil_events(recording.events_file, recording.start_time_ns, write_event, on_bad_event);
+        events_csv.flush();
+        if (read_events.malformed_lines > 0) {
+            notes.push_back(std::to_string(read_events.malformed_lines) + " malformed lines of " + recording.events_file + " left out");
+        }
+    }
+
     // Fixations (world frame) and the tables.
     progress_at.stage = "fixations and metrics";
     stage_span.emplace(&trace, "fixations and metrics");
@@ -690,6 +715,7 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
     out["imu_poses"] = imu_trajectory.size();
     out["filter_accepted"] = filter.statistics().accepted;
     out["filter_rejected"] = filter.statistics().rejected_by_gating;
+    out["events"] = events;
     out["malformed_gaze_lines"] = malformed_lines;
     out["out_of_order_gaze_samples"] = out_of_order;
     out["gaze_samples_after_video"] = after_video;

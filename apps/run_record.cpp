@@ -74,7 +74,7 @@ void check_resumable(const std::string& out, const nlohmann::json& settings) {
 // The outputs of an earlier run in `out` go first, so that whatever is there when a run stops is
 // this run's; tracking.csv stays when the run resumes from it.
 void clear_outputs(const std::string& out, bool keep_tracking) {
-    for (const char* name : {"gaze_hits.csv", "fixations.csv", "aoi_metrics.csv", "trajectory.tum", "trajectory_imu.tum", "overlay.mp4",
+    for (const char* name : {"gaze_hits.csv", "events.csv", "fixations.csv", "aoi_metrics.csv", "trajectory.tum", "trajectory_imu.tum", "overlay.mp4",
                              "profile.json", "attention"}) {
         fs::remove_all(out + "/" + name);
     }

@@ -3,8 +3,8 @@
 #include <array>
 #include <cmath>
 
-#include "attention4d/engine/decimal_text.hpp"
 #include "attention4d/engine/error.hpp"
+#include "attention4d/engine/table_text.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 
 namespace a4d::app {

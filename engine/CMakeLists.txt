@@ -7,7 +7,6 @@ a4d_module(engine
     src/command_runner.cpp
     src/compute_pipeline.cpp
     src/context.cpp
-    src/decimal_text.cpp
     src/depth_to_z.cpp
     src/descriptors.cpp
     src/device_report.cpp
@@ -34,6 +33,7 @@ a4d_module(engine
     src/scene_merge.cpp
     src/shader_module.cpp
     src/skinning.cpp
+    src/table_text.cpp
     src/upload.cpp
     src/validation_log.cpp
     src/vulkan_functions.cpp

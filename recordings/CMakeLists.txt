@@ -3,6 +3,7 @@
 a4d_module(recordings
   SOURCES
     src/csv_rows.cpp
+    src/event_readers.cpp
     src/gaze_readers.cpp
     src/gzip_lines.cpp
     src/recording_folder.cpp

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "attention4d/engine/error.hpp"
-#include "csv_text.hpp"
+#include "attention4d/engine/table_text.hpp"
 
 namespace a4d {
 
@@ -19,7 +19,7 @@ std::string number(double v) {
 }
 
 
-std::string name_of(const ObjectNamer& namer, std::uint32_t id) { return csv_text::field(namer ? namer(id) : std::to_string(id)); }
+std::string name_of(const ObjectNamer& namer, std::uint32_t id) { return csv_field(namer ? namer(id) : std::to_string(id)); }
 
 void finish(std::ofstream& out, const std::string& path) {
     out.flush();
@@ -42,7 +42,7 @@ void write_fixations_csv(const std::string& path, const IvtResult& fixations, st
         out << i + 1 << ',' << number(f.start) << ',' << number(f.end) << ',' << number(1e3 * f.duration) << ','
             << number(f.direction.x()) << ',' << number(f.direction.y()) << ',' << number(f.direction.z()) << ','
             << number(f.dispersion_deg) << ',' << (t.hit ? "hit" : "miss") << ',';
-        if (t.hit) out << t.object_id << ',' << name_of(object_name, t.object_id) << ',' << csv_text::field(t.aoi);
+        if (t.hit) out << t.object_id << ',' << name_of(object_name, t.object_id) << ',' << csv_field(t.aoi);
         else out << ",,";
         for (int c = 0; c < 3; ++c) out << ',' << number(mean_points[i][c]);
         out << '\n';
@@ -56,7 +56,7 @@ void write_aoi_metrics_csv(const std::string& path, std::span<const AoiMetrics> 
     out << "object_id,object,aoi,time_to_first_fixation_ms,first_fixation_duration_ms,total_fixation_duration_ms,fixation_count,"
            "average_fixation_duration_ms,visits,revisits,total_visit_duration_ms,percent_time_seen\n";
     for (const AoiMetrics& m : metrics) {
-        out << m.object_id << ',' << name_of(object_name, m.object_id) << ',' << csv_text::field(m.aoi) << ','
+        out << m.object_id << ',' << name_of(object_name, m.object_id) << ',' << csv_field(m.aoi) << ','
             << number(1e3 * m.time_to_first_fixation_s) << ',' << number(1e3 * m.first_fixation_duration_s) << ','
             << number(1e3 * m.total_fixation_duration_s) << ',' << m.fixation_count << ',' << number(1e3 * m.average_fixation_duration_s)
             << ',' << m.visits << ',' << m.revisits << ',' << number(1e3 * m.total_visit_duration_s) << ',' << number(m.percent_time_seen)

@@ -1,8 +1,7 @@
 #include "attention4d/gaze/gaze_hits_writer.hpp"
 
-#include "attention4d/engine/decimal_text.hpp"
 #include "attention4d/engine/error.hpp"
-#include "csv_text.hpp"
+#include "attention4d/engine/table_text.hpp"
 
 namespace a4d {
 
@@ -18,10 +17,10 @@ void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& h
     } else {
         row += ",,";
     }
-    row += std::string(to_string(hit.status)) + "," + csv_text::field(pose_source) + ",";
+    row += std::string(to_string(hit.status)) + "," + csv_field(pose_source) + ",";
     if (hit.status == GazeStatus::hit) {
-        row += std::to_string(hit.object_id) + "," + csv_text::field(object_name_ ? object_name_(hit.object_id) : std::to_string(hit.object_id)) +
-               "," + csv_text::field(category_name_ ? category_name_(hit.category) : std::to_string(hit.category)) + "," + csv_text::field(hit.aoi) + "," +
+        row += std::to_string(hit.object_id) + "," + csv_field(object_name_ ? object_name_(hit.object_id) : std::to_string(hit.object_id)) +
+               "," + csv_field(category_name_ ? category_name_(hit.category) : std::to_string(hit.category)) + "," + csv_field(hit.aoi) + "," +
                std::to_string(hit.part) + "," + std::to_string(hit.primitive) + "," + std::to_string(hit.source_triangle) + "," +
                std::to_string(hit.texel);
         for (const double v : {hit.world_point.x(), hit.world_point.y(), hit.world_point.z(), hit.model_point.x(), hit.model_point.y(),

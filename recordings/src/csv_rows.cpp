@@ -80,6 +80,15 @@ std::int64_t CsvRows::integer(const std::vector<std::string>& fields, std::size_
     return v;
 }
 
+double CsvRows::seconds_after(const std::vector<std::string>& fields, std::size_t column, std::int64_t start_ns) const {
+    std::int64_t difference = 0;
+    if (__builtin_sub_overflow(integer(fields, column), start_ns, &difference)) {
+        fail("column '" + header_[column] + "' holds '" + fields[column] + "', too far from the recording's start (" +
+             std::to_string(start_ns) + " ns) to be one of its times");
+    }
+    return static_cast<double>(difference) * 1e-9;
+}
+
 void CsvRows::fail(const std::string& problem) const {
     throw Error(path_ + ":" + std::to_string(line_number_) + ": " + problem);
 }

@@ -126,7 +126,7 @@ GazeReadStatistics read_pupil_gaze(const std::string& path, std::int64_t start_t
             if (!rows.next(fields)) break;
             ++stats.lines;
             sample.source_line = rows.line_number();
-            sample.time = double(rows.integer(fields, time) - start_time_ns) * 1e-9;
+            sample.time = rows.seconds_after(fields, time, start_time_ns);
             sample.pixel = {rows.number(fields, x), rows.number(fields, y)};
             const bool is_worn = worn == CsvRows::kMissing || fields[worn].empty() || rows.number(fields, worn) > 0.5;
             const bool in_blink = blink != CsvRows::kMissing && !fields[blink].empty();

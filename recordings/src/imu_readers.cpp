@@ -114,7 +114,7 @@ ImuReadStatistics read_pupil_imu(const std::string& path, std::int64_t start_tim
             g[c] = rows.number(fields, gyro[c]);
             a[c] = rows.number(fields, accel[c]);
         }
-        callback(units.to_si(double(rows.integer(fields, time) - start_time_ns) * 1e-9, g, a));
+        callback(units.to_si(rows.seconds_after(fields, time, start_time_ns), g, a));
         ++stats.samples;
     }
     return stats;

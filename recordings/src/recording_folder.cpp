@@ -160,7 +160,7 @@ std::vector<double> read_frame_times(const RecordingFolder& r) {
     CsvRows rows(r.frame_times_file);
     const std::size_t column = rows.column("timestamp [ns]");
     std::vector<std::string> fields;
-    while (rows.next(fields)) times.push_back(double(rows.integer(fields, column) - r.start_time_ns) * 1e-9);
+    while (rows.next(fields)) times.push_back(rows.seconds_after(fields, column, r.start_time_ns));
     return times;
 }
 

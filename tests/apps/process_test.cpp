@@ -236,6 +236,12 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     const std::string out = test::temporary_folder("process_out");
     test::write_text_file(recording + "/room_aoi.json", R"({"models": [{"model": "map", "default": "room",
         "nodes": {"poster": "poster", "table": "table"}}]})");
+    // Sync-port pulses (and a damaged line) for events.csv.
+    test::write_gzip_file(recording + "/eventdata.gz", R"({"type":"syncport","timestamp":0.25,"data":{"direction":"in","value":1}}
+{"type":"syncport","timestamp":0.75,"data":{"direction":"in","value":0}}
+{"type":"syncport","timestamp":1.0}
+{"type":"event","timestamp":2.5,"data":{"tag":"trial, 1"}}
+)");
     std::string output;
     const int status = run_process("--recording '" + recording + "' --map demo --initial-pose " + true_start_argument() +
                                        " --tracking-width 320 --map-aoi '" + recording + "/room_aoi.json' --objects '" + recording +
@@ -243,6 +249,14 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
                                    output);
     ASSERT_EQ(status, 0) << output;
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
+
+    // The events as they came, the damaged one named.
+    std::ifstream events_file(out + "/events.csv");
+    const std::string events((std::istreambuf_iterator<char>(events_file)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(events, "time_s,type,name,value,detail\n0.25,syncport,in,1,\n0.75,syncport,in,0,\n2.5,event,event,,\"{\"\"tag\"\":\"\"trial, 1\"\"}\"\n");
+    const nlohmann::json events_summary = read_summary(out);
+    EXPECT_EQ(events_summary["events"].get<int>(), 3);
+    EXPECT_NE(events_summary["warnings"].dump().find("eventdata.gz:3: a syncport event without"), std::string::npos) << events_summary["warnings"];
 
     // The head: every frame tracked, within a centimetre of the truth.
     const Trajectory trajectory = read_tum(out + "/trajectory.tum");

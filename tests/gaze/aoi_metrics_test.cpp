@@ -135,7 +135,9 @@ TEST(AoiMetrics, AreWrittenAsTablesWithUnitsInTheHeader) {
             EXPECT_NEAR(fixations.number(f, fixations.column("duration_ms")), 300, 1e-9);
             EXPECT_EQ(fixations.number(f, fixations.column("point_x_m")), 1.5);
         }
-        if (count == 3) EXPECT_TRUE(f[fixations.column("point_x_m")].empty());
+        if (count == 3) {
+            EXPECT_TRUE(f[fixations.column("point_x_m")].empty());
+        }
     }
     EXPECT_EQ(count, 5);
     CsvRows metrics(folder + "/aoi_metrics.csv");

@@ -7,3 +7,7 @@ gtest_discover_tests(imu_readers_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
 add_executable(recording_readers_test recording_readers_test.cpp)
 target_link_libraries(recording_readers_test PRIVATE attention4d::recordings a4d_test_support ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(recording_readers_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(event_readers_test event_readers_test.cpp)
+target_link_libraries(event_readers_test PRIVATE attention4d::recordings a4d_test_support GTest::gtest_main)
+gtest_discover_tests(event_readers_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -28,6 +28,10 @@ public:
 
     double number(const std::vector<std::string>& fields, std::size_t column) const;
     std::int64_t integer(const std::vector<std::string>& fields, std::size_t column) const;
+    // A column of integer nanoseconds (Pupil Cloud's UTC clock) as seconds after `start_ns`.
+    // Throws a4d::Error naming the file, line and column when it is not an integer or the
+    // difference does not fit in 64 bits (never read as a wrapped-around time).
+    double seconds_after(const std::vector<std::string>& fields, std::size_t column, std::int64_t start_ns) const;
     std::uint64_t line_number() const { return line_number_; }
     const std::string& path() const { return path_; }
 

@@ -1,4 +1,4 @@
-#include "attention4d/engine/decimal_text.hpp"
+#include "attention4d/engine/table_text.hpp"
 
 #include <cstdio>
 
@@ -15,6 +15,13 @@ std::string shortest_decimal(double value) {
         if (back == value) return shorter;
     }
     return buffer;
+}
+
+std::string csv_field(const std::string& text) {
+    if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+    std::string quoted = "\"";
+    for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
 }
 
 }  // namespace a4d

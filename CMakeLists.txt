@@ -46,6 +46,11 @@ if(A4D_SANITIZE OR A4D_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(A4D_SANITIZE)
+  # The longest end-to-end tests run a smaller share of their cases under the sanitizers
+  # (the release suite runs them all): the same code paths, a third of the time.
+  add_compile_definitions(A4D_SANITIZED_BUILD=1)
+endif()
 if(A4D_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "A4D_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")

@@ -365,11 +365,13 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     EXPECT_LT(shorter.size(), bridged.size());
     EXPECT_GE(shorter.size(), 15u);
 
+#ifndef A4D_SANITIZED_BUILD  // (the release suite's: the same code but for the filter, a third of this test's time)
     // Without the IMU: nothing bridges the dark; the recovery search finds the view again.
     const std::string without = test::temporary_folder("synth_out_loss_no_imu");
     output.clear();
     ASSERT_EQ(test::run_a4d(arguments + " --no-imu --out '" + without + "'", output), 0) << output;
     EXPECT_TRUE(expect_loss_handled(without, truth, 0.5, "without the IMU").empty());
+#endif
 }
 
 }  // namespace

@@ -180,10 +180,11 @@ SynthScenario synth_scenario(const std::string& name) {
             s.person = true;
         }
     } else if (name == "tracking-loss") {
-        // 100° out and back in a second: 200°/s on average, 314°/s at the peak.
-        s.head = with_shoulder_check(walk_head, 7.0, 1.0, 100.0 * kPi / 180.0);
-        s.dark = {{4.0, 5.0}};
-        s.fast_turns = {{7.0, 8.0}};
+        // Once the walk is at full speed (2.5 s): a second of dark, a second of walking, and the
+        // turn — 100° out and back in a second: 200°/s on average, 314°/s at the peak.
+        s.head = with_shoulder_check(walk_head, 4.5, 1.0, 100.0 * kPi / 180.0);
+        s.dark = {{2.5, 3.5}};
+        s.fast_turns = {{4.5, 5.5}};
     } else {
         std::string known;
         for (const std::string& n : synth_scenario_names()) known += (known.empty() ? "" : ", ") + n;

@@ -6,9 +6,9 @@
 // where the wearer fixates points on the board, as the paper's subjects did; and
 //   walk                 round the table, looking at whatever is in view
 //   demo                 the walk, the board on a wall and a person walking about (--person)
-//   tracking-loss        the walk with the lens covered for a second (black frames, 4–5 s) and a
-//                        look over the shoulder (7–8 s: 100° and back, 200°/s on average) — for
-//                        the tracker's loss and recovery; 10 s or more
+//   tracking-loss        the walk with the lens covered for a second (black frames, 2.5–3.5 s) and
+//                        a look over the shoulder (4.5–5.5 s: 100° and back, 200°/s on average) —
+//                        for the tracker's loss and recovery; 6.5 s or more
 // Every head path starts still for a second (the IMU filter's start) and fades into motion with
 // a quintic ramp: it must be smooth to its second derivative, since the IMU is that derivative.
 #pragma once

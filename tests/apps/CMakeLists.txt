@@ -10,10 +10,8 @@ target_link_libraries(process_test PRIVATE a4d_pipeline attention4d::recordings 
   opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(process_test PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
 add_dependencies(process_test a4d)
-# The end-to-end tests take the longest (minutes under the sanitizers): COST starts them first,
-# so that on CI's two cores no long test is left running alone at the end.
-gtest_discover_tests(process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST 100)
+gtest_discover_tests(process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 add_executable(synth_test synth_test.cpp)
 target_link_libraries(synth_test PRIVATE a4d_pipeline attention4d::recordings a4d_cli_runner a4d_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
-gtest_discover_tests(synth_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST 100)
+gtest_discover_tests(synth_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -279,33 +279,41 @@ std::vector<GazeRow> gaze_rows(const std::string& out) {
     return result;
 }
 
-// What a run made of the lens covered (4–5 s) and the look over the shoulder (7–8 s): the dark
-// frames blank, tracking back within a second of the dark and of the turn, no tracked frame
-// more than 3 cm from the truth, the dark's gaze on IMU-only poses within `horizon` s of the last
-// tracked frame (none without the IMU) and no_pose after. Returns the gaze rows' times that got
-// IMU-only poses.
-std::vector<double> expect_loss_handled(const std::string& out, const Trajectory& truth, double horizon, const char* label) {
+// The dark stretch and the fast turn of a tracking-loss recording (its synth.json's).
+struct Trouble {
+    double dark_from, dark_to, turn_from, turn_to;
+};
+
+// What a run made of the lens covered and the look over the shoulder: the dark frames blank,
+// tracking back within a second of the dark and of the turn, no tracked frame more than 3 cm from
+// the truth, the dark's gaze on IMU-only poses within `horizon` s of the last tracked frame (none
+// without the IMU) and no_pose after. Returns the gaze rows' times that got IMU-only poses; the
+// last frame tracked before the dark in `last_tracked`.
+std::vector<double> expect_loss_handled(const std::string& out, const Trajectory& truth, const Trouble& trouble, double horizon,
+                                        const char* label, double* last_tracked = nullptr) {
     const std::vector<FrameOutcome> frames = frame_outcomes(out, truth);
     double last_before_dark = -1, first_after_dark = -1, first_after_turn = -1, worst = 0;
     int lost_in_turn = 0;
     for (const FrameOutcome& f : frames) {
-        if (f.time >= 4.0 && f.time < 5.0) {
+        if (f.time >= trouble.dark_from && f.time < trouble.dark_to) {
             EXPECT_EQ(f.status, "blank") << f.time;
             continue;
         }
         if (f.status != "tracked") {
-            EXPECT_TRUE(f.time >= 7.0 && f.time < 9.0) << "lost at " << f.time << " s, away from the dark and the turn";
-            lost_in_turn += f.time >= 7.0 && f.time < 9.0;
+            const bool in_turn = f.time >= trouble.turn_from && f.time < trouble.turn_to + 1.0;
+            EXPECT_TRUE(in_turn) << "lost at " << f.time << " s, away from the dark and the turn";
+            lost_in_turn += in_turn;
             continue;
         }
         worst = std::max(worst, f.error_m);
-        if (f.time < 4.0) last_before_dark = f.time;
-        if (f.time >= 5.0 && first_after_dark < 0) first_after_dark = f.time;
-        if (f.time >= 8.0 && first_after_turn < 0) first_after_turn = f.time;
+        if (f.time < trouble.dark_from) last_before_dark = f.time;
+        if (f.time >= trouble.dark_to && first_after_dark < 0) first_after_dark = f.time;
+        if (f.time >= trouble.turn_to && first_after_turn < 0) first_after_turn = f.time;
     }
     EXPECT_LT(worst, 0.03) << "a frame called tracked is off the truth";
-    EXPECT_TRUE(first_after_dark >= 5.0 && first_after_dark < 6.0) << "tracking did not come back within a second of the dark";
-    EXPECT_TRUE(first_after_turn >= 8.0 && first_after_turn < 9.0) << "tracking did not come back within a second of the turn";
+    EXPECT_TRUE(first_after_dark >= trouble.dark_to && first_after_dark < trouble.dark_to + 1.0) << "not back within a second of the dark";
+    EXPECT_TRUE(first_after_turn >= trouble.turn_to && first_after_turn < trouble.turn_to + 1.0) << "not back within a second of the turn";
+    if (last_tracked) *last_tracked = last_before_dark;
     std::vector<double> imu_only;
     int no_pose = 0;
     for (const GazeRow& row : gaze_rows(out)) {
@@ -329,8 +337,11 @@ std::vector<double> expect_loss_handled(const std::string& out, const Trajectory
 // The tracking-loss recording: a walk with a second of black frames (a hand over the
 // lens) and a one-second look over the shoulder at 200°/s.
 TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
-    const std::string folder = synthesize("tracking-loss", 11.0, "640x360");
+    const std::string folder = synthesize("tracking-loss", 7.0, "640x360");
     const Trajectory truth = read_tum(folder + "/truth/camera.tum");
+    const nlohmann::json description = read_json_file(folder + "/truth/synth.json", "synth description");
+    const Trouble trouble{description["dark_s"][0][0].get<double>(), description["dark_s"][0][1].get<double>(),
+                          description["fast_turns_s"][0][0].get<double>(), description["fast_turns_s"][0][1].get<double>()};
     std::string pose;
     std::getline(std::ifstream(folder + "/truth/initial_pose.txt"), pose);
     const std::string arguments = "process --recording '" + folder + "' --map '" + folder + "/map.glb' --initial-pose \"" + pose + "\" --quiet --no-overlay";
@@ -341,14 +352,15 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     const nlohmann::json summary = read_json_file(out + "/summary.json", "summary");
     EXPECT_TRUE(summary["accounted"].get<bool>());
     EXPECT_EQ(summary["blank_frames"].get<int>(), 25);
-    const std::vector<double> bridged = expect_loss_handled(out, truth, 0.5, "with the IMU");
+    double last_tracked = 0;
+    const std::vector<double> bridged = expect_loss_handled(out, truth, trouble, 0.5, "with the IMU", &last_tracked);
     EXPECT_GE(bridged.size(), 40u) << "half a second of 100 Hz gaze on IMU-only poses (less a blink)";
     // The IMU-only poses: the filter carried on from the last tracked frame without a picture.
     const Trajectory truth_at_gaze = read_tum(folder + "/truth/camera_at_gaze.tum");
     double worst_bridge = 0;
     int compared = 0;
     for (const StampedPose& p : read_tum(out + "/trajectory_imu.tum")) {
-        if (p.time < 3.96 || p.time > 3.96 + 0.5) continue;
+        if (p.time <= last_tracked || p.time > last_tracked + 0.5) continue;
         Eigen::Isometry3d true_pose;
         if (!interpolate_pose(truth_at_gaze, p.time, true_pose, 0.02)) continue;
         worst_bridge = std::max(worst_bridge, (p.pose.translation() - true_pose.translation()).norm());
@@ -361,7 +373,7 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     // The horizon is the user's: --resume keeps the frames (the horizon only shapes the gaze).
     output.clear();
     ASSERT_EQ(test::run_a4d(arguments + " --out '" + out + "' --resume --imu-horizon 0.2", output), 0) << output;
-    const std::vector<double> shorter = expect_loss_handled(out, truth, 0.2, "--imu-horizon 0.2");
+    const std::vector<double> shorter = expect_loss_handled(out, truth, trouble, 0.2, "--imu-horizon 0.2");
     EXPECT_LT(shorter.size(), bridged.size());
     EXPECT_GE(shorter.size(), 15u);
 
@@ -370,7 +382,7 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     const std::string without = test::temporary_folder("synth_out_loss_no_imu");
     output.clear();
     ASSERT_EQ(test::run_a4d(arguments + " --no-imu --out '" + without + "'", output), 0) << output;
-    EXPECT_TRUE(expect_loss_handled(without, truth, 0.5, "without the IMU").empty());
+    EXPECT_TRUE(expect_loss_handled(without, truth, trouble, 0.5, "without the IMU").empty());
 #endif
 }
 

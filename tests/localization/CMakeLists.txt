@@ -8,7 +8,7 @@ target_link_libraries(a4d_localization_test_support PUBLIC attention4d::localiza
 function(a4d_localization_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE a4d_localization_test_support a4d_test_support GTest::gtest_main ${ARGN})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST 10)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 a4d_localization_test(error_state_filter_test)

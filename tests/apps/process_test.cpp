@@ -251,8 +251,7 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
 
     // The events as they came, the damaged one named.
-    std::ifstream events_file(out + "/events.csv");
-    const std::string events((std::istreambuf_iterator<char>(events_file)), std::istreambuf_iterator<char>());
+    const std::string events = test::read_text_file(out + "/events.csv");
     EXPECT_EQ(events, "time_s,type,name,value,detail\n0.25,syncport,in,1,\n0.75,syncport,in,0,\n2.5,event,event,,\"{\"\"tag\"\":\"\"trial, 1\"\"}\"\n");
     const nlohmann::json events_summary = read_summary(out);
     EXPECT_EQ(events_summary["events"].get<int>(), 3);
@@ -481,17 +480,10 @@ TEST_F(ProcessCommand, CtrlCEndsCleanlyWithConsistentOutputs) {
 namespace a4d {
 namespace {
 
-std::string file_text(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 // A table as its lines split at commas (tracking.csv and these gaze rows have no quoted fields).
 // Fails the test unless it is whole: ends with a newline, every row as wide as the header.
 std::vector<std::vector<std::string>> whole_table(const std::string& path) {
-    const std::string text = file_text(path);
+    const std::string text = test::read_text_file(path);
     std::vector<std::vector<std::string>> lines;
     EXPECT_TRUE(!text.empty() && text.back() == '\n') << path << ": does not end at a whole row";
     std::istringstream in(text);
@@ -630,7 +622,7 @@ TEST_F(ProcessCommand, FailuresPartWayLoseNothingAndResumeFinishesTheRun) {
                                     "kill -KILL $child; wait $child";
         const int status = std::system(command.c_str());
         ASSERT_TRUE(WIFEXITED(status));
-        ASSERT_EQ(WEXITSTATUS(status), 128 + SIGKILL) << file_text(out + ".log");
+        ASSERT_EQ(WEXITSTATUS(status), 128 + SIGKILL) << test::read_text_file(out + ".log");
         EXPECT_EQ(read_summary(out)["state"], "running");
         output.clear();
         ASSERT_EQ(test::run_a4d(arguments + "'" + out + "' --resume", output), 0) << output;

@@ -18,13 +18,6 @@
 namespace a4d {
 namespace {
 
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 std::string numbered_row(int i) { return std::to_string(i) + ",row number " + std::to_string(i) + "\n"; }
 
 class FaultInjection : public test::ValidatedTest {
@@ -94,7 +87,7 @@ TEST(RowFile, AFullDiskLeavesOnlyWholeRows) {
     fault_injection::arm("");
     EXPECT_NE(message.find(path + ": the disk refused a write (No space left on device)"), std::string::npos) << message;
     EXPECT_NE(message.find("ends at its last whole row"), std::string::npos) << message;
-    const std::string text = read_all(path);
+    const std::string text = test::read_text_file(path);
     ASSERT_LE(text.size(), 100000u);
     EXPECT_GT(text.size(), 100000u - 64u) << "as many whole rows as fit";
     ASSERT_EQ(text.back(), '\n');
@@ -124,7 +117,7 @@ TEST(RowFile, ResumingCutsAPartRowAndAppends) {
     }
     std::string expected = "index,text\n";
     for (int i = 0; i < 5; ++i) expected += numbered_row(i);
-    EXPECT_EQ(read_all(path), expected);
+    EXPECT_EQ(test::read_text_file(path), expected);
     EXPECT_NE(test::error_message([&] { RowFile::resume(path, "frame,time_s\n"); }).find(path + ": its first line is not the header"),
               std::string::npos);
     EXPECT_NE(test::error_message([&] { RowFile::resume(path + ".absent", "index,text\n"); }).find(".absent: cannot open to resume"),

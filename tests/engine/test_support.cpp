@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <zlib.h>
@@ -62,6 +63,13 @@ void write_text_file(const std::string& path, const std::string& text) {
     std::ofstream out(path);
     out << text;
     if (!out) throw std::runtime_error("cannot write the test file " + path);
+}
+
+std::string read_text_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 void write_gzip_file(const std::string& path, const std::string& text) {

@@ -59,6 +59,8 @@ std::string temporary_folder(const std::string& name);
 
 // Writes `text` to a file (test inputs: JSON, JSON lines).
 void write_text_file(const std::string& path, const std::string& text);
+// A file's bytes, whole ("" when it cannot be read).
+std::string read_text_file(const std::string& path);
 
 // Writes `text` gzip-compressed (test inputs in the Tobii formats).
 void write_gzip_file(const std::string& path, const std::string& text);

@@ -17,8 +17,8 @@ option(A4D_BUILD_TESTS "Build the GoogleTest suite" ON)
 # the project (the Vulkan driver and other system libraries stay as Debian built them). Any UB
 # report aborts the program, so that a test fails on it instead of printing and passing.
 option(A4D_SANITIZE "Build with -fsanitize=address,undefined" OFF)
-# `scripts/fuzz`: the libFuzzer harnesses of tests/fuzz (clang only), every target built with
-# -fsanitize=fuzzer-no-link,address,undefined so that the readers' code is instrumented too.
+# `scripts/fuzz`: the libFuzzer harnesses of tests/fuzz (clang only), built with the sanitizers;
+# the readers they drive carry libFuzzer's coverage instrumentation (tests/fuzz/CMakeLists.txt).
 option(A4D_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 include(GNUInstallDirs)
@@ -55,7 +55,6 @@ if(A4D_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "A4D_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(shaders)

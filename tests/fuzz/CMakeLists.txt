@@ -3,8 +3,19 @@
 function(a4d_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
+
+# Coverage for libFuzzer's guidance where the harnesses read: the recordings and objects
+# libraries, and the engine's glTF loader and JSON reading. Only there: the same build runs the
+# sanitized test suite (scripts/configure_sanitized_build), whose rendering and tracking need no
+# coverage counters. The test programs link these objects too; the sanitizer runtime's no-op
+# callbacks serve them.
+target_compile_options(attention4d_recordings PRIVATE -fsanitize=fuzzer-no-link)
+target_compile_options(attention4d_objects PRIVATE -fsanitize=fuzzer-no-link)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/gltf_loader.cpp ${PROJECT_SOURCE_DIR}/engine/src/json_file.cpp
+                            TARGET_DIRECTORY attention4d_engine PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 
 a4d_fuzzer(fuzz_gltf_loader attention4d::engine)
 a4d_fuzzer(fuzz_tobii_gaze attention4d::recordings)

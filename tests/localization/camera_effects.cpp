@@ -7,6 +7,7 @@
 #include "attention4d/localization/imu_sample.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/so3.hpp"
+#include "random_vector.hpp"
 
 namespace a4d::test {
 
@@ -43,17 +44,8 @@ GreyImage relight(const GreyImage& image, double gamma, std::uint32_t seed) {
 
 Pose perturbed(const Pose& truth, std::mt19937& rng, double metres, double degrees) {
     std::normal_distribution<double> normal(0.0, 1.0);
-    // One component per statement: as constructor arguments their order would be the compiler's
-    // (gcc draws z first, clang x), and so would every guess. z, y, x keeps the guesses the
-    // tests' measured figures were taken with (gcc's).
-    const auto random_direction = [&] {
-        const double z = normal(rng);
-        const double y = normal(rng);
-        const double x = normal(rng);
-        return Eigen::Vector3d(x, y, z).normalized();
-    };
-    const Eigen::Vector3d dt = random_direction() * metres;
-    const Eigen::Vector3d dr = random_direction() * (degrees * kDegreesToRadians);
+    const Eigen::Vector3d dt = random_vector(normal, rng).normalized() * metres;
+    const Eigen::Vector3d dr = random_vector(normal, rng).normalized() * (degrees * kDegreesToRadians);
     Pose guess = truth;
     guess.translation() += dt;
     guess.linear() = so3::exp(dr).toRotationMatrix() * truth.linear();

@@ -9,6 +9,7 @@
 #include "attention4d/localization/so3.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
+#include "random_vector.hpp"
 
 namespace a4d::test {
 
@@ -39,13 +40,13 @@ EurocResult run_euroc(const EurocOptions& o) {
         const double since = truth_pose.time - first_time;
         if (o.cut_start >= 0 && since >= o.cut_start && since < o.cut_start + o.cut_length) continue;
         Eigen::Isometry3d pose = truth_pose.pose;
-        pose.translation() += o.position_sigma * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+        pose.translation() += o.position_sigma * test::random_vector(normal, rng);
         const double sigma = o.orientation_sigma_deg * kDegreesToRadians;
-        pose.linear() = pose.linear() * so3::exp(sigma * Eigen::Vector3d(normal(rng), normal(rng), normal(rng))).toRotationMatrix();
+        pose.linear() = pose.linear() * so3::exp(sigma * test::random_vector(normal, rng)).toRotationMatrix();
         // Never an outlier first: the first pose starts the filter.
         const bool outlier = !arrivals.empty() && uniform(rng) < o.outlier_fraction;
         if (outlier) {
-            const Eigen::Vector3d direction = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+            const Eigen::Vector3d direction = test::random_vector(normal, rng).normalized();
             pose.translation() = truth_pose.pose.translation() + o.outlier_offset * direction;
             outlier_times.insert(truth_pose.time);
         }

@@ -57,13 +57,15 @@ if(A4D_FUZZ)
   endif()
 endif()
 
+# Modules in dependency order (each after the ones it links; the package's config file relies on it).
 add_subdirectory(shaders)
+add_subdirectory(engine/core)
 add_subdirectory(engine)
+add_subdirectory(recordings)
 add_subdirectory(localization)
 add_subdirectory(gaze)
 add_subdirectory(objects)
-add_subdirectory(recordings)
-add_subdirectory(tests/oracles)
+add_subdirectory(pipeline)
 add_subdirectory(benchmarks)
 add_subdirectory(apps)
 
@@ -75,8 +77,14 @@ if(A4D_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# Installable package: find_package(attention4d) → attention4d::engine.
-install(EXPORT attention4dTargets NAMESPACE attention4d:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/attention4d)
+# Installable package: find_package(attention4d [COMPONENTS …]) → attention4d::engine, …, one
+# component per module (cmake/attention4dConfig.cmake.in).
+get_property(a4d_components GLOBAL PROPERTY A4D_COMPONENTS)
+set(A4D_COMPONENT_GRAPH "set(_a4d_all_components ${a4d_components})")
+foreach(component IN LISTS a4d_components)
+  get_property(needs GLOBAL PROPERTY A4D_COMPONENT_${component}_NEEDS)
+  string(APPEND A4D_COMPONENT_GRAPH "\nset(_a4d_needs_${component} ${needs})")
+endforeach()
 configure_package_config_file(cmake/attention4dConfig.cmake.in ${PROJECT_BINARY_DIR}/attention4dConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/attention4d)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/attention4dConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "attention4d/engine/context.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "bench_record.hpp"
 #include "commands.hpp"
 #include "gaze_stage.hpp"

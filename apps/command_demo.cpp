@@ -5,7 +5,7 @@
 #include <memory>
 #include <random>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
@@ -85,7 +85,8 @@ void simulate_gaze(OffscreenRenderer& renderer, const DrawList& draws, const std
     RenderView view;
     view.intrinsics = {500, 500, 319.5, 239.5, 0, 640, 480};
     view.world_from_camera = look_at({2.0, 2.2, 0.4}, {2.0, 0.8, 3.4}, {0, -1, 0});
-    write_colour_png(renderer.render_full(view, baked, true), out + "/attention_view.png");
+    view.colour = true;
+    write_colour_png(renderer.render_full(view, baked), out + "/attention_view.png");
     std::printf("attention: %s/ (float .tiff pages, .png heatmaps, room_attention.glb, cube_attention.glb), %s/attention_view.png\n",
                 folder.c_str(), out.c_str());
 }
@@ -93,7 +94,7 @@ void simulate_gaze(OffscreenRenderer& renderer, const DrawList& draws, const std
 }  // namespace
 
 void add_demo_command(CLI::App& app) {
-    auto* command = app.add_subcommand("demo", "The main job on the bundled default: writes the demo room as a map and renders it from a walk of poses");
+    auto* command = app.add_subcommand("demo", "The engine alone on the bundled room (no recording): writes it as a map, renders a walk through it and simulated attention (the main job is scripts/demo)");
     auto out = std::make_shared<std::string>("out/demo");
     command->add_option("--out", *out, "output folder")->capture_default_str();
     command->callback([out] {
@@ -126,7 +127,8 @@ void add_demo_command(CLI::App& app) {
             view.intrinsics = k;
             view.world_from_camera = look_at(eye, {2.0, 0.8, 3.0}, {0, -1, 0});
             cube.world_from_model.linear() = Eigen::AngleAxisd(t * 1.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
-            const IdPatch image = renderer.render_full(view, {room, cube}, true);
+            view.colour = true;
+            const IdPatch image = renderer.render_full(view, {room, cube});
             char prefix[32];
             std::snprintf(prefix, sizeof prefix, "pose%02d_", i);
             write_id_pictures(image, *out, prefix);

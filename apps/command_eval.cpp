@@ -3,10 +3,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/trajectory_error.hpp"
 #include "commands.hpp"
-#include "synth_evaluation.hpp"
+#include "attention4d/pipeline/synth_evaluation.hpp"
 
 namespace a4d::app {
 

@@ -6,11 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "attention4d/engine/error.hpp"
-#include "attention4d/localization/imu_sample.hpp"
-#include "attention4d/recordings/gaze_readers.hpp"
-#include "attention4d/recordings/imu_readers.hpp"
-#include "attention4d/recordings/recording_folder.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/recordings/recording.hpp"
 #include "commands.hpp"
 
 namespace a4d::app {
@@ -23,9 +20,9 @@ struct FrameCount {
     double first = 0, last = 0;  // seconds on the recording's clock (Pupil), else 0
 };
 
-// Pupil: one row per scene frame in world_timestamps.csv.
-FrameCount count_frame_rows(const RecordingFolder& r) {
-    const std::vector<double> times = read_frame_times(r);
+// The recording's own frame times (Pupil: one row per scene frame in world_timestamps.csv).
+FrameCount count_frame_rows(const Recording& r) {
+    const std::vector<double> times = r.frame_times();
     FrameCount count;
     count.frames = times.size();
     if (times.empty()) return count;
@@ -35,7 +32,7 @@ FrameCount count_frame_rows(const RecordingFolder& r) {
     return count;
 }
 
-// Tobii: the video container's frame count and rate (presentation timestamps come at processing).
+// Without them (Tobii): the video container's frame count and rate (presentation timestamps come at processing).
 FrameCount count_video_frames(const std::string& video) {
     FrameCount count;
     cv::VideoCapture capture(video, cv::CAP_FFMPEG);
@@ -46,12 +43,14 @@ FrameCount count_video_frames(const std::string& video) {
 }
 
 void run_inspect(const std::string& folder, bool json) {
-    RecordingFolder r = open_recording(folder);
+    const std::unique_ptr<Recording> recording = open_recording(folder);
+    const Recording& r = *recording;
+    std::vector<std::string> warnings = r.warnings();
     FrameCount frames;
-    if (r.format == RecordingFormat::pupil_cloud && !r.frame_times_file.empty()) {
+    if (!r.files().frame_times.empty()) {
         frames = count_frame_rows(r);
-    } else if (!r.video_file.empty()) {
-        frames = count_video_frames(r.video_file);
+    } else if (!r.files().video.empty()) {
+        frames = count_video_frames(r.files().video);
     }
     // Gaze: every sample counted, by validity; the span gives a duration when no metadata does.
     GazeReadStatistics gaze;
@@ -60,28 +59,19 @@ void run_inspect(const std::string& folder, bool json) {
         first = std::min(first, s.time);
         last = std::max(last, s.time);
     };
-    if (r.format == RecordingFormat::tobii_g3) {
-        gaze = read_tobii_gaze(r.gaze_file, r.camera.intrinsics.width, r.camera.intrinsics.height, span);
-    } else {
-        gaze = read_pupil_gaze(r.gaze_file, r.start_time_ns, span);
-    }
-    if (gaze.truncated_last_line) r.warnings.push_back(r.gaze_file + ": the last line is cut short (skipped)");
-    std::uint64_t imu_samples = 0;
-    if (!r.imu_file.empty() && r.format == RecordingFormat::tobii_g3) {
-        imu_samples = read_tobii_imu(r.imu_file, [](const ImuSample&) {}).samples;
-    } else if (!r.imu_file.empty()) {
-        imu_samples = read_pupil_imu(r.imu_file, r.start_time_ns, [](const ImuSample&) {}).samples;
-    }
+    gaze = r.read_gaze(span);
+    if (gaze.truncated_last_line) warnings.push_back(r.files().gaze + ": the last line is cut short (skipped)");
+    const std::uint64_t imu_samples = r.read_imu([](const ImuSample&) {}).samples;
     const double gaze_span = gaze.samples > 1 ? last - first : 0.0;
-    const double duration = r.duration_s.value_or(gaze_span);
-    const std::size_t coefficients = r.camera.distortion.size();
+    const double duration = r.duration_s().value_or(gaze_span);
+    const std::size_t coefficients = r.camera().distortion.size();
     const char* model = coefficients == 8 ? "opencv_rational_8" : coefficients == 5 ? "opencv_brown_5" : "pinhole";
 
     nlohmann::json out;
-    out["format"] = to_string(r.format);
-    out["folder"] = r.folder;
+    out["format"] = to_string(r.format());
+    out["folder"] = r.folder();
     out["duration_s"] = duration;
-    out["duration_source"] = r.duration_s ? "metadata" : "gaze_span";
+    out["duration_source"] = r.duration_s() ? "metadata" : "gaze_span";
     out["frames"] = frames.frames;
     out["frame_rate_hz"] = frames.rate_hz;
     out["gaze_samples"] = gaze.samples;
@@ -90,9 +80,9 @@ void run_inspect(const std::string& folder, bool json) {
     out["one_eye_gaze_samples"] = gaze.one_eye;
     out["gaze_rate_hz"] = gaze_span > 0 ? (gaze.samples - 1) / gaze_span : 0.0;
     out["imu_samples"] = imu_samples;
-    const PinholeIntrinsics& k = r.camera.intrinsics;
+    const PinholeIntrinsics& k = r.camera().intrinsics;
     out["camera"] = {{"model", model},
-                     {"calibrated", r.camera_calibrated},
+                     {"calibrated", r.camera_calibrated()},
                      {"width", k.width},
                      {"height", k.height},
                      {"fx", k.fx},
@@ -100,15 +90,15 @@ void run_inspect(const std::string& folder, bool json) {
                      {"cx", k.cx},
                      {"cy", k.cy},
                      {"skew", k.skew},
-                     {"distortion", r.camera.distortion}};
-    out["files"] = {{"gaze", r.gaze_file}, {"imu", r.imu_file}, {"video", r.video_file}, {"events", r.events_file}};
-    out["warnings"] = r.warnings;
+                     {"distortion", r.camera().distortion}};
+    out["files"] = {{"gaze", r.files().gaze}, {"imu", r.files().imu}, {"video", r.files().video}, {"events", r.files().events}};
+    out["warnings"] = warnings;
     if (json) {
         std::printf("%s\n", out.dump(2).c_str());
         return;
     }
-    std::printf("%s recording in %s\n", to_string(r.format), r.folder.c_str());
-    std::printf("  duration      %.3f s (%s)\n", duration, r.duration_s ? "from the metadata" : "span of the gaze samples");
+    std::printf("%s recording in %s\n", to_string(r.format()), r.folder().c_str());
+    std::printf("  duration      %.3f s (%s)\n", duration, r.duration_s() ? "from the metadata" : "span of the gaze samples");
     std::printf("  scene frames  %llu at %.2f Hz\n", static_cast<unsigned long long>(frames.frames), frames.rate_hz);
     std::printf("  gaze samples  %llu: %llu valid (%llu from one eye only), %llu empty (blinks, tracking loss); %.1f Hz\n",
                 static_cast<unsigned long long>(gaze.samples), static_cast<unsigned long long>(gaze.valid),
@@ -116,8 +106,8 @@ void run_inspect(const std::string& folder, bool json) {
                 out["gaze_rate_hz"].get<double>());
     std::printf("  IMU samples   %llu\n", static_cast<unsigned long long>(imu_samples));
     std::printf("  scene camera  %ux%u, f = (%.2f, %.2f), c = (%.2f, %.2f), %s%s\n", k.width, k.height, k.fx, k.fy, k.cx, k.cy, model,
-                r.camera_calibrated ? "" : " (nominal: no calibration in the folder)");
-    for (const std::string& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+                r.camera_calibrated() ? "" : " (nominal: no calibration in the folder)");
+    for (const std::string& w : warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
 }  // namespace

@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/error.hpp"
-#include "attention4d/engine/json_file.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/json_file.hpp"
 #include "commands.hpp"
-#include "process_pipeline.hpp"
+#include "attention4d/pipeline/process.hpp"
 
 namespace a4d::app {
 

@@ -1,12 +1,12 @@
 #include <cstdio>
 #include <memory>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/image_export.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "commands.hpp"
-#include "scene_loading.hpp"
+#include "attention4d/pipeline/scene_loading.hpp"
 
 namespace a4d::app {
 
@@ -49,7 +49,8 @@ void add_render_command(CLI::App& app) {
             instance.model = renderer.add_model(map);
         }
         instance.object_id = 0;
-        const IdPatch image = renderer.render_full(view, {instance}, true);
+        view.colour = true;
+        const IdPatch image = renderer.render_full(view, {instance});
         {
             TraceScope pictures(&trace, "write PNGs");
             write_id_pictures(image, o->out);

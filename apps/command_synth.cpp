@@ -2,10 +2,10 @@
 #include <memory>
 #include <sstream>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "commands.hpp"
-#include "synth_scenarios.hpp"
-#include "synthetic_recording.hpp"
+#include "attention4d/pipeline/synth_scenarios.hpp"
+#include "attention4d/pipeline/synthetic_recording.hpp"
 
 namespace a4d::app {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/objects/tag_detector.hpp"
 #include "attention4d/objects/tag_pose.hpp"
 #include "commands.hpp"

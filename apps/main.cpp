@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {

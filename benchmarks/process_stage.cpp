@@ -7,11 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/json_file.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/json_file.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
-#include "process_pipeline.hpp"
-#include "synthetic_recording.hpp"
+#include "attention4d/pipeline/process.hpp"
+#include "attention4d/pipeline/synthetic_recording.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,26 +34,26 @@ std::map<std::string, double> span_totals(const std::string& profile) {
 std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
     const fs::path folder = fs::temp_directory_path() / ("a4d_bench_process_" + std::to_string(::getpid()));
     fs::remove_all(folder);
-    app::SynthOptions synth;
+    SynthOptions synth;
     synth.out = (folder / "recording").string();
     synth.duration_s = options.quick ? 2.0 : 10.0;
     if (options.quick) synth.width = 640, synth.height = 360;
     synth.quiet = true;
-    const app::SynthSummary made = app::write_synthetic_recording(synth);
+    const SynthSummary made = write_synthetic_recording(synth);
     const Trajectory truth = read_tum(synth.out + "/truth/camera.tum");
     const std::string name = std::to_string(synth.width) + "x" + std::to_string(synth.height) + "_" +
                              std::to_string(static_cast<int>(synth.duration_s)) + "s";
 
     std::vector<BenchRecord> records;
     for (const std::uint32_t width : options.quick ? std::vector<std::uint32_t>{320} : std::vector<std::uint32_t>{320, 640}) {
-        app::ProcessOptions process;
+        ProcessOptions process;
         process.recording = synth.out;
         process.map = "demo";
         process.initial_pose = parse_pose(made.initial_pose);
         process.out = (folder / ("out_" + std::to_string(width))).string();
         process.tracking_width = width;
         process.quiet = true;
-        app::run_process(process);
+        run_process(process);
         const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
         const std::string c = name + "_track" + std::to_string(width);
         const double frames = summary["frames"].get<double>();

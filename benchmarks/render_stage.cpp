@@ -3,7 +3,7 @@
 #include <chrono>
 #include <memory>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -28,7 +28,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
     RenderView view;
     view.intrinsics = k;
     view.world_from_camera = c.world_from_camera;
-    view.colour = false;  // gaze lookups need ids and depth only
+    // No view.colour: gaze lookups need ids and depth only.
     const PixelRect patch{316, 236, 9, 9};
     const PixelRect whole{0, 0, k.width, k.height};
 

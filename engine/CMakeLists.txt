@@ -2,8 +2,6 @@ a4d_module(engine
   SOURCES
     src/barriers.cpp
     src/buffer.cpp
-    src/camera.cpp
-    src/chrome_trace.cpp
     src/command_runner.cpp
     src/compute_pipeline.cpp
     src/context.cpp
@@ -11,7 +9,6 @@ a4d_module(engine
     src/descriptors.cpp
     src/device_report.cpp
     src/error.cpp
-    src/fault_injection.cpp
     src/gltf_loader.cpp
     src/gltf_writer.cpp
     src/gpu_profiler.cpp
@@ -21,22 +18,19 @@ a4d_module(engine
     src/id_targets.cpp
     src/image.cpp
     src/image_export.cpp
-    src/json_file.cpp
-    src/lens_distortion.cpp
     src/memory_allocator.cpp
     src/offscreen_renderer.cpp
     src/png_encoder.cpp
     src/procedural_figure.cpp
     src/procedural_scenes.cpp
-    src/row_file.cpp
     src/scene_data.cpp
     src/scene_merge.cpp
     src/shader_module.cpp
     src/skinning.cpp
-    src/table_text.cpp
     src/upload.cpp
     src/validation_log.cpp
     src/vulkan_functions.cpp
+  COMPONENTS core
   PUBLIC Vulkan::Vulkan Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE TinyGLTF::TinyGLTF ZLIB::ZLIB ${A4D_STB_LIBRARY})
 target_include_directories(attention4d_engine PRIVATE ${A4D_STB_INCLUDE_DIR})

@@ -13,6 +13,7 @@ a4d_module(gaze
     src/foveal_attention.cpp
     src/gaze_hit.cpp
     src/gaze_hits_writer.cpp
-  PUBLIC attention4d::engine Eigen3::Eigen
+  COMPONENTS engine
+  PUBLIC Eigen3::Eigen
   PRIVATE embree nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc TIFF::TIFF)
 target_include_directories(attention4d_gaze PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)

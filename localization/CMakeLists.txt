@@ -1,4 +1,5 @@
-# Camera pose over time: the IMU error-state filter now; the C* NID tracker joins it (issue 3).
+# Camera pose over time: the C* NID tracker against rendered key frames, the feature baseline,
+# the IMU error-state filter.
 a4d_module(localization
   SOURCES
     src/blank_frame.cpp
@@ -11,7 +12,8 @@ a4d_module(localization
     src/nid_tracker.cpp
     src/still_interval.cpp
     src/visual_measurement.cpp
-  PUBLIC attention4d::engine Eigen3::Eigen
+  COMPONENTS engine
+  PUBLIC Eigen3::Eigen
   PRIVATE Threads::Threads Ceres::ceres opencv_core opencv_imgproc opencv_calib3d opencv_features2d)
 a4d_embed_shaders(attention4d_localization
   ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp

@@ -11,5 +11,6 @@ a4d_module(objects
     src/tag_family.cpp
     src/tag_board_model.cpp
     src/tag_pose.cpp
-  PUBLIC attention4d::engine attention4d::gaze attention4d::recordings Eigen3::Eigen opencv_core
+  COMPONENTS engine gaze recordings
+  PUBLIC Eigen3::Eigen opencv_core
   PRIVATE apriltag::apriltag apriltag::apriltag-utils opencv_calib3d nlohmann_json::nlohmann_json)

@@ -1,15 +1,18 @@
-# Readers of eye-tracker recordings and writers of outputs. Uses no Vulkan: it links the engine
-# for a4d::Error only, and localization for the sensor sample types it converts into.
+# Readers of eye-tracker recordings (one file per device's layout, behind recording.hpp's
+# interface) and writers of outputs. Uses no Vulkan: it stands on the core alone.
 a4d_module(recordings
   SOURCES
     src/csv_rows.cpp
     src/event_readers.cpp
     src/gaze_readers.cpp
     src/gzip_lines.cpp
-    src/recording_folder.cpp
+    src/metadata_fields.cpp
+    src/recording.cpp
+    src/pupil_cloud_recording.cpp
+    src/tobii_g3_recording.cpp
     src/imu_readers.cpp
     src/tobii_writer.cpp
     src/trajectory_error.cpp
     src/tum_trajectory.cpp
-  PUBLIC attention4d::localization attention4d::engine
+  COMPONENTS core
   PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

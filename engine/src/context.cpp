@@ -10,7 +10,7 @@
 #include <vulkan/vulkan.h>
 
 #include "attention4d/engine/error.hpp"
-#include "attention4d/engine/fault_injection.hpp"
+#include "attention4d/core/fault_injection.hpp"
 #include "attention4d/engine/memory_allocator.hpp"
 
 namespace a4d {

@@ -5,9 +5,6 @@ namespace a4d {
 VulkanError::VulkanError(VkResult result, const std::string& what_failed)
     : Error(what_failed + " failed: " + vk_result_name(result)), result_(result) {}
 
-SceneLoadError::SceneLoadError(const std::string& path, const std::string& problem)
-    : Error(path + ": " + problem), path_(path) {}
-
 const char* vk_result_name(VkResult result) {
     switch (result) {
 #define A4D_RESULT_CASE(name) \

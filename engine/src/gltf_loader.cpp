@@ -8,7 +8,7 @@
 
 #include <tiny_gltf.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

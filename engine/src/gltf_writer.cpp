@@ -7,7 +7,7 @@
 
 #include <tiny_gltf.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/png_encoder.hpp"
 
 namespace a4d {

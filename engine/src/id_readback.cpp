@@ -5,9 +5,9 @@
 #include <cstring>
 
 #include "attention4d/engine/barriers.hpp"
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/context.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/id_targets.hpp"
 #include "id_pass.h"
 

@@ -1,6 +1,6 @@
 #include "attention4d/engine/id_targets.hpp"
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

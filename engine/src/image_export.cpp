@@ -8,7 +8,7 @@
 #include <vector>
 
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/png_encoder.hpp"
 #include "id_pass.h"
 

@@ -4,7 +4,7 @@
 
 #include "attention4d/engine/context.hpp"
 #include "attention4d/engine/error.hpp"
-#include "attention4d/engine/fault_injection.hpp"
+#include "attention4d/core/fault_injection.hpp"
 
 namespace a4d {
 

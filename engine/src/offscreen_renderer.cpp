@@ -27,19 +27,15 @@ RenderResult OffscreenRenderer::submit(const std::function<RenderStats(VkCommand
     return result;
 }
 
-RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects,
-                                       bool with_colour) {
+RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects) {
     TraceScope span(trace_, "render " + std::to_string(view.intrinsics.width) + "x" + std::to_string(view.intrinsics.height));
-    const bool need_colour = with_colour || view.colour;
     if (!targets_ || targets_->width() != view.intrinsics.width || targets_->height() != view.intrinsics.height ||
-        (need_colour && !targets_->has_colour())) {
-        targets_ = std::make_unique<IdTargets>(context_, view.intrinsics.width, view.intrinsics.height, need_colour);
+        (view.colour && !targets_->has_colour())) {
+        targets_ = std::make_unique<IdTargets>(context_, view.intrinsics.width, view.intrinsics.height, view.colour);
     }
-    RenderView effective = view;
-    effective.colour = need_colour;
     RenderResult result = submit([&](VkCommandBuffer cmd) {
-        const RenderStats stats = renderer_.record(cmd, *targets_, effective, draws, &profiler_);
-        if (!rects.empty()) readback_.record(cmd, *targets_, rects, with_colour);
+        const RenderStats stats = renderer_.record(cmd, *targets_, view, draws, &profiler_);
+        if (!rects.empty()) readback_.record(cmd, *targets_, rects, view.colour);
         return stats;
     });
     if (!rects.empty()) result.patches = readback_.results(view.near);
@@ -63,11 +59,9 @@ RenderResult OffscreenRenderer::render_batch(std::span<const PlacedView> views, 
     return result;
 }
 
-IdPatch OffscreenRenderer::render_full(const RenderView& view, const DrawList& draws, bool with_colour) {
+IdPatch OffscreenRenderer::render_full(const RenderView& view, const DrawList& draws) {
     const PixelRect all{0, 0, view.intrinsics.width, view.intrinsics.height};
-    RenderView v = view;
-    v.colour = with_colour;
-    return std::move(render(v, draws, {&all, 1}, with_colour).patches.front());
+    return std::move(render(view, draws, {&all, 1}).patches.front());
 }
 
 }  // namespace a4d

@@ -5,7 +5,7 @@
 
 #include <zlib.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

@@ -5,7 +5,7 @@
 #include <map>
 #include <numeric>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

@@ -6,7 +6,7 @@
 #include "attention4d/engine/barriers.hpp"
 #include "attention4d/engine/command_runner.hpp"
 #include "attention4d/engine/context.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

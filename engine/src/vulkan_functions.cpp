@@ -1,6 +1,6 @@
 #include "attention4d/engine/vulkan_functions.hpp"
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "attention4d/engine/error.hpp"
-#include "attention4d/engine/json_file.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/json_file.hpp"
 
 namespace a4d {
 

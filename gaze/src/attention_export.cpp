@@ -10,7 +10,7 @@
 #include <tiffio.h>
 #include <opencv2/imgproc.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

@@ -1,6 +1,6 @@
 #include "attention4d/gaze/attention_texture.hpp"
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

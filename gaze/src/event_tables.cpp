@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "attention4d/engine/error.hpp"
-#include "attention4d/engine/table_text.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/table_text.hpp"
 
 namespace a4d {
 

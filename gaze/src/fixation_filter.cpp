@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

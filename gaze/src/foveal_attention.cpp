@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "id_pass.h"
 
@@ -131,7 +131,6 @@ std::vector<std::vector<AttentionShare>> FovealSplatter::shares(std::span<const 
         placed.view.intrinsics = window;
         placed.view.world_from_camera = window_pose(queries[i].world_from_camera, hits[i].ray);
         placed.view.near = near_;
-        placed.view.colour = false;
         placed.draws = queries[i].draws;
         const auto slot = static_cast<std::uint32_t>(views.size());
         placed.x = (slot % columns) * n;

@@ -3,24 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "id_pass.h"
 
 namespace a4d {
-
-const char* to_string(GazeStatus status) {
-    switch (status) {
-    case GazeStatus::hit: return "hit";
-    case GazeStatus::miss: return "miss";
-    case GazeStatus::invalid_gaze: return "invalid_gaze";
-    case GazeStatus::no_pose: return "no_pose";
-    case GazeStatus::outside_image: return "outside_image";
-    case GazeStatus::malformed: return "malformed";
-    }
-    return "unknown";
-}
 
 Eigen::Vector2d normalized_to_pixel(const Eigen::Vector2d& normalized, std::uint32_t width, std::uint32_t height) {
     // (0, 0) is the image's top-left corner, pixel (0, 0)'s centre is half a pixel inside it.
@@ -81,7 +69,6 @@ std::vector<GazeHit> GazeHitLookup::lookup(std::span<const GazeQuery> queries, c
         placed.view.intrinsics = {k.fx, k.fy, -k.fx * ray_camera.x(), -k.fy * ray_camera.y(), 0, 1, 1};
         placed.view.world_from_camera = queries[i].world_from_camera;
         placed.view.near = near_;
-        placed.view.colour = false;
         placed.draws = queries[i].draws;
         placed.x = static_cast<std::uint32_t>(views.size());
         views.push_back(placed);

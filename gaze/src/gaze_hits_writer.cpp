@@ -1,7 +1,7 @@
 #include "attention4d/gaze/gaze_hits_writer.hpp"
 
-#include "attention4d/engine/error.hpp"
-#include "attention4d/engine/table_text.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/table_text.hpp"
 
 namespace a4d {
 

@@ -69,7 +69,8 @@ void FeatureLocalizer::render_key_frame_at(const Pose& pose) {
     view.intrinsics = intrinsics_;
     view.world_from_camera = pose;
     view.near = config_.near;
-    const IdPatch patch = renderer_.render_full(view, map_, true);
+    view.colour = true;
+    const IdPatch patch = renderer_.render_full(view, map_);
     cv::Mat grey(static_cast<int>(intrinsics_.height), static_cast<int>(intrinsics_.width), CV_8UC1);
     cv::Mat has_depth(grey.size(), CV_8UC1);
     for (std::uint32_t y = 0; y < intrinsics_.height; ++y) {

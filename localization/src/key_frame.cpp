@@ -23,14 +23,17 @@ GreyImage grey_image(const IdPatch& patch) {
 }  // namespace
 
 GreyImage render_grey(OffscreenRenderer& renderer, const RenderView& view, const DrawList& draws) {
-    return grey_image(renderer.render_full(view, draws, true));
+    RenderView v = view;
+    v.colour = true;
+    return grey_image(renderer.render_full(v, draws));
 }
 
 KeyFrame render_key_frame(OffscreenRenderer& renderer, const RenderView& view, const DrawList& draws,
                           const KeyFrameOptions& options) {
     RenderView v = view;
     v.near = options.near;
-    const IdPatch patch = renderer.render_full(v, draws, true);
+    v.colour = true;
+    const IdPatch patch = renderer.render_full(v, draws);
     KeyFrame key;
     key.world_from_camera = view.world_from_camera;
     key.intrinsics = view.intrinsics;

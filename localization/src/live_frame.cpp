@@ -3,7 +3,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

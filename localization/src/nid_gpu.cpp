@@ -6,7 +6,7 @@
 
 #include "attention4d/engine/barriers.hpp"
 #include "attention4d/engine/context.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/upload.hpp"
 #include "nid.h"
 #include "nid_chunks.h"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "json_fields.hpp"
 

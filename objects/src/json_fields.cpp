@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d::json_fields {
 

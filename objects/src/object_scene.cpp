@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/skinning.hpp"

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "json_fields.hpp"
 
 namespace a4d {

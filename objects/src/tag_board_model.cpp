@@ -1,6 +1,6 @@
 #include "attention4d/objects/tag_board_model.hpp"
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 
 namespace a4d {

@@ -4,7 +4,7 @@
 
 #include <apriltag.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

@@ -12,7 +12,7 @@
 #include <tagStandard41h12.h>
 #include <tagStandard52h13.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

@@ -5,7 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

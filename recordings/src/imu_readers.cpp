@@ -5,8 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
+#include "attention4d/recordings/device_imu.hpp"
 #include "attention4d/recordings/gzip_lines.hpp"
 
 namespace a4d {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <zlib.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d {
 

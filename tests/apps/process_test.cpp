@@ -18,7 +18,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "attention4d/engine/gltf_loader.hpp"
-#include "attention4d/engine/json_file.hpp"
+#include "attention4d/core/json_file.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -27,7 +27,7 @@
 #include "attention4d/recordings/tobii_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/objects/tag_board_model.hpp"
-#include "synthetic_recording.hpp"
+#include "attention4d/pipeline/synthetic_recording.hpp"
 #include "cli_runner.hpp"
 #include "test_support.hpp"
 
@@ -94,7 +94,8 @@ protected:
             RenderView view;
             view.intrinsics = kCamera;
             view.world_from_camera = truth_at(i / 25.0);
-            const IdPatch image = renderer_->render_full(view, {room, board_instance}, true);
+            view.colour = true;
+            const IdPatch image = renderer_->render_full(view, {room, board_instance});
             cv::Mat rgba(480, 640, CV_8UC4, const_cast<std::uint32_t*>(image.colour.data())), bgr;
             cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
             video.write(bgr);
@@ -112,7 +113,7 @@ protected:
                 writer.add_gaze(t, project(kCamera, truth_at(t).inverse() * fixated_at(t)));
             }
         }
-        for (int i = 0; i <= 600; ++i) writer.add_imu(app::imu_on_path(truth_at, i / 200.0, Eigen::Isometry3d::Identity(), {0, -9.81, 0}));
+        for (int i = 0; i <= 600; ++i) writer.add_imu(imu_on_path(truth_at, i / 200.0, Eigen::Isometry3d::Identity(), {0, -9.81, 0}));
         writer.finish(3.0);
         GzipLines written(folder + "/gazedata.gz");
         for (std::string line; written.next(line);) gaze_lines_ += line + "\n";

@@ -10,12 +10,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/json_file.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/json_file.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
-#include "attention4d/recordings/recording_folder.hpp"
+#include "attention4d/recordings/recording.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "cli_runner.hpp"
 #include "test_support.hpp"
@@ -44,10 +44,10 @@ Eigen::Isometry3d pose_at(const Trajectory& trajectory, double time) {
 
 TEST(SynthTruth, TheExactGazePixelIsTheTruePointSeenFromTheTruePose) {
     const std::string folder = synthesize("static-walk", 3.0, "480x270");
-    const RecordingFolder recording = open_recording(folder);
+    const std::unique_ptr<Recording> recording = open_recording(folder);
     const Trajectory camera = read_tum(folder + "/truth/camera_at_gaze.tum");
     std::map<long, Eigen::Vector2d> written;  // by time in µs: what the eye tracker's file says
-    read_tobii_gaze(recording.gaze_file, recording.camera.intrinsics.width, recording.camera.intrinsics.height, [&](const GazeSample& s) {
+    recording->read_gaze([&](const GazeSample& s) {
         if (s.valid) written[std::lround(s.time * 1e6)] = s.pixel;
     });
     CsvRows csv(folder + "/truth/gaze.csv");
@@ -69,7 +69,7 @@ TEST(SynthTruth, TheExactGazePixelIsTheTruePointSeenFromTheTruePose) {
         ++fixations;
         const Eigen::Vector3d target(csv.number(f, target_x), csv.number(f, target_x + 1), csv.number(f, target_x + 2));
         const Eigen::Vector2d exact(csv.number(f, truth_x), csv.number(f, truth_x + 1));
-        const Eigen::Vector2d seen = point_to_pixel(recording.camera, (pose_at(camera, t).inverse() * target).normalized());
+        const Eigen::Vector2d seen = point_to_pixel(recording->camera(), (pose_at(camera, t).inverse() * target).normalized());
         worst_projection = std::max(worst_projection, (seen - exact).norm());
         // The board is part of this map: the exact ray meets the map where the target is.
         ASSERT_EQ(f[object], "map");
@@ -92,15 +92,15 @@ TEST(SynthTruth, TheExactGazePixelIsTheTruePointSeenFromTheTruePose) {
 // would be centimetres to metres off.
 TEST(SynthTruth, TheWrittenImuIntegratesBackToTheTrajectory) {
     const std::string folder = synthesize("dynamic-follow", 4.0, "320x180");
-    const RecordingFolder recording = open_recording(folder);
+    const std::unique_ptr<Recording> recording = open_recording(folder);
     const nlohmann::json description = read_json_file(folder + "/truth/synth.json", "synth description");
     const auto vector = [](const nlohmann::json& v) { return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()); };
     const Eigen::Vector3d accel_bias = vector(description["imu"]["accel_bias"]), gyro_bias = vector(description["imu"]["gyro_bias"]);
     const Eigen::Vector3d gravity = vector(description["gravity_world"]);
-    const std::vector<ImuSample> imu = read_all_imu(recording.imu_file, read_tobii_imu);
+    const std::vector<ImuSample> imu = read_all_imu(recording->files().imu, read_tobii_imu);
     const Trajectory camera = read_tum(folder + "/truth/camera.tum");
     // The IMU is in the glasses frame: world_from_imu = world_from_camera · camera_from_glasses.
-    const auto imu_pose = [&](double t) { return Eigen::Isometry3d(pose_at(camera, t) * recording.camera_from_glasses); };
+    const auto imu_pose = [&](double t) { return Eigen::Isometry3d(pose_at(camera, t) * recording->imu_from_camera()->inverse()); };
     const double start = 1.6, end = 2.6, h = 0.04;  // frame times; velocity by central difference of the frames
     Eigen::Isometry3d pose = imu_pose(start);
     Eigen::Vector3d velocity = (imu_pose(start + h).translation() - imu_pose(start - h).translation()) / (2 * h);

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "brute_force_ray_caster.hpp"
@@ -51,7 +51,8 @@ protected:
         view.intrinsics = k;
         view.world_from_camera = world_from_camera;
         view.near = 0.05;
-        const IdPatch image = renderer.render_full(view, draws, true);
+        view.colour = true;
+        const IdPatch image = renderer.render_full(view, draws);
 
         Comparison c;
         for (std::uint32_t row = 0; row < k.height; row += step) {
@@ -210,7 +211,8 @@ TEST_F(AnalyticRender, ColourTargetSamplesTheBaseColourTexture) {
     instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 3.0);
     RenderView view;
     view.intrinsics = {400, 400, 199.5, 199.5, 0, 400, 400};
-    const IdPatch image = renderer.render_full(view, {instance}, true);
+    view.colour = true;
+    const IdPatch image = renderer.render_full(view, {instance});
     // Centres of checker cells (8 cells across): the colour is the cell's texel colour.
     const TextureImage& texture = quad->textures[0];
     int checked = 0;
@@ -249,7 +251,8 @@ TEST_F(AnalyticRender, ASurfaceMillimetresFromTheEyeRendersLikeAnyOther) {
     RenderView view;
     view.intrinsics = {303.77, 303.6, 320.07, 180.23, 0, 640, 360};
     view.world_from_camera = parse_pose("2.12056126 2.595 1.02228291 0.0124168225 -0.136438131 0.990569394 0.00165361373");
-    const IdPatch image = renderer.render_full(view, {room}, true);
+    view.colour = true;
+    const IdPatch image = renderer.render_full(view, {room});
     int ceiling = 0, inside = 0, drawn = 0;
     for (std::uint32_t row = 0; row < 360; ++row) {
         for (std::uint32_t column = 0; column < 640; ++column) {

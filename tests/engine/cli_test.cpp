@@ -5,11 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "test_support.hpp"
 
@@ -61,9 +64,43 @@ TEST(Cli, RenderWritesEveryPicture) {
     const CliRun r = run_a4d("render --map demo --pose \"0.6 1.6 0.6 0 0 0 1\" --intrinsics \"400 400 159.5 119.5\" --size 320x240 --out " + out +
                              " --trace " + out + "/trace.json");
     ASSERT_EQ(r.exit_code, 0) << r.output;
+    // What each picture shows, not only that it exists: from inside the demo room every pixel
+    // sees the map (object 0, category map), its texture varies, and so do texels, triangles and
+    // depths.
+    std::map<std::string, cv::Mat> pictures;
     for (const char* name : {"colour.png", "texel_id.png", "object_id.png", "primitive_id.png", "category.png", "depth.png"}) {
-        EXPECT_GT(std::filesystem::file_size(out + "/" + name), 100u) << name;
+        pictures[name] = cv::imread(out + "/" + name, cv::IMREAD_COLOR);
+        ASSERT_FALSE(pictures[name].empty()) << name << " is not a PNG OpenCV reads";
+        EXPECT_EQ(pictures[name].cols, 320) << name;
+        EXPECT_EQ(pictures[name].rows, 240) << name;
     }
+    const auto distinct_colours = [](const cv::Mat& image) {
+        std::set<std::uint32_t> colours;
+        for (int y = 0; y < image.rows; ++y)
+            for (int x = 0; x < image.cols; ++x) {
+                const cv::Vec3b c = image.at<cv::Vec3b>(y, x);
+                colours.insert(std::uint32_t(c[0]) | std::uint32_t(c[1]) << 8 | std::uint32_t(c[2]) << 16);
+            }
+        return colours.size();
+    };
+    EXPECT_NE(r.output.find("100.0% of pixels hit the map"), std::string::npos) << r.output;
+    // Category: the map's colour (90, 160, 90 in RGB) everywhere.
+    cv::Mat map_coloured;
+    cv::inRange(pictures["category.png"], cv::Scalar(90, 160, 90), cv::Scalar(90, 160, 90), map_coloured);
+    EXPECT_EQ(cv::countNonZero(map_coloured), 320 * 240);
+    EXPECT_EQ(distinct_colours(pictures["object_id.png"]), 1u) << "one object, the map";
+    EXPECT_GT(distinct_colours(pictures["texel_id.png"]), 1000u);
+    EXPECT_GT(distinct_colours(pictures["primitive_id.png"]), 10u);
+    cv::Mat grey;
+    cv::cvtColor(pictures["colour.png"], grey, cv::COLOR_BGR2GRAY);
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(grey, mean, deviation);
+    EXPECT_GT(deviation[0], 10.0) << "the room's textures, not a flat image";
+    double nearest = 0, farthest = 0;
+    cv::cvtColor(pictures["depth.png"], grey, cv::COLOR_BGR2GRAY);
+    cv::minMaxLoc(grey, &farthest, &nearest);
+    EXPECT_EQ(nearest, 255.0) << "inverse depth: 255 at the nearest point";
+    EXPECT_EQ(farthest, 32.0) << "… and 32 at the farthest";
     std::ifstream trace_file(out + "/trace.json");
     const nlohmann::json trace = nlohmann::json::parse(trace_file);
     std::set<std::string> names;

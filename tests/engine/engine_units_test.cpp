@@ -9,13 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "attention4d/engine/buffer.hpp"
-#include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/chrome_trace.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/chrome_trace.hpp"
 #include "attention4d/engine/compute_pipeline.hpp"
 #include "attention4d/engine/depth_to_z.hpp"
 #include "attention4d/engine/device_report.hpp"
-#include "attention4d/engine/error.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/engine/memory_allocator.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -194,11 +194,11 @@ TEST_F(EngineUnits, CroppedViewMatchesTheFullFrame) {
     RenderView full;
     full.intrinsics = {200, 200, 159.5, 119.5, 0, 320, 240};
     full.world_from_camera = look_at({0.6, 1.6, 0.6}, {2.0, 0.8, 3.0}, {0, -1, 0});
-    const IdPatch frame = renderer.render_full(full, {room}, false);
+    const IdPatch frame = renderer.render_full(full, {room});
     const PixelRect window{141, 97, 33, 21};
     RenderView cropped = full;
     cropped.intrinsics = crop(full.intrinsics, window.x, window.y, window.width, window.height);
-    const IdPatch tile = renderer.render_full(cropped, {room}, false);
+    const IdPatch tile = renderer.render_full(cropped, {room});
     std::size_t same = 0;
     for (std::uint32_t row = 0; row < window.height; ++row) {
         for (std::uint32_t column = 0; column < window.width; ++column) {
@@ -255,7 +255,7 @@ TEST_F(EngineUnits, RepeatedTexturesGetDistinctTexelsOnEveryRepeat) {
     instance.world_from_model.translation() = Eigen::Vector3d(0, 0, 1.5);
     RenderView view;
     view.intrinsics = {500, 500, 319.5, 239.5, 0, 640, 480};
-    const IdPatch image = renderer.render_full(view, {instance}, false);
+    const IdPatch image = renderer.render_full(view, {instance});
     std::set<std::uint32_t> seen;
     int checked = 0;
     for (double x = -0.47; x < 0.47; x += 0.0313) {
@@ -308,7 +308,7 @@ TEST_F(EngineUnits, DepthToZKernelMatchesTheReadback) {
     RenderView view;
     view.intrinsics = {120, 120, 63.5, 47.5, 0, 128, 96};
     view.near = 0.2;
-    const IdPatch image = renderer.render_full(view, {cube}, false);
+    const IdPatch image = renderer.render_full(view, {cube});
 
     DepthToZ kernel(context(), 8);
     DescriptorArena arena(context());

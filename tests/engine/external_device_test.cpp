@@ -9,7 +9,7 @@
 #include <vulkan/vulkan.h>
 
 #include "attention4d/engine/context.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "id_pass.h"

@@ -11,8 +11,8 @@
 #include "attention4d/engine/buffer.hpp"
 #include "attention4d/engine/command_runner.hpp"
 #include "attention4d/engine/error.hpp"
-#include "attention4d/engine/fault_injection.hpp"
-#include "attention4d/engine/row_file.hpp"
+#include "attention4d/core/fault_injection.hpp"
+#include "attention4d/core/row_file.hpp"
 #include "test_support.hpp"
 
 namespace a4d {

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
@@ -210,7 +210,8 @@ TEST_P(RealModels, LoadAndRenderLikeEmbreeSeesThem) {
     view.intrinsics = k;
     view.world_from_camera = camera;
     view.near = radius * 0.01;
-    const IdPatch image = renderer.render_full(view, {instance}, true);
+    view.colour = true;
+    const IdPatch image = renderer.render_full(view, {instance});
 
     EmbreeScene embree;
     embree.add(shown, Eigen::Isometry3d::Identity());

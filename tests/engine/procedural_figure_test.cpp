@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/engine/skinning.hpp"
@@ -178,7 +178,8 @@ TEST_F(WalkingFigureRender, TheGpuDrawsTheCpuPosedTriangles) {
         // From the front-left, a little above: both legs and arms are in view.
         view.world_from_camera = look_at(box.center() + Eigen::Vector3d(1.2, 0.4, 2.6), box.center(), {0, -1, 0});
         view.near = 0.05;
-        const IdPatch image = renderer_->render_full(view, {person}, true);
+        view.colour = true;
+        const IdPatch image = renderer_->render_full(view, {person});
         int covered = 0, compared = 0, same = 0, depth_outliers = 0, shirt = 0, trousers = 0, disagree_coverage = 0;
         for (std::uint32_t row = 0; row < k.height; ++row) {
             for (std::uint32_t column = 0; column < k.width; ++column) {

@@ -9,7 +9,7 @@
 
 #include <zlib.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 
 namespace a4d::test {
 
@@ -50,6 +50,11 @@ std::optional<std::string> data_dir() {
     const std::filesystem::path beside = std::filesystem::path(A4D_SOURCE_DIR).parent_path() / "shared" / "data";
     if (std::filesystem::exists(beside)) return beside.string();
     return std::nullopt;
+}
+
+bool data_required() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
 }
 
 std::string temporary_folder(const std::string& name) {

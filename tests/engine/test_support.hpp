@@ -45,10 +45,18 @@ void expect_no_validation_errors(const ValidationLog& log);
 
 // The real data folder (A4D_DATA_DIR, else ../shared/data beside the source tree), or nullopt.
 std::optional<std::string> data_dir();
-// Skips the test with a message naming the missing path when the data is absent.
+// Whether a missing data folder fails the tests that need it instead of skipping them: in CI
+// (CI=true), where ../shared/data is always laid beside the checkout.
+bool data_required();
+// Skips the test with a message naming the missing path when the data is absent (fails it
+// when data_required()).
 #define A4D_REQUIRE_DATA(relative_path, out_path)                                                           \
     auto out_path##_dir = ::a4d::test::data_dir();                                                          \
     if (!out_path##_dir || !std::filesystem::exists(*out_path##_dir + "/" + (relative_path))) {             \
+        if (::a4d::test::data_required()) {                                                                 \
+            FAIL() << "real data not found: ../shared/data/" << (relative_path)                             \
+                   << " (CI=true: the data must be there; set A4D_DATA_DIR to the data folder)";            \
+        }                                                                                                   \
         GTEST_SKIP() << "real data not found: ../shared/data/" << (relative_path)                          \
                      << " (set A4D_DATA_DIR to the data folder to run this test)";                         \
     }                                                                                                       \

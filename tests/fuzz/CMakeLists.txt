@@ -14,8 +14,12 @@ endfunction()
 # callbacks serve them.
 target_compile_options(attention4d_recordings PRIVATE -fsanitize=fuzzer-no-link)
 target_compile_options(attention4d_objects PRIVATE -fsanitize=fuzzer-no-link)
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/gltf_loader.cpp ${PROJECT_SOURCE_DIR}/engine/src/json_file.cpp
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/src/gltf_loader.cpp
                             TARGET_DIRECTORY attention4d_engine PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/core/src/json_file.cpp ${PROJECT_SOURCE_DIR}/engine/core/src/row_file.cpp
+                            TARGET_DIRECTORY attention4d_core PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/pipeline/src/tracking_log.cpp
+                            TARGET_DIRECTORY attention4d_pipeline PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 
 a4d_fuzzer(fuzz_gltf_loader attention4d::engine)
 a4d_fuzzer(fuzz_tobii_gaze attention4d::recordings)
@@ -26,7 +30,5 @@ a4d_fuzzer(fuzz_pupil_gaze attention4d::recordings)
 a4d_fuzzer(fuzz_pupil_recording attention4d::recordings)
 a4d_fuzzer(fuzz_objects_file attention4d::objects)
 a4d_fuzzer(fuzz_pose_streams attention4d::objects)
-# The --resume reader, built from its source alone (the pipeline library around it is not needed).
-a4d_fuzzer(fuzz_tracking_log attention4d::recordings attention4d::engine Eigen3::Eigen)
-target_sources(fuzz_tracking_log PRIVATE ${PROJECT_SOURCE_DIR}/apps/tracking_log.cpp)
-target_include_directories(fuzz_tracking_log PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+# The --resume reader of the pipeline library.
+a4d_fuzzer(fuzz_tracking_log attention4d::pipeline)

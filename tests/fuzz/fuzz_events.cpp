@@ -1,6 +1,6 @@
 // Recording events: Tobii eventdata(.gz) JSON lines and Pupil Cloud events.csv, each with and
 // without the malformed-line handler (the same bytes through both readers).
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/event_readers.hpp"
 #include "fuzz_input.hpp"
 

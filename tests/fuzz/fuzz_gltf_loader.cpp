@@ -2,7 +2,7 @@
 // JSON glTF otherwise (external buffers and images resolve inside the scratch folder).
 #include <cstring>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "fuzz_input.hpp"
 

@@ -1,5 +1,5 @@
 // objects.json: models, categories, visibility, AOI files and every pose source's keys.
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/objects/object_config.hpp"
 #include "fuzz_input.hpp"
 

@@ -1,5 +1,5 @@
 // Pose streams and joint streams (JSON lines), and the tracks built from a pose stream.
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/objects/joint_stream.hpp"
 #include "attention4d/objects/pose_stream.hpp"
 #include "fuzz_input.hpp"

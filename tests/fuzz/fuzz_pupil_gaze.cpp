@@ -1,6 +1,6 @@
 // Pupil Cloud gaze.csv (timestamp [ns], gaze x/y [px], worn, fixation and blink ids), with and
 // without the malformed-line handler.
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "fuzz_input.hpp"
 

@@ -1,6 +1,6 @@
 // Tobii Pro Glasses 3 gazedata(.gz) lines, gzip-compressed or plain, with the malformed-line
 // handler a4d process uses (every line comes out, as a sample or as a malformed one).
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "fuzz_input.hpp"
 

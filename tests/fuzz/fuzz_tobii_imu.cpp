@@ -1,5 +1,5 @@
 // Tobii Pro Glasses 3 imudata(.gz) lines (accelerometer, gyroscope, magnetometer), gzip or plain.
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "fuzz_input.hpp"
 

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/gaze/aoi_metrics.hpp"
 #include "attention4d/gaze/event_tables.hpp"
 #include "attention4d/recordings/csv_rows.hpp"

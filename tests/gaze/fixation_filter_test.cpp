@@ -7,12 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/gaze/fixation_filter.hpp"
+#include "attention4d/core/json_file.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
-#include "attention4d/recordings/recording_folder.hpp"
+#include "attention4d/recordings/recording.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -104,11 +105,13 @@ TEST(Ivt, BadSettingsAreRefused) {
 // head motion with optical flow and uses its own thresholds), so this measures agreement.
 TEST(Ivt, AgreesWithPupilCloudsFixationsOnARealRecording) {
     A4D_REQUIRE_DATA("pupil-cloud-export", folder);
-    const RecordingFolder r = open_recording(folder);
+    const std::unique_ptr<Recording> r = open_recording(folder);
     std::vector<FixationInput> samples;
-    read_pupil_gaze(r.gaze_file, r.start_time_ns, [&](const GazeSample& s) {
-        samples.push_back({s.time, s.valid, s.valid ? pixel_to_ray(r.camera, s.pixel) : Eigen::Vector3d::UnitZ()});
+    r->read_gaze([&](const GazeSample& s) {
+        samples.push_back({s.time, s.valid, s.valid ? pixel_to_ray(r->camera(), s.pixel) : Eigen::Vector3d::UnitZ()});
     });
+    // Their fixations are in UTC nanoseconds; ours are seconds after info.json's start.
+    const std::int64_t start_time_ns = read_json_file(folder + "/info.json", "recording info")["start_time"].get<std::int64_t>();
     IvtSettings settings;
     settings.threshold_deg_s = 100;  // Tobii's "Attention" filter for head-worn trackers
     const IvtResult ours = detect_fixations(samples, settings);
@@ -118,7 +121,7 @@ TEST(Ivt, AgreesWithPupilCloudsFixationsOnARealRecording) {
     std::vector<std::pair<double, double>> theirs;
     std::vector<std::string> fields;
     while (rows.next(fields)) {
-        theirs.emplace_back((rows.integer(fields, start) - r.start_time_ns) * 1e-9, (rows.integer(fields, end) - r.start_time_ns) * 1e-9);
+        theirs.emplace_back((rows.integer(fields, start) - start_time_ns) * 1e-9, (rows.integer(fields, end) - start_time_ns) * 1e-9);
     }
     // Per sample: in a fixation by ours, by theirs.
     std::size_t both = 0, either = 0, only_ours = 0, only_theirs = 0;

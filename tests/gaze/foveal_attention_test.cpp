@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/gaze/foveal_attention.hpp"

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/gaze/gaze_hits_writer.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "test_support.hpp"

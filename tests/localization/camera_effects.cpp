@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "attention4d/engine/procedural_scenes.hpp"
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/so3.hpp"
 #include "random_vector.hpp"

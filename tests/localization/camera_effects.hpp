@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <random>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "test_support.hpp"

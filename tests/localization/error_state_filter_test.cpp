@@ -7,6 +7,7 @@
 
 #include "attention4d/localization/error_state_filter.hpp"
 #include "attention4d/localization/so3.hpp"
+#include "attention4d/recordings/device_imu.hpp"
 #include "synthetic_motion.hpp"
 
 namespace a4d {

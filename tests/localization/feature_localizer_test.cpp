@@ -11,7 +11,7 @@
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/localization/feature_localizer.hpp"
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "camera_effects.hpp"
 #include "test_support.hpp"
@@ -83,13 +83,13 @@ TEST_F(FeatureLocalization, LocalizesAReLitLiveFrame) {
 }
 
 // Further off, the key frame rendered at the guess shares fewer corners with the live frame:
-// one of the six is lost (reported so, not as a wrong pose), the others within 6 cm / 1.3°
-// (measured: mean 34.5 mm, worst 59.6 mm / 1.25°).
+// one of the six is lost (reported so, not as a wrong pose), the others within 6.5 cm / 1.5°
+// (measured: mean 34.5 mm, worst 59.6 mm / 1.25°; the bounds leave a tenth for other drivers).
 TEST_F(FeatureLocalization, LocalizesMostFrom20cmAnd8Degrees) {
     const Errors errors = localize(true, 0.20, 8.0);
     EXPECT_LE(errors.lost, 1);
-    EXPECT_LT(errors.worst_mm, 80.0);
-    EXPECT_LT(errors.worst_deg, 2.0);
+    EXPECT_LT(errors.worst_mm, 65.0);
+    EXPECT_LT(errors.worst_deg, 1.5);
 }
 
 TEST_F(FeatureLocalization, AFrameWithNothingToMatchIsLost) {
@@ -121,7 +121,9 @@ TEST_F(FeatureLocalization, KeepsTheKeyFrameUntilTheGuessHasMovedWhenAsked) {
     const TrackingResult kept = localizer.track(render(near), 0.04, near);
     EXPECT_FALSE(kept.new_key_frame);
     EXPECT_EQ(kept.status, TrackingStatus::tracked);
-    EXPECT_LT((kept.world_from_camera.translation() - near.translation()).norm(), 0.1);
+    // The guess is the live frame's own pose: what is left is ORB's whole-pixel corners, the
+    // same 25 mm as from a 5 cm guess.
+    EXPECT_LT((kept.world_from_camera.translation() - near.translation()).norm(), 0.025);
     Pose far = truth;
     far.translation() += Eigen::Vector3d(0.15, 0, 0);
     EXPECT_TRUE(localizer.track(render(far), 0.08, far).new_key_frame);

@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/live_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"

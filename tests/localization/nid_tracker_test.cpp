@@ -8,7 +8,7 @@
 
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/localization/so3.hpp"

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 
 namespace a4d::test {
 

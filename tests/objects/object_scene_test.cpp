@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -197,7 +197,8 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
         RenderView view;
         view.intrinsics = camera.intrinsics;
         view.world_from_camera = world_from_camera;
-        const cv::Mat grey = test::grey_image(renderer_->render_full(view, draws, true));
+        view.colour = true;
+        const cv::Mat grey = test::grey_image(renderer_->render_full(view, draws));
         EXPECT_EQ(scene.observe_frame(t, grey, world_from_camera, camera), 1) << "frame " << frame;
     }
     double worst_mm = 0, worst_deg = 0;

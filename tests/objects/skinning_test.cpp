@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -111,7 +111,7 @@ TEST_P(SkinnedModels, GpuSkinningAndGazeHitsMatchTheCpuPosedMesh) {
         view.intrinsics = k;
         view.world_from_camera = look_at(box.center() + Eigen::Vector3d(0.4, 0.2, 1.0).normalized() * radius * 2.6, box.center(), {0, -1, 0});
         view.near = radius * 0.01;
-        const IdPatch image = renderer_->render_full(view, {person}, false);
+        const IdPatch image = renderer_->render_full(view, {person});
 
         // Depth at sampled pixels: where GPU and Embree name the same triangle, the same distance.
         int compared = 0, same = 0, depth_outliers = 0;

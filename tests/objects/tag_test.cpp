@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/objects/tag_detector.hpp"
@@ -154,7 +154,8 @@ TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
         instance.world_from_model = world_from_board;
         RenderView view;
         view.intrinsics = camera.intrinsics;
-        const IdPatch image = renderer_->render_full(view, {instance}, true);
+        view.colour = true;
+        const IdPatch image = renderer_->render_full(view, {instance});
         const cv::Mat grey = test::grey_image(image);
         const auto detections = detector.detect(grey);
         ASSERT_EQ(detections.size(), 4u) << "pose " << pose_index;

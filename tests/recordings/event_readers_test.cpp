@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/event_readers.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "test_support.hpp"

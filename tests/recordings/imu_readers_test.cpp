@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/localization/still_interval.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/trajectory_error.hpp"
@@ -142,8 +142,19 @@ TEST(TrajectoryError, RealTrajectoriesMatchTheReferenceFigures) {
         EXPECT_NEAR(sim3.scale, c.scale, 1e-3);
         EXPECT_DOUBLE_EQ(se3.scale, 1.0);
     }
-    // A trajectory against itself moved rigidly: zero error, the motion found.
-    const Trajectory truth = read_tum(folder + "/fr2_desk_groundtruth.txt");
+}
+
+// A trajectory against itself moved rigidly: zero error, the motion found (no data needed: a
+// helix with the head turning along it).
+TEST(TrajectoryError, ARigidlyMovedCopyHasNoErrorAndItsMotionIsFound) {
+    Trajectory truth;
+    for (int i = 0; i < 500; ++i) {
+        const double t = i * 0.01;
+        StampedPose p{t, Eigen::Isometry3d::Identity()};
+        p.pose.translation() = Eigen::Vector3d(std::cos(2 * t), 0.3 * t, std::sin(2 * t));
+        p.pose.linear() = Eigen::AngleAxisd(t, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
+        truth.push_back(p);
+    }
     Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
     moved.translation() = Eigen::Vector3d(1, -2, 0.5);
     moved.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();

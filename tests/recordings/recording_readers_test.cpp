@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
-#include "attention4d/engine/error.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
-#include "attention4d/recordings/recording_folder.hpp"
+#include "attention4d/recordings/recording.hpp"
 #include "test_support.hpp"
 
 namespace a4d {
@@ -60,28 +60,30 @@ TEST(TobiiGaze, DamagedFilesAreRefusedWithFileAndLineOrSkippedWhenCutShort) {
 
 TEST(PupilGaze, TheRealExportIsCountedSampleBySample) {
     A4D_REQUIRE_DATA("pupil-cloud-export", folder);
-    const RecordingFolder r = open_recording(folder);
-    EXPECT_EQ(r.format, RecordingFormat::pupil_cloud);
-    EXPECT_EQ(r.start_time_ns, 1731061673794000000);
-    ASSERT_TRUE(r.duration_s.has_value());
-    EXPECT_NEAR(*r.duration_s, 121.747, 1e-9);
-    EXPECT_TRUE(r.camera_calibrated);
-    EXPECT_EQ(r.camera.distortion.size(), 8u);  // rational model, from "dist_coefs"
-    EXPECT_DOUBLE_EQ(r.camera.intrinsics.fx, 758.4496713313719);
-    EXPECT_DOUBLE_EQ(r.camera.distortion[5], 0.20107966451590206);
-    EXPECT_EQ(r.camera.intrinsics.width, 1088u);  // Pupil Invisible
+    const std::unique_ptr<Recording> r = open_recording(folder);
+    EXPECT_EQ(r->format(), RecordingFormat::pupil_cloud);
+    EXPECT_EQ(r->device(), "Pupil Invisible");
+    ASSERT_TRUE(r->duration_s().has_value());
+    EXPECT_NEAR(*r->duration_s(), 121.747, 1e-9);
+    EXPECT_TRUE(r->camera_calibrated());
+    EXPECT_EQ(r->camera().distortion.size(), 8u);  // rational model, from "dist_coefs"
+    EXPECT_DOUBLE_EQ(r->camera().intrinsics.fx, 758.4496713313719);
+    EXPECT_DOUBLE_EQ(r->camera().distortion[5], 0.20107966451590206);
+    EXPECT_EQ(r->camera().intrinsics.width, 1088u);  // Pupil Invisible
+    EXPECT_FALSE(r->imu_from_camera().has_value()) << "Invisible's camera-IMU rotation is not known here";
     std::vector<GazeSample> samples;
-    const auto stats = read_pupil_gaze(r.gaze_file, r.start_time_ns, [&](const GazeSample& s) { samples.push_back(s); });
+    const auto stats = r->read_gaze([&](const GazeSample& s) { samples.push_back(s); });
     // Counted with awk: 23958 rows, 4468 inside a blink, none not worn.
     EXPECT_EQ(stats.samples, 23958u);
     EXPECT_EQ(stats.valid, 19490u);
     EXPECT_EQ(stats.empty, 4468u);
-    // The first row: 1731061675524880370 ns, (478.586, 621.896) px.
+    // The first row: 1731061675524880370 ns, (478.586, 621.896) px; info.json's start_time is
+    // 1731061673794000000 ns.
     EXPECT_NEAR(samples[0].time, 1.730880370, 1e-9);
     EXPECT_DOUBLE_EQ(samples[0].pixel.x(), 478.586);
     EXPECT_EQ(samples[0].source_line, 2u);
-    EXPECT_TRUE(r.imu_file.empty());
-    EXPECT_FALSE(r.warnings.empty());
+    EXPECT_TRUE(r->files().imu.empty());
+    EXPECT_FALSE(r->warnings().empty());
 }
 
 TEST(RecordingFolders, CalibrationsAreReadFromBothFormatsAndBadOnesRefused) {
@@ -95,16 +97,20 @@ TEST(RecordingFolders, CalibrationsAreReadFromBothFormatsAndBadOnesRefused) {
         "gaze": {"file": "gazedata.gz", "samples": 1, "valid-samples": 1}, "imu": {"file": "imudata.gz"},
         "events": {"file": "eventdata.gz"}})");
     test::write_gzip_file(tobii + "/gazedata.gz", R"({"type":"gaze","timestamp":0.01,"data":{"gaze2d":[0.5,0.5]}})" "\n");
-    const RecordingFolder r = open_recording(tobii);
-    EXPECT_EQ(r.format, RecordingFormat::tobii_g3);
-    EXPECT_TRUE(r.camera_calibrated);
-    EXPECT_DOUBLE_EQ(*r.duration_s, 12.5);
-    EXPECT_DOUBLE_EQ(r.camera.intrinsics.skew, 0.12);
+    const std::unique_ptr<Recording> r = open_recording(tobii);
+    EXPECT_EQ(r->format(), RecordingFormat::tobii_g3);
+    EXPECT_TRUE(r->camera_calibrated());
+    EXPECT_DOUBLE_EQ(*r->duration_s(), 12.5);
+    EXPECT_DOUBLE_EQ(r->camera().intrinsics.skew, 0.12);
     // OpenCV's order: k1, k2, p1, p2, k3.
-    EXPECT_EQ(r.camera.distortion, (std::vector<double>{-0.052, 0.083, 0.0006, -0.0003, -0.041}));
-    EXPECT_NEAR((r.camera_from_glasses.translation() - Eigen::Vector3d(0.0201, -0.0102, 0.0035)).norm(), 0, 1e-15);
-    EXPECT_DOUBLE_EQ(r.camera_from_glasses.linear()(1, 2), -0.02);
-    EXPECT_TRUE(r.video_file.empty());
+    EXPECT_EQ(r->camera().distortion, (std::vector<double>{-0.052, 0.083, 0.0006, -0.0003, -0.041}));
+    // The IMU is in the glasses frame: the camera's place there is the filter's extrinsics.
+    ASSERT_TRUE(r->imu_from_camera().has_value());
+    Eigen::Isometry3d camera_from_glasses = Eigen::Isometry3d::Identity();  // recording.g3's, in metres
+    camera_from_glasses.linear() << 1, 0, 0, 0, 0.9998, -0.02, 0, 0.02, 0.9998;
+    camera_from_glasses.translation() = Eigen::Vector3d(0.0201, -0.0102, 0.0035);
+    EXPECT_NEAR((r->imu_from_camera()->matrix() - camera_from_glasses.inverse().matrix()).norm(), 0, 1e-15);
+    EXPECT_TRUE(r->files().video.empty());
 
     test::write_text_file(tobii + "/recording.g3", R"({"scenecamera": {"camera-calibration": {"focal-length": [1, 1]}}})");
     EXPECT_NE(test::error_message([&] { open_recording(tobii); }).find("recording.g3: scenecamera.camera-calibration: \"principal-point\" is missing"),
@@ -118,12 +124,15 @@ TEST(RecordingFolders, CalibrationsAreReadFromBothFormatsAndBadOnesRefused) {
     test::write_text_file(pupil + "/gaze.csv", "section id,recording id,timestamp [ns],gaze x [px],gaze y [px],worn,fixation id,blink id\n"
                                                "s,r,1500000000,800.5,600.5,1.0,1,\ns,r,1505000000,800.5,600.5,0.0,,\n");
     test::write_text_file(pupil + "/world_timestamps.csv", "section id,recording id,timestamp [ns]\ns,r,1000000000\n");
-    const RecordingFolder p = open_recording(pupil);
-    EXPECT_EQ(p.format, RecordingFormat::pupil_cloud);
-    EXPECT_EQ(p.camera.intrinsics.width, 1600u);  // Neon
-    EXPECT_DOUBLE_EQ(p.camera.distortion[7], 0.6);
+    const std::unique_ptr<Recording> p = open_recording(pupil);
+    EXPECT_EQ(p->format(), RecordingFormat::pupil_cloud);
+    EXPECT_EQ(p->device(), "Pupil Labs Neon");
+    EXPECT_EQ(p->camera().intrinsics.width, 1600u);  // Neon
+    EXPECT_DOUBLE_EQ(p->camera().distortion[7], 0.6);
+    EXPECT_TRUE(p->imu_from_camera().has_value()) << "Neon's camera-IMU rotation is known";
+    EXPECT_EQ(p->frame_times(), std::vector<double>{0.0});
     std::vector<GazeSample> gaze;
-    read_pupil_gaze(p.gaze_file, p.start_time_ns, [&](const GazeSample& s) { gaze.push_back(s); });
+    p->read_gaze([&](const GazeSample& s) { gaze.push_back(s); });
     ASSERT_EQ(gaze.size(), 2u);
     EXPECT_NEAR(gaze[0].time, 0.5, 1e-12);
     EXPECT_TRUE(gaze[0].valid);

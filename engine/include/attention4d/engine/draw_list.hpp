@@ -5,10 +5,13 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "attention4d/core/enum_names.hpp"
 #include "attention4d/engine/gpu_scene.hpp"
 
 namespace a4d {
@@ -18,6 +21,18 @@ struct SkinPose;
 // Values of the R8_UINT category target. 0 means nothing was drawn; labels above `human` are
 // free for users (any category name maps to one of them).
 enum class Category : std::uint8_t { none = 0, map = 1, object = 2, human = 3 };
+template <>
+struct EnumNames<Category> {
+    static constexpr std::pair<Category, const char*> names[] = {
+        {Category::none, "none"}, {Category::map, "map"}, {Category::object, "object"}, {Category::human, "human"}};
+};
+inline const char* to_string(Category category) { return enum_name(category); }
+// A category value as the output tables write it: the engine's own by name, a user's label (a
+// value above `human`) by its number.
+inline std::string category_name(std::uint32_t value) {
+    const bool named = value >= std::uint32_t(Category::map) && value <= std::uint32_t(Category::human);
+    return named ? to_string(Category(value)) : std::to_string(value);
+}
 
 struct DrawInstance {
     ModelHandle model = 0;

@@ -1,19 +1,14 @@
-// Errors of the engine. Everything that can fail because of the outside world (a file, a
-// driver, a missing feature) throws one of these with a message a user can act on.
+// The engine's own errors: a Vulkan call that failed (a4d::Error and SceneLoadError, which need
+// no Vulkan, are in attention4d/core/error.hpp).
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
 #include <vulkan/vulkan_core.h>
 
-namespace a4d {
+#include "attention4d/core/error.hpp"
 
-// Base of every attention4d error.
-class Error : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
+namespace a4d {
 
 // A Vulkan call returned a failure code.
 class VulkanError : public Error {
@@ -23,16 +18,6 @@ public:
 
 private:
     VkResult result_;
-};
-
-// A scene file could not be read; the message names the file and what is wrong with it.
-class SceneLoadError : public Error {
-public:
-    SceneLoadError(const std::string& path, const std::string& problem);
-    const std::string& path() const { return path_; }
-
-private:
-    std::string path_;
 };
 
 // The name of a VkResult, e.g. "VK_ERROR_DEVICE_LOST".

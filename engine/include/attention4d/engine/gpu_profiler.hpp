@@ -2,7 +2,7 @@
 // results say how long each took on the GPU (in ms) and can go into a Chrome trace.
 //
 // On lavapipe, compute timestamps have been seen to read far too low once graphics work ran on
-// the device (../docs: lavapipe pitfalls); benchmarks therefore report wall time next to them.
+// the device (docs/lavapipe.md); benchmarks therefore report wall time next to them.
 #pragma once
 
 #include <cstdint>
@@ -11,15 +11,11 @@
 
 #include <vulkan/vulkan_core.h>
 
+#include "attention4d/core/chrome_trace.hpp"  // GpuStageTime
+
 namespace a4d {
 
 class Context;
-
-struct GpuStageTime {
-    std::string name;
-    double start_ms = 0;  // from the first timestamp of the submission
-    double duration_ms = 0;
-};
 
 class GpuProfiler {
 public:

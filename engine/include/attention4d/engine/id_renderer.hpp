@@ -13,7 +13,7 @@
 #include <vulkan/vulkan_core.h>
 
 #include "attention4d/engine/buffer.hpp"
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/descriptors.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/engine/id_targets.hpp"
@@ -33,7 +33,9 @@ struct RenderView {
     PinholeIntrinsics intrinsics;
     Pose world_from_camera = Pose::Identity();
     double near = 0.05;  // metres; nothing closer is drawn
-    bool colour = true;  // write the colour target (when the targets have one)
+    // Also render the colour image (and read it back with the IDs): key frames, pictures. The one
+    // way to ask for colour; ID-only passes (gaze lookups, overlays) leave it off.
+    bool colour = false;
     bool cull = true;    // CPU frustum culling of parts
 };
 

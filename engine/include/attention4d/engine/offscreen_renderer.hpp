@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "attention4d/engine/chrome_trace.hpp"
+#include "attention4d/core/chrome_trace.hpp"
 #include "attention4d/engine/command_runner.hpp"
 #include "attention4d/engine/gpu_profiler.hpp"
 #include "attention4d/engine/gpu_scene.hpp"
@@ -32,15 +32,15 @@ public:
     ModelHandle add_model(std::shared_ptr<const SceneData> model) { return scene_.add_model(std::move(model)); }
     GpuScene& scene() { return scene_; }
 
-    // Renders the draw list from the view and reads back the rectangles (none: only render).
-    RenderResult render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects = {},
-                        bool with_colour = false);
+    // Renders the draw list from the view and reads back the rectangles (none: only render);
+    // with view.colour, the colour image too.
+    RenderResult render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects = {});
     // Renders many small views side by side into targets of width × height in one submission
     // and reads back the whole of them (gaze lookups: one 1×1 view per sample).
     RenderResult render_batch(std::span<const PlacedView> views, std::uint32_t width, std::uint32_t height, const DrawList& draws);
 
-    // Renders and reads back the whole image (for pictures and tests).
-    IdPatch render_full(const RenderView& view, const DrawList& draws, bool with_colour = true);
+    // Renders and reads back the whole image (for pictures and tests); colour with view.colour.
+    IdPatch render_full(const RenderView& view, const DrawList& draws);
 
     // Each render adds its CPU span and its GPU stages to the trace (null: no tracing).
     void set_trace(ChromeTrace* trace) { trace_ = trace; }

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "attention4d/engine/draw_list.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/gaze/aoi_labels.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 

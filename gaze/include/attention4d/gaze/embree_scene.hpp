@@ -9,7 +9,7 @@
 
 #include <Eigen/Geometry>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
 namespace a4d {

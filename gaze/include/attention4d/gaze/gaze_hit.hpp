@@ -12,13 +12,15 @@
 #include <map>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/enum_names.hpp"
 #include "attention4d/engine/draw_list.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/gaze/aoi_labels.hpp"
 
 namespace a4d {
@@ -33,7 +35,14 @@ enum class GazeStatus {
     outside_image,  // the gaze point lies outside the scene camera's image
     malformed,      // the input line could not be read (the row keeps its place and line number)
 };
-const char* to_string(GazeStatus status);
+template <>
+struct EnumNames<GazeStatus> {
+    static constexpr std::pair<GazeStatus, const char*> names[] = {
+        {GazeStatus::hit, "hit"},         {GazeStatus::miss, "miss"},
+        {GazeStatus::invalid_gaze, "invalid_gaze"}, {GazeStatus::no_pose, "no_pose"},
+        {GazeStatus::outside_image, "outside_image"}, {GazeStatus::malformed, "malformed"}};
+};
+inline const char* to_string(GazeStatus status) { return enum_name(status); }
 
 // Tobii gaze2d (normalized, origin at the top-left image corner) → pixel with centres at integers.
 Eigen::Vector2d normalized_to_pixel(const Eigen::Vector2d& normalized, std::uint32_t width, std::uint32_t height);

@@ -14,7 +14,7 @@
 #include <functional>
 #include <string>
 
-#include "attention4d/engine/row_file.hpp"
+#include "attention4d/core/row_file.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 
 namespace a4d {

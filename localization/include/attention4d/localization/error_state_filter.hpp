@@ -22,7 +22,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 #include "attention4d/localization/still_interval.hpp"
 #include "attention4d/localization/visual_measurement.hpp"
 

@@ -21,7 +21,7 @@
 #include <cstddef>
 #include <memory>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/localization/frame_localizer.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <optional>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/tracking_result.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/engine/id_renderer.hpp"
 #include "attention4d/localization/nid.hpp"

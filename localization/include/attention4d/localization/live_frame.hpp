@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/localization/nid.hpp"
 
 namespace a4d {

@@ -21,7 +21,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 
 namespace a4d {
 

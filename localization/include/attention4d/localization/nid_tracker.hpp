@@ -14,7 +14,7 @@
 #include <memory>
 #include <vector>
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/localization/frame_localizer.hpp"
 #include "attention4d/localization/key_frame.hpp"

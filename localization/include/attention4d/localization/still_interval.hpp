@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 
 namespace a4d {
 

@@ -1,7 +1,7 @@
 // What a localizer says about one live frame: its pose, whether to trust it, and how well it fit.
 #pragma once
 
-#include "attention4d/engine/camera.hpp"
+#include "attention4d/core/camera.hpp"
 #include "attention4d/localization/visual_measurement.hpp"
 
 namespace a4d {

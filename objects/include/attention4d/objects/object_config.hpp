@@ -1,6 +1,6 @@
 // objects.json: the objects that are not part of the static map — what each looks like (a glTF
 // model), what it is (a category: "object", "human", or any label of the user's), where it is over
-// time (its pose source), when it is there, and its AOI definitions. Documented in the README.
+// time (its pose source), when it is there, and its AOI definitions. The file format: docs/formats.md.
 //
 //   {"objects": [
 //     {"name": "mug", "model": "models/mug.glb", "category": "object",

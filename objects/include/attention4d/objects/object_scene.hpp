@@ -13,7 +13,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "attention4d/engine/draw_list.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/gaze/aoi_labels.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/objects/joint_stream.hpp"

@@ -9,8 +9,8 @@
 
 #include <Eigen/Geometry>
 
-#include "attention4d/engine/camera.hpp"
-#include "attention4d/engine/lens_distortion.hpp"
+#include "attention4d/core/camera.hpp"
+#include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/objects/tag_detector.hpp"
 
 namespace a4d {

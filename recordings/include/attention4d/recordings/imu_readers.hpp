@@ -1,5 +1,5 @@
 // IMU streams of the recording formats attention4d reads, converted to SI units in the IMU frame
-// (localization/imu_sample.hpp). Each reader streams: samples go to a callback one at a time.
+// (attention4d/core/imu_sample.hpp). Each reader streams: samples go to a callback one at a time.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/imu_sample.hpp"
 
 namespace a4d {
 

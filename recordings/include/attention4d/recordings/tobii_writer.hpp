@@ -1,5 +1,5 @@
 // Writes a Tobii Pro Glasses 3 recording folder (recording.g3, gazedata.gz, imudata.gz) the way
-// the glasses do (formats.md), so recordings made here — synthetic ones with known truth — go
+// the glasses do (docs/formats.md), so recordings made here — synthetic ones with known truth — go
 // through exactly the readers real ones go through. The scene video is the caller's to write
 // (scenevideo.mp4 in the same folder).
 #pragma once
@@ -10,8 +10,8 @@
 
 #include <Eigen/Geometry>
 
-#include "attention4d/engine/lens_distortion.hpp"
-#include "attention4d/localization/imu_sample.hpp"
+#include "attention4d/core/lens_distortion.hpp"
+#include "attention4d/core/imu_sample.hpp"
 
 namespace a4d {
 

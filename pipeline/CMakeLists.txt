@@ -1,0 +1,26 @@
+# The stages of `a4d process` as a library (track_frames → map_gaze → copy_events, write_outputs),
+# and the ground-truth tools behind `a4d synth` and `a4d eval`. The command line, the benchmarks
+# and the tests all run this code.
+a4d_module(pipeline
+  SOURCES
+    src/map_gaze.cpp
+    src/overlay_video.cpp
+    src/pose_lookup.cpp
+    src/process.cpp
+    src/relocalization.cpp
+    src/run_record.cpp
+    src/run_scene.cpp
+    src/run_state.cpp
+    src/scene_loading.cpp
+    src/synth_camera.cpp
+    src/synth_evaluation.cpp
+    src/synth_gaze_script.cpp
+    src/synth_scenarios.cpp
+    src/synthetic_recording.cpp
+    src/top_view_plot.cpp
+    src/track_frames.cpp
+    src/tracking_log.cpp
+    src/write_outputs.cpp
+  COMPONENTS engine localization gaze objects recordings
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio)

@@ -1,0 +1,44 @@
+// The worlds `a4d synth` records: where the wearer's head, the AprilTag board and the person are
+// at any time. The paper's Table I experiments (Oishi et al. 2021, §V-A), built with known truth:
+//   static-walk          the board fixed in the map, the wearer walking around it at 1.0–2.5 m
+//   dynamic-still-D      the board carried about, the wearer standing D m from it (D = 1.0 … 2.5)
+//   dynamic-follow       the wearer following the carried board at ~1.5 m round the room
+// where the wearer fixates points on the board, as the paper's subjects did; and
+//   walk                 round the table, looking at whatever is in view
+//   demo                 the walk, the board on a wall and a person walking about (--person)
+//   tracking-loss        the walk with the lens covered for a second (black frames, 2.5–3.5 s) and
+//                        a look over the shoulder (4.5–5.5 s: 100° and back, 200°/s on average) —
+//                        for the tracker's loss and recovery; 6.5 s or more
+// Every head path starts still for a second (the IMU filter's start) and fades into motion with
+// a quintic ramp: it must be smooth to its second derivative, since the IMU is that derivative.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "attention4d/core/camera.hpp"
+
+namespace a4d {
+
+enum class SynthBoard { none, in_map, carried };
+
+struct SynthScenario {
+    std::string name;
+    std::function<Pose(double)> head;        // camera → world at a time (y up, floor at y = 0)
+    SynthBoard board = SynthBoard::none;
+    std::function<Pose(double)> board_pose;  // board → world (in_map: constant); its print faces -z
+    bool gaze_on_board = false;              // fixations on points of the board; else on what is in view
+    bool person = false;                     // its story has a person (the model from --person) walking about
+    std::function<Pose(double)> person_root; // where a person walks (any scenario, with --person): model frame → world
+    // Stretches [from, to) of the video that are black — a hand over the lens; the head, the IMU
+    // and the gaze go on — and of a fast head turn (for synth.json; the head path has it).
+    std::vector<std::pair<double, double>> dark, fast_turns;
+};
+
+// Throws a4d::Error listing the known names.
+SynthScenario synth_scenario(const std::string& name);
+const std::vector<std::string>& synth_scenario_names();
+
+}  // namespace a4d

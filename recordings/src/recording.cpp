@@ -1,0 +1,35 @@
+#include "attention4d/recordings/recording.hpp"
+
+#include <filesystem>
+
+#include "attention4d/core/error.hpp"
+#include "recording_readers.hpp"
+
+namespace fs = std::filesystem;
+
+namespace a4d {
+
+const char* to_string(RecordingFormat format) {
+    switch (format) {
+    case RecordingFormat::tobii_g3: return "tobii_g3";
+    case RecordingFormat::pupil_cloud: return "pupil_cloud";
+    }
+    return "unknown";
+}
+
+std::unique_ptr<Recording> open_recording(const std::string& folder) {
+    const fs::path path(folder);
+    if (!fs::is_directory(path)) throw Error(folder + ": not a folder (a recording folder is expected)");
+    // The readers, in the order they are tried: the first whose marker files are there reads it.
+    struct Reader {
+        bool (*recognizes)(const fs::path&);
+        std::unique_ptr<Recording> (*open)(const fs::path&);
+    };
+    static constexpr Reader readers[] = {{is_tobii_g3_folder, open_tobii_g3}, {is_pupil_cloud_folder, open_pupil_cloud}};
+    for (const Reader& reader : readers)
+        if (reader.recognizes(path)) return reader.open(path);
+    throw Error(folder + ": neither a Tobii Pro Glasses 3 recording (recording.g3 or gazedata.gz) nor a Pupil Cloud export "
+                         "(gaze.csv with world_timestamps.csv or info.json)");
+}
+
+}  // namespace a4d

@@ -1,0 +1,20 @@
+// The readers open_recording() chooses from: one per device's folder layout, each in a file of its
+// own. A new device is one more file and one more line in recording.cpp's list.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "attention4d/recordings/recording.hpp"
+
+namespace a4d {
+
+// Whether the folder has the files that mark the layout, and the reader for it (throws
+// a4d::Error naming a malformed metadata file).
+bool is_tobii_g3_folder(const std::filesystem::path& folder);
+std::unique_ptr<Recording> open_tobii_g3(const std::filesystem::path& folder);
+
+bool is_pupil_cloud_folder(const std::filesystem::path& folder);
+std::unique_ptr<Recording> open_pupil_cloud(const std::filesystem::path& folder);
+
+}  // namespace a4d

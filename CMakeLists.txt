@@ -20,6 +20,8 @@ option(A4D_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 # `scripts/fuzz`: the libFuzzer harnesses of tests/fuzz (clang only), built with the sanitizers;
 # the readers they drive carry libFuzzer's coverage instrumentation (tests/fuzz/CMakeLists.txt).
 option(A4D_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+# The Python module (python/): on where pybind11, Python's headers and numpy are found.
+option(A4D_PYTHON "Build the Python module when pybind11 is found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -68,6 +70,20 @@ add_subdirectory(objects)
 add_subdirectory(pipeline)
 add_subdirectory(benchmarks)
 add_subdirectory(apps)
+if(A4D_PYTHON)
+  # Debian's interpreter, the one python3-numpy, -pandas and -pytest are installed for (a python3
+  # earlier on the PATH, e.g. pyenv's, would not see them); -DPython3_EXECUTABLE=… picks another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "attention4d: no Python module (pybind11 or Python's headers not found: apt-get install python3-dev python3-pybind11)")
+  endif()
+endif()
 
 if(A4D_BUILD_TESTS)
   enable_testing()

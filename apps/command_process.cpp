@@ -2,15 +2,9 @@
 #include <cstdio>
 #include <csignal>
 #include <memory>
-#include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "attention4d/core/camera.hpp"
-#include "attention4d/core/error.hpp"
-#include "attention4d/core/json_file.hpp"
+#include "attention4d/pipeline/process_arguments.hpp"
 #include "commands.hpp"
-#include "attention4d/pipeline/process.hpp"
 
 namespace a4d::app {
 
@@ -23,84 +17,18 @@ void on_interrupt(int) { interrupted.store(true); }
 
 }  // namespace
 
-// --config FILE: a JSON object whose keys are the options' long names without the dashes
-// ("tracking-width": 320, "no-imu": true, …); the command line wins over the file.
-void apply_config(CLI::App& command, const std::string& path) {
-    const nlohmann::json config = read_json_file(path, "config file");
-    if (!config.is_object()) throw Error(path + ": a config file is a JSON object of option names and values");
-    for (const auto& [key, value] : config.items()) {
-        CLI::Option* option = nullptr;
-        try {
-            option = command.get_option("--" + key);
-        } catch (const CLI::OptionNotFound&) {
-            throw Error(path + ": unknown option \"" + key + "\" (see a4d process --help)");
-        }
-        if (key == "config") throw Error(path + ": a config file cannot name another");
-        if (option->count() > 0) continue;  // given on the command line
-        const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
-        try {
-            option->add_result(text);
-            option->run_callback();
-        } catch (const CLI::ParseError& e) {
-            throw Error(path + ": option \"" + key + "\": " + e.what());
-        }
-    }
-}
-
 void add_process_command(CLI::App& app) {
-    auto o = std::make_shared<ProcessOptions>();
-    auto pose = std::make_shared<std::string>();
-    auto config = std::make_shared<std::string>();
+    auto arguments = std::make_shared<ProcessArguments>();
     auto* command = app.add_subcommand("process", "The main job: a recording and a map in; gaze hits, trajectory, fixations, AOI metrics and attention out");
-    command->add_option("--config", *config, "read options from this JSON file ({\"tracking-width\": 320, …}); the command line wins");
-    command->add_option("--recording", o->recording, "Tobii Pro Glasses 3 folder or Pupil Cloud export");
-    command->add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room");
-    command->add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
-    command->add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format)");
-    command->add_option("--initial-pose", *pose,
-                        "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects)");
-    command->add_option("--out", o->out, "output folder");
-    command->add_option("--hint-radius", o->hint_radius_m, "treat --initial-pose as a hint: search the first frame's pose within this many metres")
-        ->capture_default_str();
-    command->add_option("--hint-angle", o->hint_angle_deg, "… and within this many degrees")->capture_default_str();
-    command->add_option("--hint-candidates", o->hint_candidates, "poses tried by the search")->capture_default_str();
-    command->add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
-    command->add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels (default: 320 for nid, 960 for features)");
-    command->add_option("--localizer", o->localizer,
-                        "nid: direct NID tracking, gaze through the ID pass; features: the paper's baseline (ORB + PnP, Embree gaze rays)")
-        ->check(CLI::IsMember({"nid", "features"}))
-        ->capture_default_str();
-    command->add_option("--max-pose-gap", o->max_pose_gap_s, "gaze between tracked frames further apart than this many seconds gets no tracked pose")
-        ->capture_default_str();
-    command->add_option("--imu-horizon", o->imu_only_horizon_s,
-                        "with an IMU: gaze up to this many seconds after the last tracked frame gets the filter's pose (pose_source imu_only); 0: none")
-        ->capture_default_str();
-    command->add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
-    command->add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
-    command->add_flag("!--no-imu", o->use_imu, "track without the IMU even when the recording has one");
-    auto gravity = std::make_shared<std::string>("0 -9.81 0");
-    command->add_option("--gravity", *gravity, "gravity in the map's frame, \"x y z\" m/s² (glTF maps are y-up)")->capture_default_str();
-    command->add_flag("--quiet", o->quiet, "print nothing but errors");
-    command->add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
-    command->add_flag("--resume", o->resume,
-                      "continue the run in --out that stopped (an error, Ctrl-C, a kill): frames in its tracking.csv are kept, the rest tracked");
-    command->callback([command, o, pose, gravity, config] {
-        if (!config->empty()) apply_config(*command, *config);
-        for (const auto& [name, value] : {std::pair<const char*, const std::string*>{"--recording", &o->recording}, {"--map", &o->map},
-                                          {"--out", &o->out}}) {
-            if (value->empty()) throw Error(std::string(name) + " is required (on the command line or in --config)");
-        }
-        if (!pose->empty()) o->initial_pose = parse_pose(*pose);
-        std::istringstream g(*gravity);
-        if (!(g >> o->gravity_world.x() >> o->gravity_world.y() >> o->gravity_world.z())) {
-            throw Error("--gravity must be three numbers \"x y z\", got '" + *gravity + "'");
-        }
-        o->stop = &interrupted;
+    add_process_options(*command, *arguments);
+    command->callback([command, arguments] {
+        ProcessOptions o = finish_process_options(*command, *arguments);
+        o.stop = &interrupted;
         std::signal(SIGINT, on_interrupt);
         std::signal(SIGTERM, on_interrupt);
         ProcessSummary summary;
         try {
-            summary = run_process(*o);
+            summary = run_process(o);
         } catch (const AccountingError& e) {
             std::fprintf(stderr, "a4d: error: %s\n", e.what());
             throw CLI::RuntimeError(exit_accounting);

@@ -3,10 +3,12 @@
 # and the tests all run this code.
 a4d_module(pipeline
   SOURCES
+    src/inspect.cpp
     src/map_gaze.cpp
     src/overlay_video.cpp
     src/pose_lookup.cpp
     src/process.cpp
+    src/process_arguments.cpp
     src/relocalization.cpp
     src/run_record.cpp
     src/run_scene.cpp
@@ -23,4 +25,4 @@ a4d_module(pipeline
     src/write_outputs.cpp
   COMPONENTS engine localization gaze objects recordings
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio)
+  PRIVATE CLI11::CLI11 opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio)

@@ -20,6 +20,8 @@ void write_rgba(const std::vector<std::uint8_t>& rgba, std::uint32_t width, std:
     write_png_rgba(path, rgba.data(), width, height);
 }
 
+}  // namespace
+
 // A well-spread colour per id (integer hash), so neighbouring ids look different.
 void id_colour(std::uint32_t id, std::uint8_t* out) {
     if (id == gpu::kNoId) {
@@ -36,8 +38,6 @@ void id_colour(std::uint32_t id, std::uint8_t* out) {
     out[2] = static_cast<std::uint8_t>(64 + ((h >> 16) & 0xFF) % 192);
     out[3] = 255;
 }
-
-}  // namespace
 
 void write_colour_png(const IdPatch& patch, const std::string& path) {
     if (patch.colour.empty()) throw Error(path + ": no colour was read back to write");

@@ -1,6 +1,7 @@
 #include "attention4d/pipeline/map_gaze.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 

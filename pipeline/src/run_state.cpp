@@ -14,6 +14,7 @@ void RunState::warn(const ProcessOptions& options, const std::string& message, s
 double RunState::seconds_since_start() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); }
 
 void report_progress(const ProcessOptions& o, const char* stage, std::uint64_t done, std::uint64_t total, double elapsed_s, bool last) {
+    if (o.on_progress) o.on_progress(stage, done, total);
     if (o.quiet) return;
     static const bool terminal = isatty(fileno(stdout)) != 0;
     const double rate = elapsed_s > 0 ? done / elapsed_s : 0;

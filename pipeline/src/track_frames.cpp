@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/track_frames.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

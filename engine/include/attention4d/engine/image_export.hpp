@@ -12,6 +12,10 @@ namespace a4d {
 
 enum class IdChannel { texel, object, primitive };
 
+// The RGB colour of an id in pictures (each id its own hue; the "nothing" id black), written to
+// out[0..2] (out[3], alpha, 255).
+void id_colour(std::uint32_t id, std::uint8_t* out);
+
 // The RGB colour of a category value in pictures: map green, object orange, human pink, user
 // labels further colours, nothing black.
 const std::uint8_t* category_colour(std::uint8_t category);

@@ -11,6 +11,8 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -51,6 +53,9 @@ struct ProcessOptions {
     bool quiet = false;
     bool overlay = true;                            // write overlay.mp4
     const std::atomic<bool>* stop = nullptr;        // set (Ctrl-C): finish the outputs and end
+    // Told how far a stage is ("frames": frames done of the video's count; "gaze": samples of the
+    // duration's estimate) as often as the console is, on the thread that runs the pipeline.
+    std::function<void(const std::string& stage, std::uint64_t done, std::uint64_t total)> on_progress;
     // Continue the run in `out` that stopped (an error, Ctrl-C, a kill): the frames tracking.csv
     // has are replayed, not tracked again; the rest is done as in a fresh run.
     bool resume = false;

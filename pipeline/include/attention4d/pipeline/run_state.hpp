@@ -31,7 +31,8 @@ struct RunState {
 };
 
 // Progress of a stage: on a terminal one line redrawn in place with a bar, the rate and the ETA;
-// elsewhere (a log, CI) plain lines; nothing with --quiet. `last` ends the stage's line.
+// elsewhere (a log, CI) plain lines; nothing with --quiet. `last` ends the stage's line. Tells
+// options.on_progress too, quiet or not.
 void report_progress(const ProcessOptions& options, const char* stage, std::uint64_t done, std::uint64_t total, double elapsed_s,
                      bool last = false);
 

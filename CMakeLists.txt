@@ -59,6 +59,10 @@ if(A4D_FUZZ)
   endif()
 endif()
 
+if(A4D_BUILD_TESTS)
+  enable_testing()  # before the modules: python/ registers its pytest suite with ctest
+endif()
+
 # Modules in dependency order (each after the ones it links; the package's config file relies on it).
 add_subdirectory(shaders)
 add_subdirectory(engine/core)
@@ -86,7 +90,6 @@ if(A4D_PYTHON)
 endif()
 
 if(A4D_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(A4D_FUZZ)

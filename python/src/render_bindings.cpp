@@ -103,10 +103,11 @@ public:
             queries[i].valid_gaze = queries[i].pixel.allFinite();
             queries[i].world_from_camera = world_from_camera[i];
         }
+        const CalibratedCamera scene_camera = camera_of(camera);  // read while the GIL is held
         std::vector<GazeHit> hits;
         {
             py::gil_scoped_release unlocked;
-            GazeHitLookup lookup(renderer_, camera_of(camera));
+            GazeHitLookup lookup(renderer_, scene_camera);
             hits = lookup.lookup(queries, {map_instance_});
         }
         const auto n = static_cast<py::ssize_t>(hits.size());

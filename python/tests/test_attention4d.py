@@ -1,6 +1,7 @@
 """import attention4d: every public function on real data (../shared/data) and on a small
 synthetic recording, checked against the command line it shares its library with."""
 
+import gzip
 import json
 import os
 import signal
@@ -134,6 +135,12 @@ def test_bad_input_raises_with_the_librarys_message(tmp_path):
     (tmp_path / "tobii").mkdir()
     (tmp_path / "tobii" / "recording.g3").write_text('{"scenecamera": {"camera-calibration": {"focal-length": [1, 1]}}}')
     with pytest.raises(attention4d.Error, match=r"recording\.g3: scenecamera\.camera-calibration: \"principal-point\" is missing"):
+        attention4d.inspect(tmp_path / "tobii")
+    # A damaged gaze stream: the file and the line.
+    (tmp_path / "tobii" / "recording.g3").unlink()
+    with gzip.open(tmp_path / "tobii" / "gazedata.gz", "wt") as gaze:
+        gaze.write('{"type":"gaze","timestamp":0.01,"data":{"gaze2d":[0.5,0.5]}}\n{"type":"gaze","timestamp":\n')
+    with pytest.raises(attention4d.Error, match=r"gazedata\.gz:2"):
         attention4d.inspect(tmp_path / "tobii")
     with pytest.raises(attention4d.Error, match="no_such_option|no-such-option"):
         attention4d.process(tmp_path, "demo", tmp_path / "out", no_such_option=1)

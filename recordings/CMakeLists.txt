@@ -9,6 +9,9 @@ a4d_module(recordings
     src/metadata_fields.cpp
     src/recording.cpp
     src/pupil_cloud_recording.cpp
+    src/tobii_g2_recording.cpp
+    src/tobii_g2_streams.cpp
+    src/tobii_g2_writer.cpp
     src/tobii_g3_recording.cpp
     src/imu_readers.cpp
     src/tobii_writer.cpp

@@ -12,6 +12,7 @@ namespace a4d {
 const char* to_string(RecordingFormat format) {
     switch (format) {
     case RecordingFormat::tobii_g3: return "tobii_g3";
+    case RecordingFormat::tobii_g2: return "tobii_g2";
     case RecordingFormat::pupil_cloud: return "pupil_cloud";
     }
     return "unknown";
@@ -25,7 +26,8 @@ std::unique_ptr<Recording> open_recording(const std::string& folder) {
         bool (*recognizes)(const fs::path&);
         std::unique_ptr<Recording> (*open)(const fs::path&);
     };
-    static constexpr Reader readers[] = {{is_tobii_g3_folder, open_tobii_g3}, {is_pupil_cloud_folder, open_pupil_cloud}};
+    static constexpr Reader readers[] = {
+        {is_tobii_g3_folder, open_tobii_g3}, {is_tobii_g2_folder, open_tobii_g2}, {is_pupil_cloud_folder, open_pupil_cloud}};
     for (const Reader& reader : readers)
         if (reader.recognizes(path)) return reader.open(path);
     throw Error(folder + ": neither a Tobii Pro Glasses 3 recording (recording.g3 or gazedata.gz) nor a Pupil Cloud export "

@@ -14,6 +14,9 @@ namespace a4d {
 bool is_tobii_g3_folder(const std::filesystem::path& folder);
 std::unique_ptr<Recording> open_tobii_g3(const std::filesystem::path& folder);
 
+bool is_tobii_g2_folder(const std::filesystem::path& folder);
+std::unique_ptr<Recording> open_tobii_g2(const std::filesystem::path& folder);
+
 bool is_pupil_cloud_folder(const std::filesystem::path& folder);
 std::unique_ptr<Recording> open_pupil_cloud(const std::filesystem::path& folder);
 

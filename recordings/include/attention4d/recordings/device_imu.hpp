@@ -10,6 +10,9 @@ namespace a4d {
 
 // Tobii Pro Glasses 3: m/s² and deg/s, in the glasses frame (the IMU frame of the filter).
 inline ImuUnits tobii_g3_imu_units() { return {kDegreesToRadians, 1.0, Eigen::Matrix3d::Identity()}; }
+// Tobii Pro Glasses 2: m/s² and deg/s, in the sensor's own axes (docs/formats.md: how they sit
+// relative to the scene camera is not documented, so no camera–IMU rotation is assumed).
+inline ImuUnits tobii_g2_imu_units() { return {kDegreesToRadians, 1.0, Eigen::Matrix3d::Identity()}; }
 // Pupil Cloud export (Neon, Invisible): g and deg/s. Neon's IMU axes are rotated about x relative
 // to the scene camera (102°, docs/formats.md); that rotation belongs in the camera–IMU
 // extrinsics (FilterConfig::imu_from_camera), not here, so the samples stay in the IMU's axes.

@@ -17,6 +17,7 @@ struct ImuReadStatistics {
     std::uint64_t magnetometer_lines = 0;  // Tobii: magnetometer-only lines (not IMU samples)
     std::uint64_t other_lines = 0;         // valid lines of other types, skipped
     bool truncated_last_line = false;      // the file ends inside a line (a recording cut short)
+    std::uint64_t skipped = 0;             // Tobii G2: gyroscope samples with no accelerometer either side, or "s" not 0
 };
 
 using ImuCallback = std::function<void(const ImuSample&)>;

@@ -2,7 +2,7 @@
 // interface — the scene video and its frame times, the gaze stream, the IMU with its units and
 // its place relative to the scene camera, the events, the scene camera's model, and the device's
 // own facts. Each device's layout is one reader in a file of its own (tobii_g3_recording.cpp,
-// pupil_cloud_recording.cpp); open_recording() tells them apart from the folder's files.
+// tobii_g2_recording.cpp, pupil_cloud_recording.cpp); open_recording() tells them apart from the folder's files.
 // Everything streams: a stream's samples go to a callback one at a time, so an hour of 200 Hz
 // gaze is never held whole.
 #pragma once
@@ -22,7 +22,7 @@
 
 namespace a4d {
 
-enum class RecordingFormat { tobii_g3, pupil_cloud };
+enum class RecordingFormat { tobii_g3, tobii_g2, pupil_cloud };
 const char* to_string(RecordingFormat format);
 
 // The files a recording's streams are in (full paths; empty where the folder lacks one).
@@ -51,7 +51,8 @@ public:
 
     // The scene frames' times in seconds on the recording's clock, when the recording keeps them
     // beside the video (Pupil: world_timestamps.csv); empty when the video's own presentation
-    // timestamps are the frame times (Tobii). Throws a4d::Error naming the file and line.
+    // timestamps are the frame times (Tobii G3 and G2: the G2 reader puts gaze and IMU on the
+    // video's clock). Throws a4d::Error naming the file and line.
     virtual std::vector<double> frame_times() const = 0;
 
     // Every gaze sample, in file order, on the recording's clock (gaze_readers.hpp says how

@@ -204,7 +204,8 @@ ImuReadStatistics read_tobii_g2_imu(const std::string& path, std::int64_t video_
     while (lines.next(line)) {
         if (blank(line)) continue;
         ++stats.lines;
-        if (line.find("\"ac\"") == std::string::npos && line.find("\"gy\"") == std::string::npos) {
+        // A last line cut short is parsed whatever it holds, so that it is told as such.
+        if (line.find("\"ac\"") == std::string::npos && line.find("\"gy\"") == std::string::npos && !lines.last_line_unterminated()) {
             ++stats.other_lines;
             continue;
         }

@@ -16,6 +16,7 @@
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording.hpp"
+#include "attention4d/recordings/tobii_g2_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "cli_runner.hpp"
 #include "test_support.hpp"
@@ -336,6 +337,52 @@ std::vector<double> expect_loss_handled(const std::string& out, const Trajectory
 
 // The tracking-loss recording: a walk with a second of black frames (a hand over the
 // lens) and a one-second look over the shoulder at 200°/s.
+// The same synthetic recording as a Tobii Pro Glasses 2 segment (the G3 folder rewritten: the
+// same video, gaze and camera, times on the device clock with "vts" sync lines): a4d process
+// gives the same trajectory on both and a row for every gaze sample. Both run without the IMU,
+// whose place relative to the G2's camera is not known.
+TEST(SynthEndToEnd, AG2SegmentOfTheSameRecordingTracksTheSame) {
+    const std::string g3 = synthesize("static-walk", 2.0, "480x270");
+    const std::string g2 = test::temporary_folder("synth_g2_segment");
+    write_tobii_g2_segment(g3, g2);
+    ASSERT_EQ(open_recording(g2)->format(), RecordingFormat::tobii_g2);
+    std::string pose;
+    std::getline(std::ifstream(g3 + "/truth/initial_pose.txt"), pose);
+    auto process = [&](const std::string& recording, const std::string& name) {
+        const std::string out = test::temporary_folder(name);
+        std::string output;
+        const int status = test::run_a4d("process --recording '" + recording + "' --map '" + g3 + "/map.glb' --objects '" + g3 +
+                                             "/objects.json' --initial-pose \"" + pose + "\" --no-imu --quiet --no-overlay --out '" + out + "'",
+                                         output);
+        EXPECT_EQ(status, 0) << output;
+        return out;
+    };
+    const std::string out_g3 = process(g3, "synth_out_g3"), out_g2 = process(g2, "synth_out_g2");
+    const nlohmann::json s3 = read_json_file(out_g3 + "/summary.json", "summary"), s2 = read_json_file(out_g2 + "/summary.json", "summary");
+    EXPECT_TRUE(s2["accounted"].get<bool>());
+    EXPECT_EQ(s2["gaze_samples"], s3["gaze_samples"]);
+    EXPECT_EQ(s2["frames"], s3["frames"]);
+    EXPECT_EQ(s2["tracked_frames"], s3["tracked_frames"]);
+    const Trajectory t3 = read_tum(out_g3 + "/trajectory.tum"), t2 = read_tum(out_g2 + "/trajectory.tum");
+    ASSERT_EQ(t2.size(), t3.size());
+    ASSERT_FALSE(t3.empty());
+    double worst = 0, worst_angle = 0;
+    for (std::size_t i = 0; i < t3.size(); ++i) {
+        EXPECT_NEAR(t2[i].time, t3[i].time, 1e-6) << i;
+        worst = std::max(worst, (t2[i].pose.translation() - t3[i].pose.translation()).norm());
+        worst_angle = std::max(worst_angle, Eigen::AngleAxisd(t2[i].pose.linear().transpose() * t3[i].pose.linear()).angle());
+    }
+    std::printf("G2 segment vs its G3 original: %zu poses, worst %.3g mm and %.3g deg apart\n", t3.size(), 1e3 * worst,
+                worst_angle * 180 / 3.14159265358979323846);
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_LT(worst_angle, 1e-3);
+    CsvRows rows(out_g2 + "/gaze_hits.csv");
+    std::vector<std::string> fields;
+    long count = 0;
+    while (rows.next(fields)) ++count;
+    EXPECT_EQ(count, s3["gaze_samples"].get<long>()) << "every gaze sample has its row";
+}
+
 TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     const std::string folder = synthesize("tracking-loss", 7.0, "640x360");
     const Trajectory truth = read_tum(folder + "/truth/camera.tum");

@@ -186,6 +186,38 @@ TEST(Cli, InspectSaysWhatARecordingHolds) {
     EXPECT_NE(r.output.find("6547: 6135 valid (788 from one eye only), 412 empty"), std::string::npos) << r.output;
 }
 
+// The real Tobii Pro Glasses 2 segment: the counts made with zcat | grep and Python (1424 "gp"
+// lines, 93 of them with "s" not 0; 2683 gyroscope samples within the accelerometer's span),
+// segment.json's length, the nominal camera, and the missing video said.
+TEST(Cli, InspectReadsATobiiG2Segment) {
+    A4D_REQUIRE_DATA("tobii-g2-real", g2);
+    CliRun r = run_a4d("inspect '" + g2 + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json j = json_of(r.output, '{', '}');
+    EXPECT_EQ(j["format"], "tobii_g2");
+    EXPECT_EQ(j["gaze_samples"], 1424);
+    EXPECT_EQ(j["valid_gaze_samples"], 1331);
+    EXPECT_EQ(j["empty_gaze_samples"], 93);
+    EXPECT_EQ(j["imu_samples"], 2683);
+    EXPECT_EQ(j["frames"], 0);  // no fullstream.mp4
+    EXPECT_NEAR(j["duration_s"].get<double>(), 28.494205, 1e-9);
+    EXPECT_EQ(j["duration_source"], "metadata");
+    EXPECT_NEAR(j["gaze_rate_hz"].get<double>(), 1423 / 28.723466, 1e-6);
+    EXPECT_EQ(j["camera"]["model"], "pinhole");
+    EXPECT_FALSE(j["camera"]["calibrated"].get<bool>());
+    EXPECT_EQ(j["camera"]["width"], 1920);
+    EXPECT_EQ(j["camera"]["height"], 1080);
+    EXPECT_EQ(j["camera"]["fx"], 1130.0);
+    EXPECT_EQ(j["camera"]["cx"], 959.5);
+    EXPECT_EQ(j["files"]["gaze"], g2 + "/livedata.json.gz");
+    EXPECT_EQ(j["files"]["video"], "");
+    const std::string warnings = j["warnings"].dump();
+    EXPECT_NE(warnings.find("fullstream.mp4 missing"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("nominal 1920x1080"), std::string::npos) << warnings;
+    r = run_a4d("inspect '" + g2 + "'");
+    EXPECT_NE(r.output.find("1424: 1331 valid"), std::string::npos) << r.output;
+}
+
 // `a4d process` reads its options from a --config file; the command line wins over it; a missing
 // recording, or a run with no first pose, is refused with the reason.
 TEST(Cli, ProcessTakesItsOptionsFromAConfigFile) {

@@ -115,7 +115,6 @@ TobiiG2Recording::TobiiG2Recording(const fs::path& folder) : Recording(Recording
         warnings_.push_back(files_.gaze + ": no \"vts\" sync line: times are the device clock's, not the scene video's");
     }
     if (files_.video.empty()) warnings_.push_back("fullstream.mp4 missing: no scene video (no frames to track)");
-    warnings_.push_back("the IMU's axes relative to the scene camera are not known for the Tobii Pro Glasses 2: the IMU cannot help the tracking");
 }
 
 }  // namespace

@@ -49,8 +49,7 @@ TEST(TobiiG2Segment, TheRealSegmentIsCountedSampleBySample) {
     for (const std::string& w : r->warnings()) warnings += w + "\n";
     EXPECT_NE(warnings.find("fullstream.mp4 missing: no scene video"), std::string::npos) << warnings;
     EXPECT_NE(warnings.find("nominal 1920x1080, f = 1130 px"), std::string::npos) << warnings;
-    EXPECT_NE(warnings.find("IMU's axes relative to the scene camera are not known"), std::string::npos) << warnings;
-    EXPECT_EQ(r->warnings().size(), 3u) << warnings;
+    EXPECT_EQ(r->warnings().size(), 2u) << warnings;
 
     std::vector<GazeSample> samples;
     const GazeReadStatistics gaze = r->read_gaze([&](const GazeSample& s) { samples.push_back(s); }, {});

@@ -34,7 +34,7 @@ GazeReadStatistics read_tobii_g2_gaze(const std::string& path, std::int64_t vide
                                       std::uint32_t height, const GazeCallback& callback, const MalformedLineCallback& on_malformed = {});
 
 // Accelerometer (m/s²) and gyroscope (deg/s) come on separate lines at their own rates (about
-// 100 Hz and 95 Hz, not in step): each gyroscope sample becomes one ImuSample with the
+// 104 Hz and 93 Hz, not in step): each gyroscope sample becomes one ImuSample with the
 // accelerometer linearly interpolated at its time between the accelerometer samples on either
 // side. Gyroscope samples outside the accelerometer's span, and lines with "s" not 0, are not
 // delivered (counted in `skipped`). Only lines holding "ac" or "gy" are parsed, so a damaged gaze

@@ -2,6 +2,7 @@
 # interface) and writers of outputs. Uses no Vulkan: it stands on the core alone.
 a4d_module(recordings
   SOURCES
+    src/camera_file.cpp
     src/csv_rows.cpp
     src/event_readers.cpp
     src/gaze_readers.cpp
@@ -9,6 +10,7 @@ a4d_module(recordings
     src/metadata_fields.cpp
     src/recording.cpp
     src/pupil_cloud_recording.cpp
+    src/pupil_player_recording.cpp
     src/tobii_g3_recording.cpp
     src/imu_readers.cpp
     src/tobii_writer.cpp

@@ -140,4 +140,34 @@ GazeReadStatistics read_pupil_gaze(const std::string& path, std::int64_t start_t
     return stats;
 }
 
+GazeReadStatistics read_pupil_player_gaze(const std::string& path, double start_time_s, std::uint32_t width, std::uint32_t height,
+                                          const GazeCallback& callback, const MalformedLineCallback& on_malformed) {
+    if (width == 0 || height == 0) throw Error(path + ": the scene video size is needed to place Pupil norm_pos in pixels");
+    CsvRows rows(path);
+    const std::size_t time = rows.column("gaze_timestamp"), confidence = rows.column("confidence");
+    const std::size_t x = rows.column("norm_pos_x"), y = rows.column("norm_pos_y");
+    GazeReadStatistics stats;
+    std::vector<std::string> fields;
+    double previous_time = 0;
+    while (true) {
+        GazeSample sample;
+        try {
+            if (!rows.next(fields)) break;
+            ++stats.lines;
+            sample.source_line = rows.line_number();
+            const double timestamp = rows.number(fields, time);
+            if (!std::isfinite(timestamp)) throw Error(path + ":" + std::to_string(rows.line_number()) + ": gaze_timestamp is not finite");
+            sample.time = timestamp - start_time_s;
+            // norm_pos (0, 0) is the image's bottom-left corner, y up; pixel centres sit half a pixel in.
+            sample.pixel = {rows.number(fields, x) * width - 0.5, (1.0 - rows.number(fields, y)) * height - 0.5};
+            sample.valid = rows.number(fields, confidence) >= kPupilMinimumConfidence && sample.pixel.allFinite();
+        } catch (const Error& error) {
+            malformed_line(error, rows.line_number(), previous_time, on_malformed, callback, stats);
+            continue;
+        }
+        deliver(sample, previous_time, callback, stats);
+    }
+    return stats;
+}
+
 }  // namespace a4d

@@ -30,7 +30,7 @@ std::string first_video(const fs::path& folder) {
 
 class PupilCloudRecording final : public Recording {
 public:
-    explicit PupilCloudRecording(const fs::path& folder);
+    PupilCloudRecording(const fs::path& folder, const RecordingOptions& options);
 
     std::vector<double> frame_times() const override {
         std::vector<double> times;
@@ -63,7 +63,7 @@ private:
     bool neon_ = false;
 };
 
-PupilCloudRecording::PupilCloudRecording(const fs::path& folder) : Recording(RecordingFormat::pupil_cloud, folder.string()) {
+PupilCloudRecording::PupilCloudRecording(const fs::path& folder, const RecordingOptions& options) : Recording(RecordingFormat::pupil_cloud, folder.string()) {
     device_ = "Pupil Labs (Neon or Invisible)";
     const std::string info = metadata::existing_file(folder / "info.json");
     if (info.empty()) {
@@ -76,7 +76,7 @@ PupilCloudRecording::PupilCloudRecording(const fs::path& folder) : Recording(Rec
     }
     const std::string camera = metadata::existing_file(folder / "scene_camera.json");
     if (camera.empty()) {
-        warnings_.push_back("scene_camera.json missing: scene camera calibration unknown");
+        if (options.camera_file.empty()) warnings_.push_back("scene_camera.json missing: scene camera calibration unknown");
     } else {
         const nlohmann::json j = read_json_file(camera, "scene camera calibration");
         if (!j.contains("camera_matrix") || !j["camera_matrix"].is_array() || j["camera_matrix"].size() != 3) {
@@ -104,6 +104,7 @@ PupilCloudRecording::PupilCloudRecording(const fs::path& folder) : Recording(Rec
         camera_.distortion = distortion;
         camera_calibrated_ = true;
     }
+    use_camera_file(options);
     files_.gaze = metadata::existing_file(folder / "gaze.csv");
     files_.imu = metadata::existing_file(folder / "imu.csv");
     files_.events = metadata::existing_file(folder / "events.csv");
@@ -121,6 +122,8 @@ bool is_pupil_cloud_folder(const fs::path& folder) {
     return fs::exists(folder / "gaze.csv") && (fs::exists(folder / "world_timestamps.csv") || fs::exists(folder / "info.json"));
 }
 
-std::unique_ptr<Recording> open_pupil_cloud(const fs::path& folder) { return std::make_unique<PupilCloudRecording>(folder); }
+std::unique_ptr<Recording> open_pupil_cloud(const fs::path& folder, const RecordingOptions& options) {
+    return std::make_unique<PupilCloudRecording>(folder, options);
+}
 
 }  // namespace a4d

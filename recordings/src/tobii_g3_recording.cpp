@@ -21,7 +21,7 @@ using metadata::required;
 
 class TobiiG3Recording final : public Recording {
 public:
-    explicit TobiiG3Recording(const fs::path& folder);
+    TobiiG3Recording(const fs::path& folder, const RecordingOptions& options);
 
     std::vector<double> frame_times() const override { return {}; }
     GazeReadStatistics read_gaze(const GazeCallback& callback, const MalformedLineCallback& on_malformed) const override {
@@ -42,14 +42,15 @@ private:
     Eigen::Isometry3d camera_from_glasses_ = Eigen::Isometry3d::Identity();
 };
 
-TobiiG3Recording::TobiiG3Recording(const fs::path& folder) : Recording(RecordingFormat::tobii_g3, folder.string()) {
+TobiiG3Recording::TobiiG3Recording(const fs::path& folder, const RecordingOptions& options) : Recording(RecordingFormat::tobii_g3, folder.string()) {
     device_ = "Tobii Pro Glasses 3";
     // Nominal Tobii Pro Glasses 3 scene camera until recording.g3 says better.
     camera_.intrinsics = {911.0, 911.0, 959.5, 539.5, 0, 1920, 1080};
     const std::string g3 = metadata::existing_file(folder / "recording.g3");
     std::string gaze_name = "gazedata.gz", imu_name = "imudata.gz", events_name = "eventdata.gz", video_name = "scenevideo.mp4";
     if (g3.empty()) {
-        warnings_.push_back("recording.g3 missing: scene camera calibration unknown (nominal 1920x1080, f = 911 px, no distortion)");
+        if (options.camera_file.empty())
+            warnings_.push_back("recording.g3 missing: scene camera calibration unknown (nominal 1920x1080, f = 911 px, no distortion)");
     } else {
         const nlohmann::json j = read_json_file(g3, "recording metadata");
         if (j.contains("duration") && j["duration"].is_number()) duration_s_ = j["duration"].get<double>();
@@ -89,6 +90,7 @@ TobiiG3Recording::TobiiG3Recording(const fs::path& folder) : Recording(Recording
             camera_calibrated_ = true;
         }
     }
+    use_camera_file(options);
     files_.gaze = metadata::existing_file(folder / gaze_name);
     files_.imu = metadata::existing_file(folder / imu_name);
     files_.events = metadata::existing_file(folder / events_name);
@@ -104,6 +106,8 @@ TobiiG3Recording::TobiiG3Recording(const fs::path& folder) : Recording(Recording
 
 bool is_tobii_g3_folder(const fs::path& folder) { return fs::exists(folder / "recording.g3") || fs::exists(folder / "gazedata.gz"); }
 
-std::unique_ptr<Recording> open_tobii_g3(const fs::path& folder) { return std::make_unique<TobiiG3Recording>(folder); }
+std::unique_ptr<Recording> open_tobii_g3(const fs::path& folder, const RecordingOptions& options) {
+    return std::make_unique<TobiiG3Recording>(folder, options);
+}
 
 }  // namespace a4d

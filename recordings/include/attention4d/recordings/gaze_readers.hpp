@@ -14,7 +14,8 @@
 namespace a4d {
 
 struct GazeSample {
-    double time = 0;       // seconds on the recording's clock (Tobii: from its start; Pupil: from info.json start_time)
+    double time = 0;       // seconds on the recording's clock (Tobii: from its start; Pupil Cloud: from info.json start_time;
+                           // Pupil Player: from the first scene frame)
     bool valid = false;    // false: blink, tracking loss, glasses not worn
     Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // in the distorted scene image, pixel centres at integers
     bool one_eye = false;  // Tobii: only one eye had data (the binocular point is then less accurate)
@@ -54,5 +55,16 @@ GazeReadStatistics read_tobii_gaze(const std::string& path, std::uint32_t width,
 // found by their header names. A malformed row: as for Tobii (a missing column is always an error).
 GazeReadStatistics read_pupil_gaze(const std::string& path, std::int64_t start_time_ns, const GazeCallback& callback,
                                    const MalformedLineCallback& on_malformed = {});
+
+// Pupil Player's gaze_positions.csv (gaze_timestamp [s, Pupil time], confidence, norm_pos_x/y:
+// normalized to the scene video with y up, origin bottom-left) → pixels of a width × height
+// video, times in seconds after `start_time_s` (the first scene frame's Pupil time). A sample is
+// valid when its confidence is at least kPupilMinimumConfidence. Columns are found by their header
+// names. A malformed row: as for Tobii (a missing column is always an error).
+GazeReadStatistics read_pupil_player_gaze(const std::string& path, double start_time_s, std::uint32_t width, std::uint32_t height,
+                                          const GazeCallback& callback, const MalformedLineCallback& on_malformed = {});
+// Pupil's own default threshold (Pupil Player's "minimum data confidence"): gaze below it is
+// what Pupil's plugins drop as unreliable.
+inline constexpr double kPupilMinimumConfidence = 0.6;
 
 }  // namespace a4d

@@ -2,7 +2,8 @@
 // interface — the scene video and its frame times, the gaze stream, the IMU with its units and
 // its place relative to the scene camera, the events, the scene camera's model, and the device's
 // own facts. Each device's layout is one reader in a file of its own (tobii_g3_recording.cpp,
-// pupil_cloud_recording.cpp); open_recording() tells them apart from the folder's files.
+// pupil_cloud_recording.cpp, pupil_player_recording.cpp); open_recording() tells them apart from
+// the folder's files.
 // Everything streams: a stream's samples go to a callback one at a time, so an hour of 200 Hz
 // gaze is never held whole.
 #pragma once
@@ -22,8 +23,16 @@
 
 namespace a4d {
 
-enum class RecordingFormat { tobii_g3, pupil_cloud };
+enum class RecordingFormat { tobii_g3, pupil_cloud, pupil_player };
 const char* to_string(RecordingFormat format);
+
+// What the user says about a recording beyond its folder.
+struct RecordingOptions {
+    // The scene camera's calibration (camera_file.hpp: an OpenCV camera matrix + distortion JSON,
+    // or Pupil's .intrinsics). Given, it replaces whatever calibration the folder has (a Pupil
+    // Player export has none); a file that cannot be read is an error naming it.
+    std::string camera_file;
+};
 
 // The files a recording's streams are in (full paths; empty where the folder lacks one).
 struct RecordingFiles {
@@ -43,7 +52,8 @@ public:
     // best guess).
     std::optional<double> duration_s() const { return duration_s_; }
     // The scene camera: intrinsics and distortion (Brown 5 for Tobii, rational 8 for Pupil), and
-    // whether they are the device's calibration or nominal values (its calibration file missing).
+    // whether they are a calibration (the device's, or RecordingOptions::camera_file) or nominal
+    // values (no calibration file).
     const CalibratedCamera& camera() const { return camera_; }
     bool camera_calibrated() const { return camera_calibrated_; }
     // What is missing or odd, said when the recording was opened.
@@ -83,10 +93,15 @@ protected:
     CalibratedCamera camera_;
     bool camera_calibrated_ = false;
     std::vector<std::string> warnings_;
+
+    // Replaces the camera with the one in `options.camera_file`, when given (the reader's size
+    // stands unless the file has its own); calls after the reader has set its own camera.
+    void use_camera_file(const RecordingOptions& options);
 };
 
 // Detects the layout from the folder's files and reads its metadata. Throws a4d::Error naming the
-// folder when no reader knows it, or naming the file when its metadata is malformed.
-std::unique_ptr<Recording> open_recording(const std::string& folder);
+// folder when no reader knows it, or naming the file when its metadata (or options.camera_file)
+// is malformed or missing.
+std::unique_ptr<Recording> open_recording(const std::string& folder, const RecordingOptions& options = {});
 
 }  // namespace a4d

@@ -12,8 +12,8 @@ namespace a4d::app {
 
 namespace {
 
-void run_inspect(const std::string& folder, bool json) {
-    const nlohmann::json out = inspect_recording(folder);
+void run_inspect(const std::string& folder, const std::string& camera_file, bool json) {
+    const nlohmann::json out = inspect_recording(folder, {camera_file});
     if (json) {
         std::printf("%s\n", out.dump(2).c_str());
         return;
@@ -29,7 +29,7 @@ void run_inspect(const std::string& folder, bool json) {
     std::printf("  IMU samples   %llu\n", count("imu_samples"));
     std::printf("  scene camera  %ux%u, f = (%.2f, %.2f), c = (%.2f, %.2f), %s%s\n", k["width"].get<unsigned>(), k["height"].get<unsigned>(),
                 k["fx"].get<double>(), k["fy"].get<double>(), k["cx"].get<double>(), k["cy"].get<double>(), k["model"].get<std::string>().c_str(),
-                k["calibrated"].get<bool>() ? "" : " (nominal: no calibration in the folder)");
+                k["calibrated"].get<bool>() ? "" : " (nominal: no calibration in the folder; give one with --camera)");
     for (const auto& w : out["warnings"]) std::printf("  warning: %s\n", w.get<std::string>().c_str());
 }
 
@@ -37,11 +37,14 @@ void run_inspect(const std::string& folder, bool json) {
 
 void add_inspect_command(CLI::App& app) {
     auto folder = std::make_shared<std::string>();
+    auto camera_file = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
     auto* command = app.add_subcommand("inspect", "Says what a recording folder holds: format, duration, frames, gaze and IMU samples, camera model");
-    command->add_option("recording", *folder, "Tobii Pro Glasses 3 folder or Pupil Cloud export")->required();
+    command->add_option("recording", *folder, "Tobii Pro Glasses 3 folder, Pupil Cloud export or Pupil Player export")->required();
+    command->add_option("--camera", *camera_file,
+                        "scene camera calibration: a JSON camera_matrix + dist_coefs or Pupil's .intrinsics; replaces the recording's");
     command->add_flag("--json", *json, "print one JSON object");
-    command->callback([folder, json] { run_inspect(*folder, *json); });
+    command->callback([folder, camera_file, json] { run_inspect(*folder, *camera_file, *json); });
 }
 
 }  // namespace a4d::app

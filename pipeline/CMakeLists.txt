@@ -9,6 +9,7 @@ a4d_module(pipeline
     src/pose_lookup.cpp
     src/process.cpp
     src/process_arguments.cpp
+    src/pupil_player_export.cpp
     src/relocalization.cpp
     src/run_record.cpp
     src/run_scene.cpp

@@ -44,8 +44,8 @@ FrameCount count_video_frames(const std::string& video) {
 
 }  // namespace
 
-nlohmann::json inspect_recording(const std::string& folder) {
-    const std::unique_ptr<Recording> recording = open_recording(folder);
+nlohmann::json inspect_recording(const std::string& folder, const RecordingOptions& options) {
+    const std::unique_ptr<Recording> recording = open_recording(folder, options);
     const Recording& r = *recording;
     std::vector<std::string> warnings = r.warnings();
     FrameCount frames;

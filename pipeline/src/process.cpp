@@ -16,7 +16,7 @@ namespace a4d {
 namespace {
 
 ProcessSummary process(const ProcessOptions& o, RunState& run) {
-    const std::unique_ptr<Recording> recording = open_recording(o.recording);
+    const std::unique_ptr<Recording> recording = open_recording(o.recording, {o.camera_file});
     RunScene scene(o.map, o.objects, &run.trace);
     const FrameTrack frames = track_frames(*recording, scene, o, run);
     const GazeMapping gaze = map_gaze(*recording, scene, frames, o, run);

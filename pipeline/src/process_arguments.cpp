@@ -43,7 +43,10 @@ void apply_config(CLI::App& command, const std::string& path) {
 void add_process_options(CLI::App& command, ProcessArguments& a) {
     ProcessOptions* o = &a.options;
     command.add_option("--config", a.config, "read options from this JSON file ({\"tracking-width\": 320, …}); the command line wins");
-    command.add_option("--recording", o->recording, "Tobii Pro Glasses 3 folder or Pupil Cloud export");
+    command.add_option("--recording", o->recording, "Tobii Pro Glasses 3 folder, Pupil Cloud export or Pupil Player export");
+    command.add_option("--camera", o->camera_file,
+                       "scene camera calibration: a JSON camera_matrix + dist_coefs (as Pupil Cloud's scene_camera.json) or Pupil's "
+                       ".intrinsics; replaces the recording's (a Pupil Player export has none)");
     command.add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room");
     command.add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
     command.add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format)");

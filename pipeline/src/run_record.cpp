@@ -18,7 +18,7 @@ namespace {
 // The options a run's frames depend on: --resume continues only a run made with the same ones.
 // (The rest — AOIs, foveal sigma, I-VT, clock offset, overlay — shape only the later stages,
 // which a resumed run does again whole, so they may change.)
-const char* const kFrameSettings[] = {"recording", "map", "objects", "localizer", "tracking_width", "use_imu", "initial_pose",
+const char* const kFrameSettings[] = {"recording", "camera_file", "map", "objects", "localizer", "tracking_width", "use_imu", "initial_pose",
                                       "hint_radius_m", "hint_angle_deg", "hint_candidates", "gravity"};
 
 // The rows of a table on disk (lines after the header); 0 when it is not there.
@@ -35,6 +35,7 @@ std::uint64_t rows_on_disk(const std::string& path) {
 nlohmann::json run_settings(const ProcessOptions& o) {
     nlohmann::json settings;
     settings["recording"] = o.recording;
+    settings["camera_file"] = o.camera_file;
     settings["map"] = o.map;
     settings["objects"] = o.objects;
     settings["localizer"] = o.localizer;

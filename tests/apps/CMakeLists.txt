@@ -9,3 +9,5 @@ a4d_test(process_test TIMEOUT 900
 target_compile_definitions(process_test PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
 add_dependencies(process_test a4d)
 a4d_test(synth_test TIMEOUT 900 LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)
+a4d_test(pupil_player_test TIMEOUT 900
+  LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json opencv_core opencv_videoio)

@@ -186,6 +186,41 @@ TEST(Cli, InspectSaysWhatARecordingHolds) {
     EXPECT_NE(r.output.find("6547: 6135 valid (788 from one eye only), 412 empty"), std::string::npos) << r.output;
 }
 
+// `a4d inspect` on the real Pupil Player export: the keys counted from its files —
+//   awk -F, 'NR>1' world_timestamps.csv | wc -l                            → 58 frames
+//   awk -F, 'NR>1{n++; if($3>=0.6)v++} END{print n, v}' gaze_positions.csv → 145 145
+//   python3: max - min of gaze_timestamp                                  → 1.888032 s
+// (no metadata: the duration is the gaze span), and the nominal pinhole camera until --camera.
+TEST(Cli, InspectReadsAPupilPlayerExport) {
+    A4D_REQUIRE_DATA("pupil-player-export", folder);
+    CliRun r = run_a4d("inspect '" + folder + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json j = json_of(r.output, '{', '}');
+    EXPECT_EQ(j["format"], "pupil_player");
+    EXPECT_EQ(j["frames"], 58);
+    EXPECT_EQ(j["gaze_samples"], 145);
+    EXPECT_EQ(j["valid_gaze_samples"], 145);
+    EXPECT_EQ(j["empty_gaze_samples"], 0);
+    EXPECT_EQ(j["imu_samples"], 0);
+    EXPECT_EQ(j["duration_source"], "gaze_span");
+    EXPECT_NEAR(j["duration_s"].get<double>(), 1.888032, 1e-9);
+    EXPECT_NEAR(j["frame_rate_hz"].get<double>(), 57 / (67.200536 - 65.300018), 1e-6);
+    EXPECT_EQ(j["camera"]["model"], "pinhole");
+    EXPECT_FALSE(j["camera"]["calibrated"].get<bool>());
+    EXPECT_EQ(j["camera"]["width"], 1088);
+    EXPECT_EQ(j["camera"]["fx"], 766.0);
+    EXPECT_NE(j["warnings"].dump().find("--camera FILE"), std::string::npos) << j.dump(2);
+    const std::string camera = test::temporary_folder("inspect_pupil_player") + "/scene_camera.json";
+    test::write_text_file(camera, R"({"camera_matrix": [[758.45, 0, 553.2], [0, 758.1, 539.9], [0, 0, 1]],
+        "dist_coefs": [[-0.13, 0.11, 0.0002, -0.0004, 0.002, 0.17, 0.05, 0.02]]})");
+    r = run_a4d("inspect '" + folder + "' --camera '" + camera + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    j = json_of(r.output, '{', '}');
+    EXPECT_EQ(j["camera"]["model"], "opencv_rational_8");
+    EXPECT_TRUE(j["camera"]["calibrated"].get<bool>());
+    EXPECT_EQ(j["camera"]["fx"], 758.45);
+}
+
 // `a4d process` reads its options from a --config file; the command line wins over it; a missing
 // recording, or a run with no first pose, is refused with the reason.
 TEST(Cli, ProcessTakesItsOptionsFromAConfigFile) {

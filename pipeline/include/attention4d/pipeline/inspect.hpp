@@ -7,9 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "attention4d/recordings/recording.hpp"
+
 namespace a4d {
 
 // Throws a4d::Error naming the folder or file when it is no recording or cannot be read.
-nlohmann::json inspect_recording(const std::string& folder);
+nlohmann::json inspect_recording(const std::string& folder, const RecordingOptions& options = {});
 
 }  // namespace a4d

@@ -25,6 +25,9 @@ namespace a4d {
 struct ProcessOptions {
     std::string recording, map, objects, out;
     std::string map_aoi;  // AOI file for the map (its entry "map", else its only entry)
+    // The scene camera's calibration (RecordingOptions::camera_file): needed for a Pupil Player
+    // export, which has none; for another recording it replaces the folder's.
+    std::string camera_file;
     std::optional<Eigen::Isometry3d> initial_pose;  // camera → world at the first frame; none: from anchor tags
     // With a search radius, initial_pose is only a hint: the first frame is tracked from poses
     // scattered within these bounds of it, and the best-matching (lowest NID) result starts the run.

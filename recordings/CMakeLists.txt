@@ -2,6 +2,7 @@
 # interface) and writers of outputs. Uses no Vulkan: it stands on the core alone.
 a4d_module(recordings
   SOURCES
+    src/camera_file.cpp
     src/csv_rows.cpp
     src/event_readers.cpp
     src/gaze_readers.cpp
@@ -12,6 +13,7 @@ a4d_module(recordings
     src/tobii_g2_recording.cpp
     src/tobii_g2_streams.cpp
     src/tobii_g2_writer.cpp
+    src/pupil_player_recording.cpp
     src/tobii_g3_recording.cpp
     src/imu_readers.cpp
     src/tobii_writer.cpp

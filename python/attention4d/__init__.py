@@ -40,11 +40,13 @@ class Summary(dict):
             raise AttributeError(name) from None
 
 
-def inspect(folder):
+def inspect(folder, camera=None):
     """What a recording folder holds: format, duration, scene frames, gaze samples by validity,
     IMU samples, the camera model, its files and warnings — the same keys and values as
-    `a4d inspect --json`. Raises attention4d.Error naming the folder or file it cannot read."""
-    return _attention4d.inspect(os.fspath(folder))
+    `a4d inspect --json [--camera FILE]`; `camera` is a scene camera calibration file (a JSON
+    camera matrix and distortion, or Pupil's .intrinsics) in place of the folder's. Raises
+    attention4d.Error naming the folder or file it cannot read."""
+    return _attention4d.inspect(os.fspath(folder), "" if camera is None else os.fspath(camera))
 
 
 def _pose_text(pose):

@@ -50,8 +50,8 @@ py::dict trajectory_columns(const std::string& path) {
 
 void bind_recordings(py::module_& m) {
     m.def(
-        "inspect", [](const std::string& folder) { return to_python(inspect_recording(folder)); }, py::arg("folder"),
-        "What a recording folder holds: the same keys and values as `a4d inspect --json`.");
+        "inspect", [](const std::string& folder, const std::string& camera) { return to_python(inspect_recording(folder, {camera})); },
+        py::arg("folder"), py::arg("camera"), "What a recording folder holds: the same keys and values as `a4d inspect --json`.");
     m.def(
         "pose_text", [](const py::array_t<double, py::array::c_style | py::array::forcecast>& pose) { return tum_pose_text(to_pose(pose)); },
         py::arg("pose"), "A pose ([tx, ty, tz, qx, qy, qz, qw] or 4x4) as the text --initial-pose takes.");

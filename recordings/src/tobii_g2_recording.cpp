@@ -24,7 +24,7 @@ namespace {
 
 class TobiiG2Recording final : public Recording {
 public:
-    explicit TobiiG2Recording(const fs::path& folder);
+    TobiiG2Recording(const fs::path& folder, const RecordingOptions& options);
 
     std::vector<double> frame_times() const override { return {}; }
     GazeReadStatistics read_gaze(const GazeCallback& callback, const MalformedLineCallback& on_malformed) const override {
@@ -65,7 +65,8 @@ void TobiiG2Recording::read_scene_camera(const std::string& path) {
     camera_calibrated_ = true;
 }
 
-TobiiG2Recording::TobiiG2Recording(const fs::path& folder) : Recording(RecordingFormat::tobii_g2, folder.string()) {
+TobiiG2Recording::TobiiG2Recording(const fs::path& folder, const RecordingOptions& options)
+    : Recording(RecordingFormat::tobii_g2, folder.string()) {
     device_ = "Tobii Pro Glasses 2";
     files_.gaze = metadata::existing_file(folder / "livedata.json.gz");
     if (files_.gaze.empty()) throw Error(folder_ + ": the tobii_g2 segment has no livedata.json.gz");
@@ -103,7 +104,8 @@ TobiiG2Recording::TobiiG2Recording(const fs::path& folder) : Recording(Recording
         // Fitting gp against gp3's projection over the real segment in ../shared/data gives
         // fx ≈ 1134, fy ≈ 1140 px (docs/formats.md).
         camera_.intrinsics = {1130.0, 1130.0, 959.5, 539.5, 0, 1920, 1080};
-        warnings_.push_back("scene camera calibration unknown (the glasses keep it in et.tslv.gz, not read): nominal 1920x1080, "
+        if (options.camera_file.empty())
+            warnings_.push_back("scene camera calibration unknown (the glasses keep it in et.tslv.gz, not read): nominal 1920x1080, "
                             "f = 1130 px, no distortion");
     } else {
         read_scene_camera(scene_camera);
@@ -115,12 +117,15 @@ TobiiG2Recording::TobiiG2Recording(const fs::path& folder) : Recording(Recording
         warnings_.push_back(files_.gaze + ": no \"vts\" sync line: times are the device clock's, not the scene video's");
     }
     if (files_.video.empty()) warnings_.push_back("fullstream.mp4 missing: no scene video (no frames to track)");
+    use_camera_file(options);
 }
 
 }  // namespace
 
 bool is_tobii_g2_folder(const fs::path& folder) { return fs::exists(folder / "livedata.json.gz"); }
 
-std::unique_ptr<Recording> open_tobii_g2(const fs::path& folder) { return std::make_unique<TobiiG2Recording>(folder); }
+std::unique_ptr<Recording> open_tobii_g2(const fs::path& folder, const RecordingOptions& options) {
+    return std::make_unique<TobiiG2Recording>(folder, options);
+}
 
 }  // namespace a4d

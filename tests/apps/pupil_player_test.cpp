@@ -37,8 +37,11 @@ TEST(PupilPlayerProcess, TheRealExportRunsThroughWithEveryRowAndFrameTime) {
     A4D_REQUIRE_DATA("pupil-player-export", folder);
     const std::string out = test::temporary_folder("pupil_player_real_out");
     std::string output;
-    const int status = test::run_a4d("process --recording '" + folder + "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --quiet --out '" +
-                                         out + "'",
+    // The demo room is not the place this was filmed in: every frame is lost. The feature
+    // baseline says so in a few milliseconds a frame, where C*'s recovery search would spend
+    // seconds on each; what is checked here is the reading, not the tracking.
+    const int status = test::run_a4d("process --recording '" + folder +
+                                         "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --localizer features --quiet --out '" + out + "'",
                                      output);
     ASSERT_EQ(status, 0) << output;
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;

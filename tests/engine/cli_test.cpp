@@ -216,6 +216,7 @@ TEST(Cli, InspectReadsATobiiG2Segment) {
     EXPECT_NE(warnings.find("nominal 1920x1080"), std::string::npos) << warnings;
     r = run_a4d("inspect '" + g2 + "'");
     EXPECT_NE(r.output.find("1424: 1331 valid"), std::string::npos) << r.output;
+}
 
 // `a4d inspect` on the real Pupil Player export: the keys counted from its files —
 //   awk -F, 'NR>1' world_timestamps.csv | wc -l                            → 58 frames

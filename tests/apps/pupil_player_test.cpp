@@ -81,7 +81,9 @@ TEST(PupilPlayerProcess, DamagedExportsEndInAClearError) {
     std::string line;
     for (int i = 0; i <= 30 && std::getline(in, line); ++i) cut << line << "\n";
     cut.close();
-    const std::string arguments = "process --recording '" + copy + "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --quiet --no-overlay";
+    // The feature baseline: the 30 frames before the damage are lost quickly (see above).
+    const std::string arguments =
+        "process --recording '" + copy + "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --localizer features --quiet --no-overlay";
     std::string output;
     EXPECT_EQ(test::run_a4d(arguments + " --out '" + copy + "/out'", output), 1) << output;
     EXPECT_NE(output.find(copy + "/world_timestamps.csv: fewer rows than the video has frames"), std::string::npos) << output;

@@ -13,6 +13,8 @@ a4d_module(recordings
     src/tobii_g2_recording.cpp
     src/tobii_g2_streams.cpp
     src/tobii_g2_writer.cpp
+    src/neon_native_recording.cpp
+    src/neon_streams.cpp
     src/pupil_player_recording.cpp
     src/tobii_g3_recording.cpp
     src/imu_readers.cpp

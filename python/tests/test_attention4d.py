@@ -15,7 +15,7 @@ from conftest import a4d_json, data_path, run_a4d
 from png_pixels import read_rgba_png
 
 
-@pytest.mark.parametrize("name", ["tobii-g3-real", "pupil-cloud-export", "tobii-g2-real", "pupil-player-export"])
+@pytest.mark.parametrize("name", ["tobii-g3-real", "pupil-cloud-export", "tobii-g2-real", "pupil-player-export", "pupil-neon-native"])
 def test_inspect_says_what_the_command_line_says(name):
     folder = data_path(name)
     assert attention4d.inspect(folder) == a4d_json("inspect", "--json", folder)

@@ -15,6 +15,7 @@ const char* to_string(RecordingFormat format) {
     case RecordingFormat::tobii_g3: return "tobii_g3";
     case RecordingFormat::tobii_g2: return "tobii_g2";
     case RecordingFormat::pupil_cloud: return "pupil_cloud";
+    case RecordingFormat::neon_native: return "neon_native";
     case RecordingFormat::pupil_player: return "pupil_player";
     }
     return "unknown";
@@ -38,12 +39,13 @@ std::unique_ptr<Recording> open_recording(const std::string& folder, const Recor
         {is_tobii_g3_folder, open_tobii_g3},
         {is_tobii_g2_folder, open_tobii_g2},
         {is_pupil_cloud_folder, open_pupil_cloud},
+        {is_neon_native_folder, open_neon_native},
         {is_pupil_player_folder, open_pupil_player}};
     for (const Reader& reader : readers)
         if (reader.recognizes(path)) return reader.open(path, options);
     throw Error(folder + ": neither a Tobii Pro Glasses 3 recording (recording.g3 or gazedata.gz), a Tobii Pro Glasses 2 segment "
-                         "(livedata.json.gz), a Pupil Cloud export (gaze.csv with world_timestamps.csv or info.json) nor a Pupil Player "
-                         "export (gaze_positions.csv)");
+                         "(livedata.json.gz), a Pupil Cloud export (gaze.csv with world_timestamps.csv or info.json), a Neon native "
+                         "recording (info.json with \"gaze ps1.raw\") nor a Pupil Player export (gaze_positions.csv)");
 }
 
 }  // namespace a4d

@@ -21,6 +21,9 @@ std::unique_ptr<Recording> open_tobii_g2(const std::filesystem::path& folder, co
 bool is_pupil_cloud_folder(const std::filesystem::path& folder);
 std::unique_ptr<Recording> open_pupil_cloud(const std::filesystem::path& folder, const RecordingOptions& options);
 
+bool is_neon_native_folder(const std::filesystem::path& folder);
+std::unique_ptr<Recording> open_neon_native(const std::filesystem::path& folder, const RecordingOptions& options);
+
 bool is_pupil_player_folder(const std::filesystem::path& folder);
 std::unique_ptr<Recording> open_pupil_player(const std::filesystem::path& folder, const RecordingOptions& options);
 

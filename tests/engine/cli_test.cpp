@@ -253,6 +253,29 @@ TEST(Cli, InspectReadsAPupilPlayerExport) {
     EXPECT_EQ(j["camera"]["fx"], 758.45);
 }
 
+// `a4d inspect` on the real Neon native recording: counted with Python's struct module from the
+// .raw/.time pairs (1788 gaze records, 100 of them in the two blinks; 969 IMU records; 292 scene
+// frame times over 9.682762 s), info.json's duration, calibration.bin's camera.
+TEST(Cli, InspectReadsANeonNativeRecording) {
+    A4D_REQUIRE_DATA("pupil-neon-native", folder);
+    const CliRun r = run_a4d("inspect '" + folder + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json j = json_of(r.output, '{', '}');
+    EXPECT_EQ(j["format"], "neon_native");
+    EXPECT_EQ(j["gaze_samples"], 1788);
+    EXPECT_EQ(j["valid_gaze_samples"], 1688);
+    EXPECT_EQ(j["empty_gaze_samples"], 100);
+    EXPECT_EQ(j["imu_samples"], 969);
+    EXPECT_EQ(j["frames"], 292);
+    EXPECT_NEAR(j["frame_rate_hz"].get<double>(), 291 / (11.149680534 - 1.466918534), 1e-6);
+    EXPECT_NEAR(j["duration_s"].get<double>(), 12.443, 1e-9);
+    EXPECT_EQ(j["duration_source"], "metadata");
+    EXPECT_EQ(j["camera"]["model"], "opencv_rational_8");
+    EXPECT_TRUE(j["camera"]["calibrated"].get<bool>());
+    EXPECT_EQ(j["camera"]["width"], 1600);
+    EXPECT_DOUBLE_EQ(j["camera"]["fx"].get<double>(), 888.4111324478924);
+}
+
 // `a4d process` reads its options from a --config file; the command line wins over it; a missing
 // recording, or a run with no first pose, is refused with the reason.
 TEST(Cli, ProcessTakesItsOptionsFromAConfigFile) {

@@ -2,7 +2,8 @@
 // interface — the scene video and its frame times, the gaze stream, the IMU with its units and
 // its place relative to the scene camera, the events, the scene camera's model, and the device's
 // own facts. Each device's layout is one reader in a file of its own (tobii_g3_recording.cpp,
-// tobii_g2_recording.cpp, pupil_cloud_recording.cpp, pupil_player_recording.cpp); open_recording()
+// tobii_g2_recording.cpp, pupil_cloud_recording.cpp, neon_native_recording.cpp,
+// pupil_player_recording.cpp); open_recording()
 // tells them apart from the folder's files.
 // Everything streams: a stream's samples go to a callback one at a time, so an hour of 200 Hz
 // gaze is never held whole.
@@ -23,7 +24,7 @@
 
 namespace a4d {
 
-enum class RecordingFormat { tobii_g3, tobii_g2, pupil_cloud, pupil_player };
+enum class RecordingFormat { tobii_g3, tobii_g2, pupil_cloud, neon_native, pupil_player };
 const char* to_string(RecordingFormat format);
 
 // What the user says about a recording beyond its folder.

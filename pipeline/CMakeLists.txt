@@ -5,6 +5,7 @@ a4d_module(pipeline
   SOURCES
     src/inspect.cpp
     src/map_gaze.cpp
+    src/neon_native_export.cpp
     src/overlay_video.cpp
     src/pose_lookup.cpp
     src/process.cpp
@@ -23,6 +24,7 @@ a4d_module(pipeline
     src/top_view_plot.cpp
     src/track_frames.cpp
     src/tracking_log.cpp
+    src/video_frame_times.cpp
     src/write_outputs.cpp
   COMPONENTS engine localization gaze objects recordings
   PUBLIC nlohmann_json::nlohmann_json

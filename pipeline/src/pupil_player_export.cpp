@@ -6,9 +6,8 @@
 #include <fstream>
 #include <vector>
 
-#include <opencv2/videoio.hpp>
-
 #include "attention4d/core/error.hpp"
+#include "attention4d/pipeline/video_frame_times.hpp"
 #include "attention4d/recordings/camera_file.hpp"
 #include "attention4d/recordings/recording.hpp"
 
@@ -17,21 +16,6 @@ namespace fs = std::filesystem;
 namespace a4d {
 
 namespace {
-
-// The recording's frame times: its own, or the video's presentation timestamps read the way
-// track_frames reads them (grab, retrieve, then the position), so both runs see the same times.
-std::vector<double> frame_times_of(const Recording& recording) {
-    std::vector<double> times = recording.frame_times();
-    if (!times.empty()) return times;
-    cv::VideoCapture video(recording.files().video, cv::CAP_FFMPEG);
-    if (!video.isOpened()) throw Error(recording.files().video + ": cannot open the scene video (FFmpeg)");
-    cv::Mat frame;
-    while (video.grab()) {
-        video.retrieve(frame);
-        times.push_back(video.get(cv::CAP_PROP_POS_MSEC) * 1e-3);
-    }
-    return times;
-}
 
 // The frame nearest in time (Pupil's world_index).
 std::size_t nearest_frame(const std::vector<double>& times, double t) {
@@ -57,7 +41,7 @@ void write_pupil_player_export(const std::string& recording_folder, const std::s
     fs::copy_file(recording->files().video, out + "/world.mp4", fs::copy_options::overwrite_existing);
     write_camera_json(recording->camera(), out + "/camera.json");
 
-    const std::vector<double> times = frame_times_of(*recording);
+    const std::vector<double> times = video_frame_times(*recording);
     if (times.empty()) throw Error(recording->files().video + ": no frames to export");
     char line[256];
     {

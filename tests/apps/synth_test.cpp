@@ -16,6 +16,8 @@
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording.hpp"
+#include "attention4d/pipeline/neon_native_export.hpp"
+#include "attention4d/pipeline/video_frame_times.hpp"
 #include "attention4d/recordings/tobii_g2_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "cli_runner.hpp"
@@ -341,46 +343,98 @@ std::vector<double> expect_loss_handled(const std::string& out, const Trajectory
 // same video, gaze and camera, times on the device clock with "vts" sync lines): a4d process
 // gives the same trajectory on both and a row for every gaze sample. Both run without the IMU,
 // whose place relative to the G2's camera is not known.
-TEST(SynthEndToEnd, AG2SegmentOfTheSameRecordingTracksTheSame) {
-    const std::string g3 = synthesize("static-walk", 2.0, "480x270");
-    const std::string g2 = test::temporary_folder("synth_g2_segment");
-    write_tobii_g2_segment(g3, g2);
-    ASSERT_EQ(open_recording(g2)->format(), RecordingFormat::tobii_g2);
+// The same recording in another layout: a4d process on both (without the IMU: the same video,
+// the same gaze) gives the same run — every frame's pose, every sample a row.
+void expect_the_same_run(const std::string& original, const std::string& rewritten, const char* layout) {
     std::string pose;
-    std::getline(std::ifstream(g3 + "/truth/initial_pose.txt"), pose);
+    std::getline(std::ifstream(original + "/truth/initial_pose.txt"), pose);
     auto process = [&](const std::string& recording, const std::string& name) {
         const std::string out = test::temporary_folder(name);
         std::string output;
-        const int status = test::run_a4d("process --recording '" + recording + "' --map '" + g3 + "/map.glb' --objects '" + g3 +
+        const int status = test::run_a4d("process --recording '" + recording + "' --map '" + original + "/map.glb' --objects '" + original +
                                              "/objects.json' --initial-pose \"" + pose + "\" --no-imu --quiet --no-overlay --out '" + out + "'",
                                          output);
         EXPECT_EQ(status, 0) << output;
         return out;
     };
-    const std::string out_g3 = process(g3, "synth_out_g3"), out_g2 = process(g2, "synth_out_g2");
-    const nlohmann::json s3 = read_json_file(out_g3 + "/summary.json", "summary"), s2 = read_json_file(out_g2 + "/summary.json", "summary");
-    EXPECT_TRUE(s2["accounted"].get<bool>());
-    EXPECT_EQ(s2["gaze_samples"], s3["gaze_samples"]);
-    EXPECT_EQ(s2["frames"], s3["frames"]);
-    EXPECT_EQ(s2["tracked_frames"], s3["tracked_frames"]);
-    const Trajectory t3 = read_tum(out_g3 + "/trajectory.tum"), t2 = read_tum(out_g2 + "/trajectory.tum");
-    ASSERT_EQ(t2.size(), t3.size());
-    ASSERT_FALSE(t3.empty());
+    const std::string out_original = process(original, std::string("synth_out_original_") + layout),
+                      out_rewritten = process(rewritten, std::string("synth_out_") + layout);
+    const nlohmann::json a = read_json_file(out_original + "/summary.json", "summary"), b = read_json_file(out_rewritten + "/summary.json", "summary");
+    EXPECT_TRUE(b["accounted"].get<bool>());
+    EXPECT_EQ(b["gaze_samples"], a["gaze_samples"]);
+    EXPECT_EQ(b["frames"], a["frames"]);
+    EXPECT_EQ(b["tracked_frames"], a["tracked_frames"]);
+    const Trajectory ta = read_tum(out_original + "/trajectory.tum"), tb = read_tum(out_rewritten + "/trajectory.tum");
+    ASSERT_EQ(tb.size(), ta.size());
+    ASSERT_FALSE(ta.empty());
     double worst = 0, worst_angle = 0;
-    for (std::size_t i = 0; i < t3.size(); ++i) {
-        EXPECT_NEAR(t2[i].time, t3[i].time, 1e-6) << i;
-        worst = std::max(worst, (t2[i].pose.translation() - t3[i].pose.translation()).norm());
-        worst_angle = std::max(worst_angle, Eigen::AngleAxisd(t2[i].pose.linear().transpose() * t3[i].pose.linear()).angle());
+    for (std::size_t i = 0; i < ta.size(); ++i) {
+        EXPECT_NEAR(tb[i].time, ta[i].time, 1e-6) << i;
+        worst = std::max(worst, (tb[i].pose.translation() - ta[i].pose.translation()).norm());
+        worst_angle = std::max(worst_angle, Eigen::AngleAxisd(tb[i].pose.linear().transpose() * ta[i].pose.linear()).angle());
     }
-    std::printf("G2 segment vs its G3 original: %zu poses, worst %.3g mm and %.3g deg apart\n", t3.size(), 1e3 * worst,
+    std::printf("%s vs its original: %zu poses, worst %.3g mm and %.3g deg apart\n", layout, ta.size(), 1e3 * worst,
                 worst_angle * 180 / 3.14159265358979323846);
     EXPECT_LT(worst, 1e-3);
     EXPECT_LT(worst_angle, 1e-3);
-    CsvRows rows(out_g2 + "/gaze_hits.csv");
+    CsvRows rows(out_rewritten + "/gaze_hits.csv");
     std::vector<std::string> fields;
     long count = 0;
     while (rows.next(fields)) ++count;
-    EXPECT_EQ(count, s3["gaze_samples"].get<long>()) << "every gaze sample has its row";
+    EXPECT_EQ(count, a["gaze_samples"].get<long>()) << "every gaze sample has its row";
+}
+
+TEST(SynthEndToEnd, AG2SegmentOfTheSameRecordingTracksTheSame) {
+    const std::string g3 = synthesize("static-walk", 2.0, "480x270");
+    const std::string g2 = test::temporary_folder("synth_g2_segment");
+    write_tobii_g2_segment(g3, g2);
+    ASSERT_EQ(open_recording(g2)->format(), RecordingFormat::tobii_g2);
+    expect_the_same_run(g3, g2, "G2 segment");
+}
+
+// A synthetic recording rewritten as a Neon native recording (at Neon's 1600 × 1200): the reader
+// gives back its streams — gaze to float32's precision, the IMU turned into Neon's axes and back —
+// and a4d process the same run.
+TEST(SynthEndToEnd, ANeonNativeRecordingOfTheSameRecordingTracksTheSame) {
+#ifndef A4D_SANITIZED_BUILD
+    const double seconds = 2.0;
+#else
+    const double seconds = 0.8;  // the same code under the sanitizers, on 20 frames of 1600 x 1200
+#endif
+    const std::string tobii = synthesize("static-walk", seconds, "1600x1200");
+    const std::string neon = test::temporary_folder("synth_neon_native");
+    write_neon_native_recording(tobii, neon);
+    const std::unique_ptr<Recording> original = open_recording(tobii), rewritten = open_recording(neon);
+    ASSERT_EQ(rewritten->format(), RecordingFormat::neon_native);
+    EXPECT_TRUE(rewritten->camera_calibrated());
+    EXPECT_DOUBLE_EQ(rewritten->camera().intrinsics.fx, original->camera().intrinsics.fx);
+    std::vector<GazeSample> a, b;
+    original->read_gaze([&](const GazeSample& s) { a.push_back(s); });
+    rewritten->read_gaze([&](const GazeSample& s) { b.push_back(s); });
+    ASSERT_EQ(b.size(), a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(b[i].time, a[i].time, 1e-9) << i;
+        EXPECT_EQ(b[i].valid, a[i].valid) << i;
+        if (a[i].valid) {
+            EXPECT_LT((b[i].pixel - a[i].pixel).norm(), 1e-3) << i;  // float32 at 1600 px: 1e-4 px
+        }
+    }
+    std::vector<ImuSample> ia, ib;
+    original->read_imu([&](const ImuSample& s) { ia.push_back(s); });
+    rewritten->read_imu([&](const ImuSample& s) { ib.push_back(s); });
+    ASSERT_EQ(ib.size(), ia.size());
+    ASSERT_FALSE(ia.empty());
+    // Back into the original's IMU axes: both are known relative to the scene camera.
+    const Eigen::Matrix3d back = original->imu_from_camera()->linear() * rewritten->imu_from_camera()->linear().transpose();
+    for (std::size_t i = 0; i < ia.size(); ++i) {
+        EXPECT_NEAR(ib[i].time, ia[i].time, 1e-9) << i;
+        EXPECT_LT((back * ib[i].accel - ia[i].accel).norm(), 1e-5 * (1 + ia[i].accel.norm())) << i;
+        EXPECT_LT((back * ib[i].gyro - ia[i].gyro).norm(), 1e-5 * (1 + ia[i].gyro.norm())) << i;
+    }
+    const std::vector<double> frames = video_frame_times(*original), neon_frames = rewritten->frame_times();
+    ASSERT_EQ(neon_frames.size(), frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_NEAR(neon_frames[i], frames[i], 1e-9) << i;
+    expect_the_same_run(tobii, neon, "Neon native recording");
 }
 
 TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {

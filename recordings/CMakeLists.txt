@@ -7,6 +7,7 @@ a4d_module(recordings
     src/event_readers.cpp
     src/gaze_readers.cpp
     src/gzip_lines.cpp
+    src/json_line_fields.cpp
     src/metadata_fields.cpp
     src/recording.cpp
     src/pupil_cloud_recording.cpp

@@ -9,25 +9,14 @@
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/device_imu.hpp"
 #include "attention4d/recordings/gzip_lines.hpp"
+#include "json_line_fields.hpp"
 
 namespace a4d {
 
 namespace {
 
-[[noreturn]] void fail(const GzipLines& lines, const std::string& problem) {
-    throw Error(lines.path() + ":" + std::to_string(lines.line_number()) + ": " + problem);
-}
-
-Eigen::Vector3d vector3(const nlohmann::json& value, const GzipLines& lines, const char* name) {
-    if (!value.is_array() || value.size() != 3) fail(lines, std::string("\"") + name + "\" is not an array of 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) {
-        if (!value[static_cast<std::size_t>(i)].is_number()) fail(lines, std::string("\"") + name + "\" holds a non-number");
-        v[i] = value[static_cast<std::size_t>(i)].get<double>();
-    }
-    if (!v.allFinite()) fail(lines, std::string("\"") + name + "\" is not finite");
-    return v;
-}
+using json_lines::fail;
+using json_lines::vector3;
 
 }  // namespace
 

@@ -396,12 +396,7 @@ TEST(SynthEndToEnd, AG2SegmentOfTheSameRecordingTracksTheSame) {
 // gives back its streams — gaze to float32's precision, the IMU turned into Neon's axes and back —
 // and a4d process the same run.
 TEST(SynthEndToEnd, ANeonNativeRecordingOfTheSameRecordingTracksTheSame) {
-#ifndef A4D_SANITIZED_BUILD
-    const double seconds = 2.0;
-#else
-    const double seconds = 0.8;  // the same code under the sanitizers, on 20 frames of 1600 x 1200
-#endif
-    const std::string tobii = synthesize("static-walk", seconds, "1600x1200");
+    const std::string tobii = synthesize("static-walk", 2.0, "1600x1200");
     const std::string neon = test::temporary_folder("synth_neon_native");
     write_neon_native_recording(tobii, neon);
     const std::unique_ptr<Recording> original = open_recording(tobii), rewritten = open_recording(neon);

@@ -12,6 +12,7 @@
 
 #include "attention4d/core/error.hpp"
 #include "attention4d/core/json_file.hpp"
+#include "attention4d/recordings/camera_file.hpp"
 #include "attention4d/recordings/tobii_g2_streams.hpp"
 #include "metadata_fields.hpp"
 #include "recording_readers.hpp"
@@ -37,33 +38,9 @@ public:
     EventReadStatistics read_events(const EventCallback&, const MalformedLineCallback&) const override { return {}; }
 
 private:
-    void read_scene_camera(const std::string& path);
-
     std::int64_t video_offset_us_ = 0;  // ts − vts: device time (µs) of the scene video's zero
     double gaze_rate_hz_ = 50.0;
 };
-
-// scene_camera.json: {"camera_matrix": 3x3, "distortion_coefficients": [k1 k2 p1 p2 k3] (or []),
-// "resolution": [width, height]}.
-void TobiiG2Recording::read_scene_camera(const std::string& path) {
-    const nlohmann::json j = read_json_file(path, "scene camera calibration");
-    const nlohmann::json& matrix = metadata::required(j, "camera_matrix", path);
-    if (!matrix.is_array() || matrix.size() != 3) throw Error(path + ": \"camera_matrix\" must be a 3x3 nested list");
-    std::vector<double> k;
-    for (std::size_t row = 0; row < 3; ++row) {
-        const auto values = metadata::numbers(matrix[row], 3, path + ": camera_matrix row " + std::to_string(row));
-        k.insert(k.end(), values.begin(), values.end());
-    }
-    const nlohmann::json& coefficients = metadata::required(j, "distortion_coefficients", path);
-    if (!coefficients.is_array() || (coefficients.size() != 5 && !coefficients.empty())) {
-        throw Error(path + ": \"distortion_coefficients\" must hold 5 coefficients (k1 k2 p1 p2 k3) or none");
-    }
-    const auto resolution = metadata::numbers(metadata::required(j, "resolution", path), 2, path + ": resolution");
-    if (!(k[0] > 0 && k[4] > 0 && resolution[0] >= 1 && resolution[1] >= 1)) throw Error(path + ": focal lengths and resolution must be positive");
-    camera_.intrinsics = {k[0], k[4], k[2], k[5], k[1], static_cast<std::uint32_t>(resolution[0]), static_cast<std::uint32_t>(resolution[1])};
-    camera_.distortion = metadata::numbers(coefficients, coefficients.size(), path + ": distortion_coefficients");
-    camera_calibrated_ = true;
-}
 
 TobiiG2Recording::TobiiG2Recording(const fs::path& folder, const RecordingOptions& options)
     : Recording(RecordingFormat::tobii_g2, folder.string()) {
@@ -108,7 +85,8 @@ TobiiG2Recording::TobiiG2Recording(const fs::path& folder, const RecordingOption
             warnings_.push_back("scene camera calibration unknown (the glasses keep it in et.tslv.gz, not read): nominal 1920x1080, "
                             "f = 1130 px, no distortion");
     } else {
-        read_scene_camera(scene_camera);
+        camera_ = read_camera_file(scene_camera, 1920, 1080);  // camera_file.hpp's JSON form
+        camera_calibrated_ = true;
     }
 
     if (const auto offset = read_tobii_g2_video_offset_us(files_.gaze)) {

@@ -1,5 +1,7 @@
 #include "attention4d/recordings/tobii_g2_writer.hpp"
 
+#include "attention4d/recordings/camera_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <zlib.h>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/recordings/camera_file.hpp"
 #include "attention4d/recordings/recording.hpp"
 
 namespace fs = std::filesystem;
@@ -96,15 +99,7 @@ void write_tobii_g2_segment(const std::string& tobii_g3_folder, const std::strin
                                        {"seg_calibrated", true}});
     write_json(out + "/recording.json", {{"rec_segments", 1}, {"rec_length", duration}, {"rec_et_samples", gaze_samples}, {"rec_et_valid_samples", valid}});
     write_json(out + "/calibration.json", {{"ca_state", "calibrated"}, {"ca_type", "default"}});
-    std::vector<double> distortion = camera.distortion;
-    if (distortion.size() == 4) distortion.push_back(0.0);
-    if (distortion.size() != 5 && !distortion.empty()) {
-        throw Error(tobii_g3_folder + ": a G2 scene camera has 5 distortion coefficients (k1 k2 p1 p2 k3), got " + std::to_string(distortion.size()));
-    }
-    const PinholeIntrinsics& k = camera.intrinsics;
-    write_json(out + "/scene_camera.json", {{"camera_matrix", {{k.fx, k.skew, k.cx}, {0.0, k.fy, k.cy}, {0.0, 0.0, 1.0}}},
-                                            {"distortion_coefficients", distortion},
-                                            {"resolution", {k.width, k.height}}});
+    write_camera_json(camera, out + "/scene_camera.json");
     fs::copy_file(g3->files().video, out + "/fullstream.mp4", fs::copy_options::overwrite_existing, error);
     if (error) throw Error(out + "/fullstream.mp4: cannot copy " + g3->files().video + " (" + error.message() + ")");
 }

@@ -9,6 +9,7 @@ a4d_module(recordings
     src/gzip_lines.cpp
     src/json_line_fields.cpp
     src/metadata_fields.cpp
+    src/mp4_frame_times.cpp
     src/recording.cpp
     src/pupil_cloud_recording.cpp
     src/tobii_g2_recording.cpp

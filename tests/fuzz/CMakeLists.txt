@@ -31,6 +31,7 @@ a4d_fuzzer(fuzz_pupil_gaze attention4d::recordings)
 a4d_fuzzer(fuzz_pupil_recording attention4d::recordings)
 a4d_fuzzer(fuzz_neon_streams attention4d::recordings)
 a4d_fuzzer(fuzz_pupil_player_gaze attention4d::recordings)
+a4d_fuzzer(fuzz_mp4_frame_times attention4d::recordings)
 a4d_fuzzer(fuzz_objects_file attention4d::objects)
 a4d_fuzzer(fuzz_pose_streams attention4d::objects)
 # The --resume reader of the pipeline library.

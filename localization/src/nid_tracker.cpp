@@ -1,6 +1,8 @@
 #include "attention4d/localization/nid_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
@@ -145,6 +147,12 @@ void NidTracker::restore(const LocalizerState& state) {
 }
 
 TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose& guess) {
+    // Another attempt at the same frame (from another guess) shares its budget.
+    if (time != budget_time_) {
+        budget_time_ = time;
+        budget_spent_ = 0;
+        ++frame_count_;
+    }
     const Pose initial_guess = orthonormalized(guess);
     const Eigen::Isometry3d key_from_guess = key_pose_.inverse() * initial_guess;
     const bool far = !has_key_frame_ || key_frame_due_ || key_from_guess.translation().norm() > config_.key_frame_distance ||
@@ -156,33 +164,22 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
     while (pyramid.size() < levels_.size()) pyramid.push_back(half_size(pyramid.back()));
 
     TrackingResult result = track_from(pyramid, initial_guess);
-    if (result.status == TrackingStatus::lost && config_.recover) {
+    if (result.status == TrackingStatus::tracked) {
+        recovery_wait_ = 0;
+        next_search_frame_ = 0;
+    } else if (config_.recover && frame_count_ >= next_search_frame_ && budget_spent_ < config_.recovery_budget) {
         // Re-render at the guess (the key frame may be stale) and search around it.
         if (!far) render_key_frame_at(initial_guess);
-        int evaluations = result.evaluations;
-        // The search's starts are solved to the recovery tolerance: far from the truth the
-        // coarse level's looser one can stop in a neighbouring basin with a plausible NID.
-        TrackingResult best = track_from(pyramid, initial_guess, true);
-        evaluations += best.evaluations;
-        // Every start is tried and the lowest NID kept: a wrong pose can pass the loss test.
-        for (int axis = 0; axis < 6; ++axis) {
-            for (double sign : {-1.0, 1.0}) {
-                Pose start = initial_guess;
-                if (axis < 3) {
-                    start.translation()[axis] += sign * config_.recovery_translation;
-                } else {
-                    Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
-                    rotation[axis - 3] = sign * config_.recovery_rotation;
-                    start.linear() = initial_guess.linear() * so3::exp(rotation).toRotationMatrix();
-                }
-                TrackingResult attempt = track_from(pyramid, start, true);
-                evaluations += attempt.evaluations;
-                if (attempt.quality.final_nid < best.quality.final_nid) best = attempt;
-            }
-        }
-        result = best;
-        result.evaluations = evaluations;
+        const int evaluations = result.evaluations;
+        result = search(pyramid, initial_guess, config_.recovery_budget - budget_spent_);
+        result.evaluations += evaluations;
         result.recovered = result.status == TrackingStatus::tracked;
+        if (result.recovered) {
+            recovery_wait_ = 0;
+        } else {
+            recovery_wait_ = std::min(config_.recovery_max_wait, std::max(1, 2 * recovery_wait_));
+            next_search_frame_ = frame_count_ + static_cast<std::uint64_t>(recovery_wait_) + 1;
+        }
     }
     result.time = time;
     result.new_key_frame = far;
@@ -190,19 +187,67 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
     return result;
 }
 
-TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching) {
+TrackingResult NidTracker::search(const std::vector<GreyImage>& pyramid, const Pose& guess, double budget) {
+    std::vector<Pose> starts{guess};
+    for (int axis = 0; axis < 6; ++axis) {
+        for (double sign : {-1.0, 1.0}) {
+            Pose start = guess;
+            if (axis < 3) {
+                start.translation()[axis] += sign * config_.recovery_translation;
+            } else {
+                Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
+                rotation[axis - 3] = sign * config_.recovery_rotation;
+                start.linear() = guess.linear() * so3::exp(rotation).toRotationMatrix();
+            }
+            starts.push_back(start);
+        }
+    }
+    // 1. Every start on the coarsest level alone, to the coarse tolerance: cheap, and enough to
+    //    rank them (the finer levels then solve the best to the recovery tolerance).
+    int evaluations = 0;
+    std::vector<std::pair<double, Pose>> ranked;
+    const double limit = budget_spent_ + budget;
+    for (const Pose& start : starts) {
+        if (budget_spent_ >= limit) break;
+        double cost = 0;
+        const TrackingResult coarse = track_from(pyramid, start, false, &cost, 1);
+        budget_spent_ += cost;
+        evaluations += coarse.evaluations;
+        ranked.emplace_back(coarse.quality.final_nid, coarse.world_from_camera);
+    }
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    // 2. The best on through every level; the lowest full-resolution NID kept (a wrong pose can
+    //    pass the loss test, so the first that does is not enough).
+    TrackingResult best;
+    best.quality.final_nid = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(config_.recovery_refined); ++k) {
+        if (k > 0 && budget_spent_ >= limit) break;
+        double cost = 0;
+        TrackingResult attempt = track_from(pyramid, ranked[k].second, true, &cost);
+        budget_spent_ += cost;
+        evaluations += attempt.evaluations;
+        if (attempt.quality.final_nid < best.quality.final_nid) best = attempt;
+    }
+    best.evaluations = evaluations;
+    return best;
+}
+
+TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching, double* cost, int levels) {
     TrackingResult result;
     Eigen::Isometry3d live_from_key = guess.inverse() * key_pose_;
     NidValue final_value;
-    for (int level = static_cast<int>(levels_.size()) - 1; level >= 0; --level) {
+    const int coarsest = static_cast<int>(levels_.size()) - 1;
+    const int finest = std::max(0, coarsest - std::max(1, levels) + 1);
+    for (int level = coarsest; level >= finest; --level) {
         Level& l = *levels_[static_cast<std::size_t>(level)];
         l.nid->set_live_image(gaussian_blur(pyramid[static_cast<std::size_t>(level)], config_.blur_sigma));
+        const int evaluations_before = result.evaluations;
         // The cost's gradient is exact at ξ = 0 (a left increment on the current pose) and only
         // approximately ∂/∂ξ away from it; re-centring and solving again until the step vanishes
         // lets the line search end where the true gradient is zero, not merely where it stalls.
         for (int round = 0; round < config_.max_rounds; ++round) {
-            auto* cost = new NidCost(*l.nid, l.intrinsics, live_from_key, result.evaluations);
-            ceres::GradientProblem problem(cost);
+            auto* nid_cost = new NidCost(*l.nid, l.intrinsics, live_from_key, result.evaluations);
+            ceres::GradientProblem problem(nid_cost);
             ceres::GradientProblemSolver::Options options;
             options.line_search_direction_type = ceres::BFGS;
             options.max_num_iterations = config_.max_iterations;
@@ -220,16 +265,19 @@ TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, con
             result.quality.iterations += static_cast<int>(summary.iterations.size());
             if (Eigen::Map<const Eigen::Matrix<double, 6, 1>>(xi).norm() < config_.converged_step) break;
         }
-        if (level == 0) {
+        if (level == finest) {
             final_value = nid_from_histograms(l.nid->evaluate(l.intrinsics, live_from_key));
             ++result.evaluations;
         }
+        // A level's evaluation costs its share of the full-resolution pixels.
+        if (cost) *cost += (result.evaluations - evaluations_before) / double(1 << (2 * level));
     }
     result.world_from_camera = orthonormalized(key_pose_ * live_from_key.inverse());
     result.quality.final_nid = final_value.nid;
-    const double key_points = double(levels_.front()->nid->key_points());
+    const double key_points = double(levels_[static_cast<std::size_t>(finest)]->nid->key_points());
     result.quality.overlap = key_points > 0 ? final_value.count / key_points : 0.0;
-    const bool lost = final_value.nid > key_frame_self_nid_ + config_.lost_nid_margin || result.quality.overlap < config_.lost_overlap;
+    const bool lost = final_value.nid > key_frame_self_nid_ + config_.lost_nid_margin || final_value.nid > config_.lost_nid_absolute ||
+                      result.quality.overlap < config_.lost_overlap;
     result.status = lost ? TrackingStatus::lost : TrackingStatus::tracked;
     return result;
 }

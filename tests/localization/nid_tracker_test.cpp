@@ -4,6 +4,8 @@
 #include <memory>
 #include <random>
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "attention4d/engine/offscreen_renderer.hpp"
@@ -151,6 +153,30 @@ TEST_F(NidTracking, ReportsLossAndRecoversFromAPrior) {
     EXPECT_TRUE(result.recovered) << "the direct attempt should have been lost at 34 cm / 14 deg";
     EXPECT_LT(error.translation().norm(), 0.005);
     EXPECT_DOUBLE_EQ(result.time, 0.04);
+}
+
+// A frame that matches nothing (black): the search stays within its budget, a second attempt at
+// the same frame gets what is left of it, and the next searches wait 1, 2, then 4 frames while
+// plain attempts go on.
+TEST_F(NidTracking, RecoveryIsBoundedAndWaitsAfterAFailure) {
+    const Pose truth = look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0});
+    GreyImage black = render(truth);
+    std::fill(black.pixels.begin(), black.pixels.end(), 0.0f);
+    NidTrackerConfig config;
+    NidTracker tracker(context(), *renderer_, {room_}, intrinsics_, config);
+    std::vector<int> evaluations;
+    for (int frame = 0; frame < 9; ++frame) evaluations.push_back(tracker.track(black, 0.04 * frame, truth).evaluations);
+    const int again = tracker.track(black, 0.04 * 8, truth).evaluations;  // the same frame once more
+    for (int e : evaluations) std::printf("%d ", e);
+    std::printf("evaluations a frame; %d for a second attempt at the last\n", again);
+    // Searched: frames 0, 2 (after waiting 1), 5 (after 2); the others are plain attempts.
+    const int plain = *std::min_element(evaluations.begin(), evaluations.end());
+    for (int frame : {0, 2, 5}) EXPECT_GT(evaluations[frame], 4 * plain) << frame;
+    for (int frame : {1, 3, 4, 6, 7, 8}) EXPECT_LT(evaluations[frame], 3 * plain + 40) << frame;
+    // A coarse evaluation is a quarter of a full one: the budget of 80 allows at most 4 × 80 of
+    // them, and one refinement more (its 2 levels: at most 2 × 31 evaluations of each).
+    EXPECT_LE(evaluations[0], 4 * int(config.recovery_budget) + 2 * (config.max_iterations + 1) * 2);
+    EXPECT_LT(again, 3 * plain + 40) << "a search waiting: no second search at frame 8";
 }
 
 }  // namespace

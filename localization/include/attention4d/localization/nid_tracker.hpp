@@ -4,8 +4,16 @@
 // leaves the key frame's neighbourhood.
 //
 // Loss: a frame is lost when its final NID is far above the key frame's NID against its own
-// image (what a perfect match scores), or too few key pixels land in it. A lost frame is tried
-// again from a search over perturbations of the guess (the last good pose or the IMU's).
+// image (what a perfect match scores), or above an absolute bound no true match of a textured
+// scene reaches (a key frame of a bland view scores high against itself, and the relative test
+// alone would pass nearly anything there), or too few key pixels land in it.
+//
+// Recovery: a lost frame is tried again from a search over perturbations of the guess (the last
+// good pose or the IMU's), bounded: every start is first solved on the coarsest level alone
+// (a quarter of the pixels with two levels), and only the best few go on to the finer levels; the search
+// stops at a budget of evaluations a frame (counted at full resolution: a coarse evaluation is a
+// fraction of one). A search that fails waits before the next: 1, 2, 4, then 8 frames — the IMU
+// (or the last pose) carries the guess meanwhile, and a plain attempt is still made on every frame.
 //
 // Live frames come undistorted to the tracker's intrinsics (LiveFrameUndistorter) and grey.
 #pragma once
@@ -56,10 +64,17 @@ struct NidTrackerConfig {
     double min_overlap = 0.6;                 // below this share of key pixels in view: new key frame next time
     double lost_overlap = 0.3;                // below this: lost
     double lost_nid_margin = 0.25;            // final NID this far above the key frame's own: lost
+    // ... or above this, whatever the key frame's own: with 16 equalized bins, NID of unrelated
+    // images is ~0.99; a true match on real footage scores 0.86–0.87 where a wrong pose beside it
+    // scored 0.96–0.98 and passed the relative test.
+    double lost_nid_absolute = 0.95;
     // Recovery after loss: the guess perturbed by ± these along each axis (12 more starts).
     bool recover = true;
     double recovery_translation = 0.06;       // metres
     double recovery_rotation = 3.5 * 3.14159265358979 / 180.0;  // radians
+    int recovery_refined = 2;                 // starts taken on from the coarsest level to the finer ones
+    double recovery_budget = 80;              // evaluations a frame for the search (full-resolution equivalents)
+    int recovery_max_wait = 8;                // frames a failed search waits at most before the next
     KeyFrameOptions key_frame;
 };
 
@@ -81,9 +96,16 @@ public:
 private:
     struct Level;
     void render_key_frame_at(const Pose& pose);
-    // One tracking attempt from a guess against the current key frame.
+    // One tracking attempt from a guess against the current key frame, coarse to fine; `levels`:
+    // how many of the coarsest levels to solve (all: the whole pyramid; fewer: the result is the
+    // pose and NID of the finest level solved). `cost`, when given, gets what the attempt cost
+    // (full-resolution equivalents).
     // `searching`: a start of the recovery search (solved to recovery_function_tolerance).
-    TrackingResult track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching = false);
+    TrackingResult track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching = false, double* cost = nullptr,
+                              int levels = 1 << 30);
+    // The recovery search around `guess`; `budget`: evaluations it may spend (full-resolution equivalents).
+    TrackingResult search(const std::vector<GreyImage>& pyramid, const Pose& guess, double budget);
+
 
     Context& context_;
     OffscreenRenderer& renderer_;
@@ -96,6 +118,10 @@ private:
     bool key_frame_due_ = false;       // the last frame saw too little of the key frame
     double key_frame_self_nid_ = 0.0;  // the key frame's NID against its own image
     std::size_t key_frames_rendered_ = 0;
+    // The recovery budget of the frame at budget_time_, and the wait after a failed search.
+    double budget_time_ = -1e300, budget_spent_ = 0;
+    std::uint64_t frame_count_ = 0, next_search_frame_ = 0;
+    int recovery_wait_ = 0;
 };
 
 // Half-size image by 2×2 box averaging (the pyramid's step).

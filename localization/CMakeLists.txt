@@ -5,6 +5,7 @@ a4d_module(localization
     src/blank_frame.cpp
     src/error_state_filter.cpp
     src/feature_localizer.cpp
+    src/gyro_bridge.cpp
     src/key_frame.cpp
     src/live_frame.cpp
     src/nid.cpp

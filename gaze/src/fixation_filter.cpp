@@ -38,7 +38,10 @@ IvtResult detect_fixations(std::span<const FixationInput> samples, const IvtSett
     result.movement.assign(n, GazeMovement::unknown);
     result.fixation_of_sample.assign(n, -1);
     result.velocity_deg_s.assign(n, std::numeric_limits<double>::quiet_NaN());
-    if (n == 0) return result;
+    if (n == 0) {
+        result.no_velocity_reason = "there are no gaze samples";
+        return result;
+    }
 
     // 1. Unit directions; gaps of invalid samples no longer than gap_fill_max_s between two valid
     //    ones are filled by spherical interpolation.
@@ -87,12 +90,17 @@ IvtResult detect_fixations(std::span<const FixationInput> samples, const IvtSett
     }
 
     // 3. Angular velocity between the samples half a window before and after; 4. classify.
+    //    The half window reaches at least 1.5 sample periods: the neighbours on either side are
+    //    in it even with the timestamps' jitter, the samples two periods away are not.
+    const double period = median_period(samples);
+    const double half_window = std::max(0.5 * s.velocity_window_s, 1.5 * period);
+    result.velocity_window_s = 2 * half_window;
     std::size_t lo = 0, hi = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!valid[i]) continue;
-        while (samples[lo].time < samples[i].time - 0.5 * s.velocity_window_s) ++lo;
+        while (samples[lo].time < samples[i].time - half_window) ++lo;
         hi = std::max(hi, i);
-        while (hi + 1 < n && samples[hi + 1].time <= samples[i].time + 0.5 * s.velocity_window_s) ++hi;
+        while (hi + 1 < n && samples[hi + 1].time <= samples[i].time + half_window) ++hi;
         std::size_t a = lo, b = hi;
         while (a < i && !valid[a]) ++a;
         while (b > i && !valid[b]) --b;
@@ -102,8 +110,15 @@ IvtResult detect_fixations(std::span<const FixationInput> samples, const IvtSett
         result.movement[i] = v < s.threshold_deg_s ? GazeMovement::fixation : GazeMovement::saccade;
     }
 
+    if (std::none_of(result.velocity_deg_s.begin(), result.velocity_deg_s.end(), [](double v) { return std::isfinite(v); })) {
+        const auto usable = static_cast<std::size_t>(std::count(valid.begin(), valid.end(), 1));
+        result.no_velocity_reason = usable < 2 ? std::to_string(usable) + " of " + std::to_string(n) +
+                                                     " samples have a gaze direction (valid gaze with a camera pose): a velocity needs two"
+                                               : "no two of the " + std::to_string(usable) + " samples with a gaze direction lie within " +
+                                                     std::to_string(int(std::lround(result.velocity_window_s * 1e3))) + " ms of each other";
+    }
+
     // 5. Runs of fixation samples; 6. merge close neighbours; 7. drop short ones.
-    const double period = median_period(samples);
     std::vector<Fixation> runs;
     for (std::size_t i = 0; i < n;) {
         if (result.movement[i] != GazeMovement::fixation) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <span>
 
 #include "attention4d/core/error.hpp"
 #include "attention4d/gaze/aoi_labels.hpp"
@@ -30,7 +31,8 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
     GazeMapping out;
     ProcessSummary& summary = run.summary;
     run.at.stage = "gaze";
-    const PoseLookup poses{frames.tracked, frames.imu, o.max_pose_gap_s, o.imu_only_horizon_s};
+    const PoseLookup poses{frames.tracked, frames.imu,   o.max_pose_gap_s, o.imu_only_horizon_s, &frames.frame_times,
+                           frames.gyro ? &*frames.gyro : nullptr, o.imu_bridge_max_s};
     const std::unique_ptr<GazeCaster> lookup = make_gaze_caster(o.localizer, scene.renderer(), recording.camera());
     scene.objects().apply_aois(*lookup);
     if (!o.map_aoi.empty()) {
@@ -44,14 +46,45 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
     FovealSplatter splatter(scene.renderer(), weighting);
     GazeHitsWriter rows(
         o.out + "/gaze_hits.csv", [&](std::uint32_t id) { return scene.object_name(id); }, category_name);
-    std::vector<GazeSample> batch;
+    // The whole stream is read first (a sample is some 50 bytes: an hour at 200 Hz is 36 MB), so
+    // that the progress total is the recording's own count, not a rate times a duration.
+    // Bad input in the gaze stream: malformed lines become rows of their own (status malformed),
+    // samples earlier than the one before them keep their row but stay out of the fixation
+    // filter; each is named (file and line) in the warnings, the first few also on stderr.
+    std::vector<GazeSample> samples;
     std::vector<bool> in_order;  // per sample read: not earlier than the one before (for the fixation filter)
+    const MalformedLineCallback on_malformed = [&](const std::string& message) { run.warn(o, message, ++out.malformed_lines); };
+    out.stopped_in_frames = o.stop_requested();
+    const double last_frame_time = run.last_frame_time;
+    const std::string& gaze_file = recording.files().gaze;
+    GazeReadStatistics read;
+    {
+        TraceScope span(&run.trace, "read gaze");
+        const GazeCallback collect = [&](const GazeSample& s) {
+            GazeSample shifted = s;
+            shifted.time += o.clock_offset_s;
+            if (out.stopped_in_frames && shifted.time > last_frame_time) return;
+            const bool ordered = s.malformed || shifted.time >= out.latest_gaze_time;
+            if (!ordered) {
+                run.warn(o,
+                         gaze_file + ":" + std::to_string(s.source_line) + ": gaze time " + std::to_string(s.time) +
+                             " s is earlier than the sample before it (kept, but left out of the fixation filter)",
+                         ++out.out_of_order);
+            }
+            if (!s.malformed) out.latest_gaze_time = std::max(out.latest_gaze_time, shifted.time);
+            in_order.push_back(ordered);
+            samples.push_back(shifted);
+        };
+        read = recording.read_gaze(collect, on_malformed);
+    }
+    if (read.truncated_last_line) run.warn(o, gaze_file + ": the file ends inside a line (a recording cut short): that line is left out", 1);
     const auto gaze_start = std::chrono::steady_clock::now();
     const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - gaze_start).count(); };
-    // For the ETA only: the recording's duration at the device's usual rate.
-    const auto gaze_total = static_cast<std::uint64_t>(recording.duration_s().value_or(0.0) * recording.nominal_gaze_rate_hz());
-    auto flush = [&] {
-        if (batch.empty()) return;
+    std::uint64_t after_video_without_pose = 0;
+    constexpr std::size_t kBatch = 2048;
+    for (std::size_t first = 0; first < samples.size(); first += kBatch) {
+        if (!out.stopped_in_frames && o.stop_requested()) break;  // stopped while mapping: nothing more
+        const std::span<const GazeSample> batch(samples.data() + first, std::min(kBatch, samples.size() - first));
         TraceScope span(&run.trace, "gaze batch");
         std::vector<DrawList> scenes(batch.size());
         std::vector<GazeQuery> queries(batch.size());
@@ -65,14 +98,20 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
             if (pose) queries[i].world_from_camera = *pose;
             scenes[i] = scene.objects().draws_at(t);
             queries[i].draws = &scenes[i];
+            if (t > last_frame_time && !batch[i].malformed) {
+                ++out.after_video;
+                after_video_without_pose += !pose.has_value();
+            }
         }
         std::vector<GazeHit> hits = lookup->lookup(queries, scenes.front());
         for (std::size_t i = 0; i < batch.size(); ++i)
             if (batch[i].malformed) hits[i].status = GazeStatus::malformed;
         std::vector<double> durations(batch.size());
-        for (std::size_t i = 0; i < batch.size(); ++i) durations[i] = i + 1 < batch.size() ? batch[i + 1].time - batch[i].time : 0.0;
-        // The last sample's duration: the typical interval (the next batch starts after it).
-        if (batch.size() > 1) durations.back() = durations[batch.size() - 2];
+        for (std::size_t i = 0; i < batch.size(); ++i) {
+            // Each sample's dwell: to the next sample; the last one's: the interval before it.
+            if (first + i + 1 < samples.size()) durations[i] = samples[first + i + 1].time - batch[i].time;
+            else if (first + i > 0) durations[i] = batch[i].time - samples[first + i - 1].time;
+        }
         splatter.accumulate(queries, hits, durations, scenes.front(), out.attention);
         for (std::size_t i = 0; i < batch.size(); ++i) {
             rows.write(batch[i].time, queries[i], hits[i], to_string(sources[i]));
@@ -84,53 +123,26 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
             shown.status = static_cast<std::uint8_t>(hits[i].status);
             if (hits[i].status == GazeStatus::hit) shown.label = scene.object_name(hits[i].object_id) + (hits[i].aoi.empty() ? "" : " / " + hits[i].aoi);
             out.overlay.push_back(std::move(shown));
-            const bool usable = (hits[i].status == GazeStatus::hit || hits[i].status == GazeStatus::miss) && in_order[out.fixation_inputs.size()];
+            const bool usable = (hits[i].status == GazeStatus::hit || hits[i].status == GazeStatus::miss) && in_order[first + i];
             out.fixation_inputs.push_back({batch[i].time, usable, hits[i].ray});  // world frame: head motion compensated
             out.targets.push_back({hits[i].status == GazeStatus::hit, hits[i].object_id, hits[i].aoi});
             out.points.push_back(hits[i].world_point);
             out.durations.push_back(durations[i]);
         }
+        summary.gaze_samples += batch.size();
         summary.rows = rows.rows();
-        batch.clear();
-    };
-    // Bad input in the gaze stream: malformed lines become rows of their own (status malformed),
-    // samples earlier than the one before them keep their row but stay out of the fixation
-    // filter; each is named (file and line) in the warnings, the first few also on stderr.
-    const MalformedLineCallback on_malformed = [&](const std::string& message) { run.warn(o, message, ++out.malformed_lines); };
-    out.stopped_in_frames = o.stop_requested();
-    const double last_frame_time = run.last_frame_time;
-    const std::string& gaze_file = recording.files().gaze;
-    const GazeCallback collect = [&](const GazeSample& s) {
-        GazeSample shifted = s;
-        shifted.time += o.clock_offset_s;
-        if (out.stopped_in_frames ? shifted.time > last_frame_time : o.stop_requested()) return;
-        const bool ordered = s.malformed || shifted.time >= out.latest_gaze_time;
-        if (!ordered) {
-            run.warn(o,
-                     gaze_file + ":" + std::to_string(s.source_line) + ": gaze time " + std::to_string(s.time) +
-                         " s is earlier than the sample before it (kept, but left out of the fixation filter)",
-                     ++out.out_of_order);
-        }
-        if (!s.malformed) out.latest_gaze_time = std::max(out.latest_gaze_time, shifted.time);
-        if (shifted.time > last_frame_time + o.max_pose_gap_s && !s.malformed) ++out.after_video;
-        in_order.push_back(ordered);
-        batch.push_back(shifted);
-        ++summary.gaze_samples;
-        if (batch.size() == 2048) {
-            flush();
-            report_progress(o, "gaze", summary.gaze_samples, gaze_total, elapsed());
-        }
-    };
-    const GazeReadStatistics read = recording.read_gaze(collect, on_malformed);
-    if (read.truncated_last_line) run.warn(o, gaze_file + ": the file ends inside a line (a recording cut short): that line is left out", 1);
-    if (out.after_video > 0 && !o.stop_requested()) {
-        char message[256];
-        std::snprintf(message, sizeof message, "the scene video ends at %.3f s but gaze runs on to %.3f s: %llu samples after it have no pose",
-                      last_frame_time, out.latest_gaze_time, static_cast<unsigned long long>(out.after_video));
+        report_progress(o, "gaze", summary.gaze_samples, samples.size(), elapsed(), summary.gaze_samples == samples.size());
+    }
+    if (samples.empty()) report_progress(o, "gaze", 0, 0, elapsed(), true);
+    if (after_video_without_pose > 0) {
+        char message[320];
+        std::snprintf(message, sizeof message,
+                      "gaze runs on to %.3f s, after the scene video's last frame at %.3f s: %llu of the %llu samples after it have no pose",
+                      out.latest_gaze_time, last_frame_time, static_cast<unsigned long long>(after_video_without_pose),
+                      static_cast<unsigned long long>(out.after_video));
         run.warn(o, message, 1);
     }
-    flush();
-    report_progress(o, "gaze", summary.gaze_samples, std::max<std::uint64_t>(gaze_total, summary.gaze_samples), elapsed(), true);
+    out.after_video_without_pose = after_video_without_pose;
     rows.flush();
     run.at.gaze_done = true;
     summary.interrupted = o.stop_requested();

@@ -70,6 +70,11 @@ void add_process_options(CLI::App& command, ProcessArguments& a) {
         .add_option("--imu-horizon", o->imu_only_horizon_s,
                     "with an IMU: gaze up to this many seconds after the last tracked frame gets the filter's pose (pose_source imu_only); 0: none")
         ->capture_default_str();
+    command
+        .add_option("--imu-bridge", o->imu_bridge_max_s,
+                    "with an IMU: gaze between two tracked frames with untracked ones between them, up to this many seconds apart, gets "
+                    "the IMU's motion pinned at both ends (pose_source imu_bridged); 0: none")
+        ->capture_default_str();
     command.add_option("--foveal-sigma", o->foveal_sigma_deg, "foveal attention's Gaussian, degrees")->capture_default_str();
     command.add_option("--ivt-threshold", o->ivt_threshold_deg_s, "I-VT velocity threshold, degrees per second")->capture_default_str();
     command.add_flag("!--no-imu", o->use_imu, "track without the IMU even when the recording has one");

@@ -50,6 +50,7 @@ nlohmann::json run_settings(const ProcessOptions& o) {
     settings["clock_offset_s"] = o.clock_offset_s;
     settings["max_pose_gap_s"] = o.max_pose_gap_s;
     settings["imu_only_horizon_s"] = o.imu_only_horizon_s;
+    settings["imu_bridge_max_s"] = o.imu_bridge_max_s;
     settings["foveal_sigma_deg"] = o.foveal_sigma_deg;
     settings["ivt_threshold_deg_s"] = o.ivt_threshold_deg_s;
     return settings;

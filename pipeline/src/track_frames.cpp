@@ -18,6 +18,7 @@
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/pipeline/relocalization.hpp"
 #include "attention4d/pipeline/tracking_log.hpp"
+#include "attention4d/pipeline/video_frame_times.hpp"
 
 namespace fs = std::filesystem;
 
@@ -79,6 +80,8 @@ private:
     std::unique_ptr<ErrorStateFilter> filter_;
     std::size_t next_imu_ = 0, imu_sampled_ = 0;
     std::vector<TrackingRow> done_frames_;
+    std::vector<double> listed_times_;  // video_frame_times.hpp: the recording's or the container's (empty: the decoder's clock)
+    std::uint64_t unlisted_frames_ = 0;  // frames decoded beyond the container's list
     std::optional<TrackingLog> tracking_log_;
     std::optional<Pose> logged_key_frame_;  // the key frame pose tracking.csv last has
     Pose before_ = Pose::Identity(), previous_ = Pose::Identity();
@@ -98,8 +101,8 @@ FrameTracker::FrameTracker(const Recording& recording, RunScene& scene, const Pr
     undistorter_ = std::make_unique<LiveFrameUndistorter>(camera, out_.tracking);
     tracker_ = make_localizer(o.localizer, scene.context(), scene.renderer(), map_, out_.tracking);
     if (!video_.open(recording.files().video, cv::CAP_FFMPEG)) throw Error(recording.files().video + ": cannot open the scene video (FFmpeg)");
-    out_.frame_times = recording.frame_times();
-    frame_total_ = static_cast<std::uint64_t>(std::max(0.0, video_.get(cv::CAP_PROP_FRAME_COUNT)));
+    listed_times_ = listed_frame_times(recording, &run.notes);
+    frame_total_ = !listed_times_.empty() ? listed_times_.size() : static_cast<std::uint64_t>(std::max(0.0, video_.get(cv::CAP_PROP_FRAME_COUNT)));
     // The IMU, in its own frame, placed relative to the camera by the device's extrinsics.
     run.notes.insert(run.notes.end(), recording.warnings().begin(), recording.warnings().end());
     const std::optional<Eigen::Isometry3d> imu_from_camera = recording.imu_from_camera();
@@ -230,7 +233,9 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
     undistort_span.reset();
     if (located_ && index == 0 && o_.initial_pose && o_.hint_radius_m > 0) {
         TraceScope search(&trace, "relocalization search");
-        previous_ = before_ = relocalize(scene_.context(), scene_.renderer(), map_, out_.tracking, grey, time, *o_.initial_pose, o_);
+        const Relocalization found = relocalize(scene_.context(), scene_.renderer(), map_, out_.tracking, grey, time, *o_.initial_pose, o_);
+        previous_ = before_ = found.world_from_camera;
+        if (!found.doubt.empty()) run_.warn(o_, found.doubt, 1);
     }
     if (!located_) {
         const auto anchor = scene_.objects().locate_camera(grey8(), recording_.camera());
@@ -308,10 +313,13 @@ FrameTrack FrameTracker::run() {
         TraceScope span(&run_.trace, "frame");
         const std::uint64_t index = summary.frames++;
         double time = video_.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
-        if (!out_.frame_times.empty()) {
-            if (index >= out_.frame_times.size()) throw Error(recording_.files().frame_times + ": fewer rows than the video has frames");
-            time = out_.frame_times[index];
+        if (index < listed_times_.size()) {
+            time = listed_times_[index];
+        } else if (!listed_times_.empty()) {
+            if (!recording_.files().frame_times.empty()) throw Error(recording_.files().frame_times + ": fewer rows than the video has frames");
+            ++unlisted_frames_;  // the decoder's clock for a frame the container's tables do not list
         }
+        out_.frame_times.push_back(time);
         run_.last_frame_time = time;
         frame(index, time, decoded);
         finish_frame(index);
@@ -321,6 +329,15 @@ FrameTrack FrameTracker::run() {
     }
     summary.blank_frames = blank_frames_;
     if (undecodable_ > 0) run_.notes.push_back(std::to_string(undecodable_) + " frames of " + recording_.files().video + " could not be decoded");
+    if (unlisted_frames_ > 0) {
+        run_.notes.push_back(recording_.files().video + ": FFmpeg decoded " + std::to_string(unlisted_frames_) +
+                             " frames more than the container's tables list (" + std::to_string(listed_times_.size()) +
+                             "): their times are the decoder's");
+    } else if (!listed_times_.empty() && summary.frames < listed_times_.size() && !o_.stop_requested()) {
+        run_.notes.push_back(recording_.files().video + ": the container lists " + std::to_string(listed_times_.size()) + " frames but FFmpeg decoded " +
+                             std::to_string(summary.frames) + ": the frames after " + std::to_string(summary.frames) +
+                             " are missing from the run (a damaged end?)");
+    }
     if (summary.frames == 0 && !o_.stop_requested()) {
         throw Error(recording_.files().video + ": no frame could be decoded (damaged or not a video FFmpeg reads)");
     }
@@ -333,6 +350,8 @@ FrameTrack FrameTracker::run() {
     write_tum(out_.tracked, o_.out + "/trajectory.tum");
     if (!imu_.empty()) write_tum(out_.imu, o_.out + "/trajectory_imu.tum");
     out_.imu_samples = imu_.size();
+    // X_imu = T · X_cam: rates in the IMU frame turn into the camera's by Tᵀ's rotation.
+    if (!imu_.empty()) out_.gyro.emplace(imu_, filter_->config().imu_from_camera.linear().transpose());
     out_.filter = filter_->statistics();
     return std::move(out_);
 }

@@ -43,10 +43,13 @@ namespace {
 // Fixations (world frame), their targets and mean points, and the AOI metrics. Returns how many
 // fixations there were.
 std::size_t write_fixation_tables(const RunScene& scene, const GazeMapping& gaze, const ProcessOptions& o,
-                                  double duration) {
+                                  double duration, RunState& run) {
     IvtSettings ivt;
     ivt.threshold_deg_s = o.ivt_threshold_deg_s;
     const IvtResult fixations = detect_fixations(gaze.fixation_inputs, ivt);
+    if (!fixations.no_velocity_reason.empty() && !gaze.fixation_inputs.empty()) {
+        run.notes.push_back("no fixations: no gaze velocity could be computed, " + fixations.no_velocity_reason);
+    }
     const std::vector<Target> targets = fixation_targets(fixations, gaze.targets);
     std::vector<Eigen::Vector3d> mean_points;
     for (const Fixation& f : fixations.fixations) {
@@ -107,7 +110,7 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     run.at.stage = "fixations and metrics";
     std::optional<TraceScope> stage_span(std::in_place, &run.trace, "fixations and metrics");
     const double duration = recording.duration_s().value_or(gaze.fixation_inputs.empty() ? 1.0 : gaze.fixation_inputs.back().time);
-    const std::size_t fixations = write_fixation_tables(scene, gaze, o, duration);
+    const std::size_t fixations = write_fixation_tables(scene, gaze, o, duration, run);
 
     run.at.stage = "attention outputs";
     stage_span.emplace(&run.trace, "attention outputs");
@@ -159,6 +162,7 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["malformed_gaze_lines"] = gaze.malformed_lines;
     out["out_of_order_gaze_samples"] = gaze.out_of_order;
     out["gaze_samples_after_video"] = gaze.after_video;
+    out["gaze_samples_after_video_without_pose"] = gaze.after_video_without_pose;
     out["warnings"] = run.notes;
     out["settings"] = run.settings;
     run.trace.write(o.out + "/profile.json");

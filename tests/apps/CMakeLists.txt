@@ -11,3 +11,4 @@ add_dependencies(process_test a4d)
 a4d_test(synth_test TIMEOUT 900 LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)
 a4d_test(pupil_player_test TIMEOUT 900
   LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json opencv_core opencv_videoio)
+a4d_test(recording_variants_test TIMEOUT 600 LIBS attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)

@@ -407,11 +407,14 @@ TEST_F(ProcessCommand, DamagedGazeIsNamedAndEveryLineKeepsItsRow) {
     EXPECT_EQ(summary["malformed_gaze_lines"].get<int>(), 1);
     EXPECT_EQ(summary["gaze_rows_by_status"]["malformed"].get<int>(), 1);
     EXPECT_EQ(summary["out_of_order_gaze_samples"].get<int>(), 1);
-    EXPECT_EQ(summary["gaze_samples_after_video"].get<int>(), 50 - 21);  // within max_pose_gap (0.25 s) of the last frame they still may have one
+    EXPECT_EQ(summary["gaze_samples_after_video"].get<int>(), 50 + 3);  // the 50 added, and the recording's own last 3 (2.97–2.99 s)
     std::string warnings;
     for (const auto& w : summary["warnings"]) warnings += w.get<std::string>() + "\n";
     EXPECT_NE(warnings.find("gazedata.gz:150: gaze time 0.203"), std::string::npos) << warnings;
-    EXPECT_NE(warnings.find("the scene video ends at 2.960 s"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("after the scene video's last frame at 2.960 s: " + std::to_string(summary["gaze_samples_after_video_without_pose"].get<int>()) +
+                            " of the 53 samples after it have no pose"),
+              std::string::npos)
+        << warnings;
     EXPECT_NE(warnings.find("ends inside a line"), std::string::npos) << warnings;
     // The rows: the malformed one at line 100's place, the late ones without a pose.
     CsvRows rows(out + "/gaze_hits.csv");
@@ -425,9 +428,13 @@ TEST_F(ProcessCommand, DamagedGazeIsNamedAndEveryLineKeepsItsRow) {
             EXPECT_EQ(fields[status_column], "malformed");
         }
         if (rows.number(fields, time_column) > 3.25) ++late[fields[status_column]];
+        if (rows.number(fields, time_column) > 2.96 && fields[status_column] == "no_pose") ++late["after the last frame"];
     }
     EXPECT_EQ(row, int(lines.size()));
     EXPECT_EQ(late["no_pose"], 50 - 25);
+    // The count the warning gives is the rows': every sample after the last frame without a pose.
+    EXPECT_EQ(late["after the last frame"], summary["gaze_samples_after_video_without_pose"].get<int>());
+    EXPECT_GT(late["after the last frame"], 0);
 }
 
 // Input that cannot be processed stops the run with the file's name and exit status 1.

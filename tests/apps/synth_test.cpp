@@ -16,7 +16,9 @@
 #include "attention4d/recordings/gaze_readers.hpp"
 #include "attention4d/recordings/imu_readers.hpp"
 #include "attention4d/recordings/recording.hpp"
+#include "attention4d/localization/gyro_bridge.hpp"
 #include "attention4d/pipeline/neon_native_export.hpp"
+#include "attention4d/pipeline/pose_lookup.hpp"
 #include "attention4d/pipeline/video_frame_times.hpp"
 #include "attention4d/recordings/tobii_g2_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
@@ -292,8 +294,11 @@ struct Trouble {
 // the truth, the dark's gaze on IMU-only poses within `horizon` s of the last tracked frame (none
 // without the IMU) and no_pose after. Returns the gaze rows' times that got IMU-only poses; the
 // last frame tracked before the dark in `last_tracked`.
+// The dark's gaze: with `bridged` (an IMU, --imu-bridge) every row between the last frame
+// before it and the first after is imu_bridged; else imu_only within `horizon`, then none. Returns
+// the times of the rows posed by the IMU (either way).
 std::vector<double> expect_loss_handled(const std::string& out, const Trajectory& truth, const Trouble& trouble, double horizon,
-                                        const char* label, double* last_tracked = nullptr) {
+                                        const char* label, double* last_tracked = nullptr, bool bridged = false) {
     const std::vector<FrameOutcome> frames = frame_outcomes(out, truth);
     double last_before_dark = -1, first_after_dark = -1, first_after_turn = -1, worst = 0;
     int lost_in_turn = 0;
@@ -322,7 +327,10 @@ std::vector<double> expect_loss_handled(const std::string& out, const Trajectory
     for (const GazeRow& row : gaze_rows(out)) {
         if (row.time <= last_before_dark || row.time >= first_after_dark) continue;
         EXPECT_NE(row.pose_source, "tracked") << "gaze at " << row.time << " s posed across the dark";
-        if (row.pose_source == "imu_only") {
+        if (bridged) {
+            EXPECT_EQ(row.pose_source, "imu_bridged") << row.time;
+            if (row.pose_source == "imu_bridged") imu_only.push_back(row.time);
+        } else if (row.pose_source == "imu_only") {
             imu_only.push_back(row.time);
             EXPECT_LE(row.time - last_before_dark, horizon + 1e-9) << row.time;
         } else {
@@ -449,10 +457,40 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     EXPECT_TRUE(summary["accounted"].get<bool>());
     EXPECT_EQ(summary["blank_frames"].get<int>(), 25);
     double last_tracked = 0;
-    const std::vector<double> bridged = expect_loss_handled(out, truth, trouble, 0.5, "with the IMU", &last_tracked);
-    EXPECT_GE(bridged.size(), 40u) << "half a second of 100 Hz gaze on IMU-only poses (less a blink)";
-    // The IMU-only poses: the filter carried on from the last tracked frame without a picture.
+    const std::vector<double> bridged = expect_loss_handled(out, truth, trouble, 0.5, "with the IMU", &last_tracked, true);
+    EXPECT_GE(bridged.size(), 90u) << "the dark's second of 100 Hz gaze bridged (less a blink)";
     const Trajectory truth_at_gaze = read_tum(folder + "/truth/camera_at_gaze.tum");
+    {
+        // The bridge's poses, as map_gaze looked them up, against the truth: the whole dark, and
+        // the frames lost in the turn.
+        const std::unique_ptr<Recording> recording = open_recording(folder);
+        std::vector<ImuSample> imu;
+        recording->read_imu([&](const ImuSample& s) { imu.push_back(s); });
+        const GyroBridge gyro(imu, recording->imu_from_camera()->linear().transpose());
+        std::vector<double> frame_times;
+        for (const FrameOutcome& f : frame_outcomes(out, truth)) frame_times.push_back(f.time);
+        const Trajectory tracked = read_tum(out + "/trajectory.tum"), filter = read_tum(out + "/trajectory_imu.tum");
+        const PoseLookup lookup{tracked, filter, 0.25, 0.5, &frame_times, &gyro, 2.0};
+        double worst_m = 0, worst_deg = 0, linear_worst_deg = 0;
+        int compared = 0;
+        for (const StampedPose& at : truth_at_gaze) {
+            SamplePoseSource source;
+            const auto pose = lookup.at(at.time, source);
+            if (source != SamplePoseSource::imu_bridged) continue;
+            worst_m = std::max(worst_m, (pose->translation() - at.pose.translation()).norm());
+            worst_deg = std::max(worst_deg, Eigen::AngleAxisd(pose->linear().transpose() * at.pose.linear()).angle() * 180 / 3.14159265358979);
+            Eigen::Isometry3d straight;
+            interpolate_pose(tracked, at.time, straight);
+            linear_worst_deg = std::max(linear_worst_deg, Eigen::AngleAxisd(straight.linear().transpose() * at.pose.linear()).angle() * 180 / 3.14159265358979);
+            ++compared;
+        }
+        std::printf("IMU-bridged poses: %d, worst %.1f mm and %.2f deg from the truth (straight interpolation: worst %.2f deg)\n", compared,
+                    1e3 * worst_m, worst_deg, linear_worst_deg);
+        EXPECT_GE(compared, 90);
+        EXPECT_LT(worst_m, 0.05);
+        EXPECT_LT(worst_deg, 1.0);
+    }
+    // The IMU-only poses: the filter carried on from the last tracked frame without a picture.
     double worst_bridge = 0;
     int compared = 0;
     for (const StampedPose& p : read_tum(out + "/trajectory_imu.tum")) {
@@ -466,11 +504,15 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     EXPECT_GT(compared, 40);
     EXPECT_LT(worst_bridge, 0.05);
 
-    // The horizon is the user's: --resume keeps the frames (the horizon only shapes the gaze).
+    // The bridge and the horizon are the user's: --resume keeps the frames (they only shape the gaze).
     output.clear();
-    ASSERT_EQ(test::run_a4d(arguments + " --out '" + out + "' --resume --imu-horizon 0.2", output), 0) << output;
-    const std::vector<double> shorter = expect_loss_handled(out, truth, trouble, 0.2, "--imu-horizon 0.2");
-    EXPECT_LT(shorter.size(), bridged.size());
+    ASSERT_EQ(test::run_a4d(arguments + " --out '" + out + "' --resume --imu-bridge 0", output), 0) << output;
+    const std::vector<double> forward = expect_loss_handled(out, truth, trouble, 0.5, "--imu-bridge 0");
+    EXPECT_GE(forward.size(), 40u) << "half a second of 100 Hz gaze on IMU-only poses (less a blink)";
+    output.clear();
+    ASSERT_EQ(test::run_a4d(arguments + " --out '" + out + "' --resume --imu-bridge 0 --imu-horizon 0.2", output), 0) << output;
+    const std::vector<double> shorter = expect_loss_handled(out, truth, trouble, 0.2, "--imu-bridge 0 --imu-horizon 0.2");
+    EXPECT_LT(shorter.size(), forward.size());
     EXPECT_GE(shorter.size(), 15u);
 
 #ifndef A4D_SANITIZED_BUILD  // (the release suite's: the same code but for the filter, a third of this test's time)

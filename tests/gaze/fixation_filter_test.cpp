@@ -91,6 +91,63 @@ TEST(Ivt, WorldFrameDirectionsCompensateHeadMotion) {
     EXPECT_NEAR(detect_fixations(world).fixations[0].duration, 1.0, 0.011);
 }
 
+// The scan path of the test above sampled at `rate_hz`.
+std::vector<FixationInput> scan_path(double rate_hz, double jitter_s = 0) {
+    std::mt19937 rng(2);
+    std::normal_distribution<double> noise(0, 0.03);
+    std::uniform_real_distribution<double> late(-jitter_s, jitter_s);
+    std::vector<FixationInput> samples;
+    for (int i = 0; i / rate_hz < 1.8 - 1e-9; ++i) {
+        const double t = i / rate_hz + late(rng);
+        double yaw = 0;
+        bool valid = true;
+        if (t >= 0.295 && t < 0.335) yaw = 12.0 * (t - 0.295) / 0.04;
+        else if (t >= 0.335 && t < 0.795) yaw = 12.0;
+        else if (t >= 0.795 && t < 0.995) valid = false;
+        else if (t >= 0.995 && t < 1.295) yaw = 12.3;
+        else if (t >= 1.295 && t < 1.335) yaw = -5;
+        samples.push_back({t, valid, direction(yaw + noise(rng), noise(rng))});
+    }
+    return samples;
+}
+
+TEST(Ivt, FindsFixationsAt50Hz) {
+    // At 50 Hz the 20 ms window holds a single sample: without widening no velocity is known.
+    const IvtResult r = detect_fixations(scan_path(50));
+    EXPECT_NEAR(r.velocity_window_s, 0.060, 1e-9);  // 3 periods: the neighbours on either side
+    EXPECT_TRUE(r.no_velocity_reason.empty());
+    ASSERT_EQ(r.fixations.size(), 4u);  // A, B, C, D (the 40 ms glance is two samples, not a fixation)
+    EXPECT_NEAR(r.fixations[0].start, 0.0, 1e-9);
+    EXPECT_NEAR(r.fixations[1].end, 0.78, 0.021);
+    EXPECT_NEAR(r.fixations[2].start, 1.0, 0.021);
+    // At 100 Hz and above the window stays what was asked for.
+    EXPECT_NEAR(detect_fixations(scan_path(100)).velocity_window_s, 0.030, 1e-9);
+    EXPECT_NEAR(detect_fixations(scan_path(200)).velocity_window_s, 0.020, 1e-9);
+}
+
+TEST(Ivt, JitteredTimestampsKeepTheirNeighbours) {
+    // 100 Hz with ±2 ms of timestamp jitter: a ±10 ms half window would lose a neighbour now and
+    // then, and the sample would have no velocity.
+    const std::vector<FixationInput> samples = scan_path(100, 0.002);
+    const IvtResult r = detect_fixations(samples);
+    std::size_t unknown_valid = 0;
+    for (std::size_t i = 1; i + 1 < samples.size(); ++i) unknown_valid += samples[i].valid && samples[i - 1].valid && !std::isfinite(r.velocity_deg_s[i]);
+    EXPECT_EQ(unknown_valid, 0u);
+    EXPECT_EQ(r.fixations.size(), 4u);
+}
+
+TEST(Ivt, SaysWhyNoVelocityIsKnown) {
+    std::vector<FixationInput> samples = scan_path(100);
+    for (FixationInput& s : samples) s.valid = false;
+    samples[10].valid = true;
+    const IvtResult r = detect_fixations(samples);
+    EXPECT_TRUE(r.fixations.empty());
+    EXPECT_EQ(r.no_velocity_reason, "1 of 180 samples have a gaze direction (valid gaze with a camera pose): a velocity needs two");
+    samples[100].valid = true;  // two, a second apart
+    EXPECT_EQ(detect_fixations(samples).no_velocity_reason, "no two of the 2 samples with a gaze direction lie within 30 ms of each other");
+    EXPECT_EQ(detect_fixations({}).no_velocity_reason, "there are no gaze samples");
+}
+
 TEST(Ivt, BadSettingsAreRefused) {
     IvtSettings s;
     s.median_window = 2;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,7 +17,10 @@ namespace a4d {
 struct IvtSettings {
     double gap_fill_max_s = 0.075;        // gaps of invalid gaze up to this long are interpolated
     int median_window = 3;                // samples of the moving median (odd; 1 turns it off)
-    double velocity_window_s = 0.020;     // velocity from the samples this far apart
+    // Velocity from the samples this far apart — but never fewer than the two neighbours: the
+    // window is widened to 3 median sample periods where the gaze rate is too low for it (at
+    // 50 Hz a 20 ms window holds one sample, and no velocity would be known at all).
+    double velocity_window_s = 0.020;
     double threshold_deg_s = 30.0;        // below: fixation (Tobii's "Attention" filter for glasses: 100)
     double merge_max_gap_s = 0.075;       // adjacent fixations closer in time than this…
     double merge_max_angle_deg = 0.5;     // …and in direction than this are merged
@@ -44,6 +48,9 @@ struct IvtResult {
     std::vector<GazeMovement> movement;      // per input sample
     std::vector<int> fixation_of_sample;     // per input sample: index into fixations, −1 when none
     std::vector<double> velocity_deg_s;      // per input sample (NaN where undefined)
+    double velocity_window_s = 0;            // the window used (velocity_window_s, or widened to the rate)
+    // Why no sample has a velocity, when none has (empty otherwise): for the run's warnings.
+    std::string no_velocity_reason;
 };
 
 // Samples must be sorted by time. Throws a4d::Error for settings no filter can use.

@@ -30,7 +30,9 @@ struct GazeMapping {
     std::vector<OverlaySample> overlay;          // for overlay.mp4
     std::map<std::string, std::uint64_t> rows_by_status;
     AttentionAccumulator attention;              // dwell on the map's (id 0) and each object's texels
-    std::uint64_t malformed_lines = 0, out_of_order = 0, after_video = 0;
+    std::uint64_t malformed_lines = 0, out_of_order = 0;
+    std::uint64_t after_video = 0;               // samples later than the last scene frame's time
+    std::uint64_t after_video_without_pose = 0;  // ... that got no pose (no_pose)
     double latest_gaze_time = -std::numeric_limits<double>::infinity();
     bool stopped_in_frames = false;  // options.stop was already set when the stage began
 };

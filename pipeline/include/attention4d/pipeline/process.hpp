@@ -49,6 +49,7 @@ struct ProcessOptions {
     std::string localizer = "nid";
     double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose (or IMU only)
     double imu_only_horizon_s = 0.5;                // with an IMU: gaze up to this long after the last tracked frame gets an IMU-only pose
+    double imu_bridge_max_s = 2.0;                  // with an IMU: stretches of untracked frames up to this long are bridged (pose_source imu_bridged)
     Eigen::Vector3d gravity_world = Eigen::Vector3d(0, -9.81, 0);  // the map's down (glTF: y up)
     bool use_imu = true;
     double foveal_sigma_deg = 1.0;

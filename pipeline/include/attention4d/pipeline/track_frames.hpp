@@ -7,10 +7,12 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "attention4d/core/camera.hpp"
 #include "attention4d/localization/error_state_filter.hpp"
+#include "attention4d/localization/gyro_bridge.hpp"
 #include "attention4d/pipeline/process.hpp"
 #include "attention4d/pipeline/run_scene.hpp"
 #include "attention4d/pipeline/run_state.hpp"
@@ -22,10 +24,11 @@ namespace a4d {
 // What tracking gives the later stages.
 struct FrameTrack {
     PinholeIntrinsics tracking;       // the camera frames were tracked with (undistorted, at the tracking width)
-    std::vector<double> frame_times;  // the recording's own frame times (empty: the video's timestamps)
+    std::vector<double> frame_times;  // every decoded frame's time, as tracking used it (video_frame_times.hpp)
     Trajectory tracked;               // camera → world of each tracked frame
     Trajectory imu;                   // the filter's camera poses at IMU rate (its estimates as it had them)
     std::size_t imu_samples = 0;      // IMU samples the filter took
+    std::optional<GyroBridge> gyro;   // the gyro over the recording (with an IMU): bridges stretches of untracked frames
     FilterStatistics filter;
 };
 

@@ -5,6 +5,7 @@
 #include <apriltag.h>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/objects/tag_edge_refinement.hpp"
 
 namespace a4d {
 
@@ -47,6 +48,11 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey) const {
         out.push_back(t);
     }
     apriltag_detections_destroy(found);
+    // Families whose black border lies inside a white margin (not the reversed-border ones).
+    if (options_.linear_edges && !out.empty() && !family_.get()->reversed_border) {
+        const cv::Mat linear = linear_light(grey, options_.transfer);
+        for (TagDetection& t : out) t.linear_edges = refine_tag_edges(linear, family_.border_cells(), t).refined;
+    }
     std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
         return a.id != b.id ? a.id < b.id : a.centre.x() < b.centre.x();
     });

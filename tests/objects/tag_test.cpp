@@ -56,8 +56,8 @@ std::vector<TruthTag> read_truth(const std::string& path) {
 TEST(RealPhotos, TheHandCheckedTagsAreFoundWithTheirCorners) {
     A4D_REQUIRE_DATA("apriltag-real", folder);
     const TagDetector detector;
-    int truth_count = 0, found = 0, within = 0;
-    double worst = 0;
+    int truth_count = 0, found = 0, within = 0, refined = 0, corners = 0;
+    double worst = 0, corner_sum = 0;
     for (const char* name : {"33369213973_9d9bb4cc96_c", "34085369442_304b6bafd9_c", "34139872896_defdb2f8d9_c"}) {
         const std::vector<TruthTag> truth = read_truth(folder + "/" + name + ".txt");
         ASSERT_FALSE(truth.empty()) << name;
@@ -80,13 +80,17 @@ TEST(RealPhotos, TheHandCheckedTagsAreFoundWithTheirCorners) {
             double tag_worst = 0;
             for (std::size_t c = 0; c < 4; ++c) {
                 tag_worst = std::max(tag_worst, (match->corners[c] + Eigen::Vector2d(0.5, 0.5) - t.corners[c]).norm());
+                corner_sum += (match->corners[c] + Eigen::Vector2d(0.5, 0.5) - t.corners[c]).norm();
+                ++corners;
             }
+            refined += match->linear_edges;
             within += tag_worst < 1.5;
             worst = std::max(worst, tag_worst);
         }
     }
-    std::printf("%d hand-checked tags: %d found, %d with every corner within 1.5 px, worst corner %.2f px\n", truth_count, found,
-                within, worst);
+    std::printf("%d hand-checked tags: %d found (%d refined in linear light), %d with every corner within 1.5 px, mean corner %.3f px, "
+                "worst %.2f px\n",
+                truth_count, found, refined, within, corner_sum / std::max(corners, 1), worst);
     EXPECT_EQ(truth_count, 47);
     EXPECT_GE(found, 46);
     EXPECT_GE(within, 45);
@@ -142,7 +146,10 @@ TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
     DrawInstance instance;
     instance.model = renderer_->add_model(board.model);
     const CalibratedCamera camera{{900, 900, 639.5, 359.5, 0, 1280, 720}, {}};
-    const TagDetector detector;
+    // The engine writes the texture's values as they are: an image linear in light.
+    TagDetectorOptions linear_image;
+    linear_image.transfer = TransferCurve::linear;
+    const TagDetector detector(linear_image);
     double worst_mm = 0, worst_deg = 0, worst_corner = 0;
     for (int pose_index = 0; pose_index < 4; ++pose_index) {
         // 1.5 m ahead, turned by up to 35°, off the optical axis.

@@ -11,6 +11,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "attention4d/objects/tag_family.hpp"
+#include "attention4d/objects/transfer_curve.hpp"
 
 struct apriltag_detector;
 
@@ -25,6 +26,11 @@ struct TagDetectorOptions {
     double decode_sharpening = 0.25;  // sharpening of the decoded bits (small, blurry tags)
     int threads = 1;
     int max_hamming = 2;        // bit errors corrected and accepted (libapriltag's choice; 3 costs much memory)
+    // The corners once more, from the outer edges fitted in linear light (tag_edge_refinement.hpp):
+    // libapriltag finds edges in the encoded values, which on blurred video puts them a fraction
+    // of a pixel inside the tag (tags look small, poses far).
+    bool linear_edges = true;
+    TransferCurve transfer = TransferCurve::srgb;  // how the image's values encode light
 };
 
 struct TagDetection {
@@ -36,6 +42,7 @@ struct TagDetection {
     // counter-clockwise in the image.
     std::array<Eigen::Vector2d, 4> corners;
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    bool linear_edges = false;  // the corners came from the linear-light edge fit (else libapriltag's)
 };
 
 class TagDetector {

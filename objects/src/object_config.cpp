@@ -42,6 +42,7 @@ void check_keys(const nlohmann::json& j, const std::set<std::string>& known, con
 
 void read_tags(const nlohmann::json& j, const std::string& where, PoseSourceSpec& spec) {
     if (j.contains("family")) spec.family = string_of(j, "family", where, true);
+    if (j.contains("transfer")) spec.transfer = transfer_curve_named(string_of(j, "transfer", where, true), where + ".transfer");
     spec.tag_size = number_of(j, "tag_size", 0, where);
     if (!(spec.tag_size > 0)) throw Error(where + ": \"tag_size\" (the black square's edge, metres) must be positive");
     if (!j.contains("tags") || !j["tags"].is_array() || j["tags"].empty()) {
@@ -69,7 +70,7 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
     spec.smoothing_s = number_of(j, "smoothing_s", 0, where);
     if (!(spec.max_gap_s > 0) || spec.smoothing_s < 0) throw Error(where + ": \"max_gap_s\" must be positive, \"smoothing_s\" not negative");
     if (source == "fixed") {
-        check_keys(j, {"source", "world_from_object", "family", "tag_size", "tags"}, where);
+        check_keys(j, {"source", "world_from_object", "family", "tag_size", "tags", "transfer"}, where);
         spec.source = ObjectPoseSource::fixed;
         if (!j.contains("world_from_object")) throw Error(where + ": a fixed pose needs \"world_from_object\"");
         spec.world_from_object = json_fields::pose(j["world_from_object"], where + ".world_from_object");
@@ -81,8 +82,10 @@ PoseSourceSpec read_pose_source(const nlohmann::json& j, const std::filesystem::
         spec.stream_file = (folder / string_of(j, "file", where, true)).string();
         spec.stream_object = j.contains("object") ? string_of(j, "object", where, true) : name;
     } else if (source == "apriltag") {
-        check_keys(j, {"source", "family", "tag_size", "tags", "max_gap_s", "smoothing_s"}, where);
+        check_keys(j, {"source", "family", "tag_size", "tags", "max_gap_s", "smoothing_s", "predict_s", "transfer"}, where);
         spec.source = ObjectPoseSource::apriltag;
+        spec.predict_s = number_of(j, "predict_s", spec.predict_s, where);
+        if (spec.predict_s < 0) throw Error(where + ": \"predict_s\" (seconds an unseen object is carried on) must not be negative");
         read_tags(j, where, spec);
     } else if (source == "animation") {
         check_keys(j, {"source", "clip", "world_from_object", "start_s", "speed", "loop"}, where);

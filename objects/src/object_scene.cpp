@@ -22,6 +22,9 @@ TagBoard board_of(const PoseSourceSpec& pose) {
     return board;
 }
 
+// Objects of one family and encoding share a detector.
+std::string detector_key(const PoseSourceSpec& pose) { return pose.family + "/" + to_string(pose.transfer); }
+
 }  // namespace
 
 ObjectScene::ObjectScene(OffscreenRenderer& renderer, ModelHandle map) : renderer_(renderer) {
@@ -36,17 +39,18 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
     object.data = std::make_shared<SceneData>(load_gltf(spec.model));
     object.model = renderer_.add_model(object.data);
     object.object_id = static_cast<std::uint32_t>(objects_.size() + 1);
-    object.track = PoseTrack(spec.pose.max_gap_s);
+    object.track = PoseTrack(spec.pose.max_gap_s, spec.pose.source == ObjectPoseSource::apriltag ? spec.pose.predict_s : 0.0);
     if (!spec.aoi_file.empty()) {
         object.aois = read_aoi_file(spec.aoi_file);
         for (const auto& [name, labels] : object.aois) labels.check_against(*object.data, spec.aoi_file);
     }
     switch (spec.pose.source) {
     case ObjectPoseSource::fixed:
-        if (!spec.pose.tags.empty() && !detectors_.count(spec.pose.family)) {
+        if (!spec.pose.tags.empty() && !detectors_.count(detector_key(spec.pose))) {
             TagDetectorOptions options;
             options.family = spec.pose.family;
-            detectors_[spec.pose.family] = std::make_unique<TagDetector>(options);
+            options.transfer = spec.pose.transfer;
+            detectors_[detector_key(spec.pose)] = std::make_unique<TagDetector>(options);
         }
         break;
     case ObjectPoseSource::stream: {
@@ -87,10 +91,11 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
         break;
     }
     case ObjectPoseSource::apriltag:
-        if (!detectors_.count(spec.pose.family)) {
+        if (!detectors_.count(detector_key(spec.pose))) {
             TagDetectorOptions options;
             options.family = spec.pose.family;
-            detectors_[spec.pose.family] = std::make_unique<TagDetector>(options);
+            options.transfer = spec.pose.transfer;
+            detectors_[detector_key(spec.pose)] = std::make_unique<TagDetector>(options);
         }
         break;
     }
@@ -100,13 +105,20 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
 
 int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera,
                                const CalibratedCamera& camera) {
-    std::map<std::string, std::vector<TagDetection>> found;  // by family
-    for (const auto& [family, detector] : detectors_) found[family] = detector->detect(grey);
+    std::map<std::string, std::vector<TagDetection>> found;  // by detector
+    for (const auto& [key, detector] : detectors_) found[key] = detector->detect(grey);
     int seen = 0;
     for (Object& object : objects_) {
         if (object.spec.pose.source != ObjectPoseSource::apriltag) continue;
-        const auto pose = estimate_board_pose(found[object.spec.pose.family], board_of(object.spec.pose), camera);
+        const TagBoard board = board_of(object.spec.pose);
+        const std::vector<TagDetection>& detections = found[detector_key(object.spec.pose)];
+        const auto pose = estimate_board_pose(detections, board, camera);
         if (!pose) continue;
+        for (const TagDetection& detection : detections) {
+            if (!board.board_from_tag.count(detection.id)) continue;
+            const TagPose own = estimate_tag_pose(detection, camera, board.tag_size);
+            tag_observations_.push_back({time, object.object_id, detection, own.camera_from_tag, own.reprojection_rms_px});
+        }
         // Confidence falls with the corners' misfit (a pixel of rms halves it).
         object.track.add(time, world_from_camera * pose->camera_from_tag, 1.0 / (1.0 + pose->reprojection_rms_px));
         ++seen;
@@ -126,9 +138,9 @@ std::optional<Eigen::Isometry3d> ObjectScene::locate_camera(const cv::Mat& grey,
     int best_tags = 0;
     for (const Object& object : objects_) {
         if (object.spec.pose.source != ObjectPoseSource::fixed || object.spec.pose.tags.empty()) continue;
-        const std::string& family = object.spec.pose.family;
-        if (!found.count(family)) found[family] = detectors_.at(family)->detect(grey);
-        const auto pose = estimate_board_pose(found[family], board_of(object.spec.pose), camera);
+        const std::string key = detector_key(object.spec.pose);
+        if (!found.count(key)) found[key] = detectors_.at(key)->detect(grey);
+        const auto pose = estimate_board_pose(found[key], board_of(object.spec.pose), camera);
         if (!pose || pose->tags_used <= best_tags) continue;
         // world_from_camera = world_from_object · object_from_camera.
         best = object.spec.pose.world_from_object * pose->camera_from_tag.inverse();
@@ -146,21 +158,31 @@ void ObjectScene::smooth_tracks() {
 }
 
 std::optional<Eigen::Isometry3d> ObjectScene::pose_at(const Object& object, double time) const {
+    const auto located = located_at(object, time);
+    if (!located) return std::nullopt;
+    return located->world_from_object;
+}
+
+std::optional<ObjectPose> ObjectScene::located_at(const Object& object, double time) const {
     if (object.spec.visible && (time < object.spec.visible->first || time > object.spec.visible->second)) return std::nullopt;
     switch (object.spec.pose.source) {
-    case ObjectPoseSource::fixed:
-    case ObjectPoseSource::animation:
-        return object.spec.pose.world_from_object;
+    case ObjectPoseSource::fixed: return ObjectPose{object.spec.pose.world_from_object, PoseOrigin::fixed};
+    case ObjectPoseSource::animation: return ObjectPose{object.spec.pose.world_from_object, PoseOrigin::animation};
     case ObjectPoseSource::joints: {
         const auto body = object.joints->at(time);
         if (!body) return std::nullopt;
-        return body->world_from_object;
+        return ObjectPose{body->world_from_object, PoseOrigin::joints};
     }
-    case ObjectPoseSource::stream:
-    case ObjectPoseSource::apriltag:
-        break;
+    case ObjectPoseSource::stream: {
+        const auto pose = object.track.at(time);
+        if (!pose) return std::nullopt;
+        return ObjectPose{*pose, PoseOrigin::stream};
     }
-    return object.track.at(time);
+    case ObjectPoseSource::apriltag: break;
+    }
+    const auto pose = object.track.sample_at(time);
+    if (!pose) return std::nullopt;
+    return ObjectPose{pose->world_from_object, pose->origin};
 }
 
 namespace {

@@ -53,6 +53,52 @@ TEST(PoseTracks, InterpolateInsideNeverAcrossGapsNeverBeyond) {
     EXPECT_NEAR(track.at(0.2)->translation().x(), 5, 1e-12);
 }
 
+// Tags not decoded for a while (cut by the image's edge, blurred): the object is carried on at
+// the velocity of its last sightings, forward after them and backward before the next, for the
+// horizon; beyond it the object is absent. Each pose says how it was had.
+TEST(PoseTracks, UnseenObjectsAreCarriedOnWithinTheHorizonThenAbsent) {
+    PoseTrack track(0.1, 0.4);
+    // 0–1 s at 30 Hz: 0.5 m/s along x turning 20°/s about y; then unseen until 2 s; then 2–2.5 s
+    // moving 0.3 m/s along z.
+    const auto first = [](double t) {
+        Eigen::Isometry3d pose = translation(0.5 * t, 0, 2);
+        pose.linear() = Eigen::AngleAxisd(20 * kDegree * t, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        return pose;
+    };
+    const auto second = [](double t) { return translation(1, 0, 2 + 0.3 * (t - 2)); };
+    for (int i = 0; i <= 30; ++i) track.add(i / 30.0, first(i / 30.0));
+    for (int i = 0; i <= 15; ++i) track.add(2 + i / 30.0, second(2 + i / 30.0));
+    EXPECT_EQ(track.sample_at(10 / 30.0)->origin, PoseOrigin::measured);
+    EXPECT_EQ(track.sample_at(0.51)->origin, PoseOrigin::interpolated);
+    // 0.3 s after the last sighting (shorter than the horizon): predicted, on the true path.
+    for (const double t : {1.2, 1.39}) {
+        const auto ahead = track.sample_at(t);
+        ASSERT_TRUE(ahead.has_value()) << t;
+        EXPECT_EQ(ahead->origin, PoseOrigin::predicted);
+        EXPECT_NEAR((ahead->world_from_object.translation() - first(t).translation()).norm(), 0, 1e-9) << t;
+        EXPECT_NEAR(Eigen::AngleAxisd(ahead->world_from_object.linear().transpose() * first(t).linear()).angle(), 0, 1e-9) << t;
+    }
+    // Before the next sighting, backward from it.
+    const auto before = track.sample_at(1.7);
+    ASSERT_TRUE(before.has_value());
+    EXPECT_EQ(before->origin, PoseOrigin::predicted);
+    EXPECT_NEAR((before->world_from_object.translation() - second(1.7).translation()).norm(), 0, 1e-9);
+    // Further than the horizon from any sighting: absent.
+    EXPECT_FALSE(track.sample_at(1.45).has_value()) << "0.45 s after the last sighting, 0.55 s before the next";
+    EXPECT_FALSE(track.at(1.45).has_value());
+    EXPECT_EQ(track.sample_at(2.5 + 0.35)->origin, PoseOrigin::predicted);
+    EXPECT_FALSE(track.sample_at(2.5 + 0.45).has_value());
+    EXPECT_FALSE(track.sample_at(-0.45).has_value());
+    // A lone sighting has no velocity: held for the horizon.
+    PoseTrack once(0.1, 0.4);
+    once.add(5, translation(1, 2, 3));
+    EXPECT_EQ(once.sample_at(5.3)->origin, PoseOrigin::held);
+    EXPECT_NEAR((once.at(5.3)->translation() - Eigen::Vector3d(1, 2, 3)).norm(), 0, 1e-12);
+    EXPECT_FALSE(once.at(5.5).has_value());
+    // Smoothing keeps the horizon.
+    EXPECT_EQ(track.smoothed(0.1).horizon(), 0.4);
+}
+
 TEST(PoseTracks, SmoothingRemovesJitterButNotMotion) {
     std::mt19937 rng(3);
     std::normal_distribution<double> jitter(0, 0.002);
@@ -123,7 +169,8 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
         {"name": "bot", "model": "cube.glb", "category": "robot", "visible": [1, 2],
          "pose": {"source": "stream", "file": "bot.jsonl", "max_gap_s": 0.2}},
         {"name": "tagged", "model": "cube.glb", "category": "human",
-         "pose": {"source": "apriltag", "tag_size": 0.05, "tags": [{"id": 4}, {"id": 5, "object_from_tag": [0.1, 0, 0, 0, 0, 0, 1]}]}},
+         "pose": {"source": "apriltag", "tag_size": 0.05, "tags": [{"id": 4}, {"id": 5, "object_from_tag": [0.1, 0, 0, 0, 0, 0, 1]}],
+                  "predict_s": 0.25, "transfer": "linear"}},
         {"name": "cart", "model": "cube.glb", "category": "cart", "pose": {"source": "fixed", "world_from_object": [0, 0, 0, 0, 0, 0, 1]}}]})");
     const auto specs = read_objects_file(folder + "/objects.json");
     ASSERT_EQ(specs.size(), 4u);
@@ -136,6 +183,9 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
     EXPECT_DOUBLE_EQ(specs[1].visible->second, 2);
     EXPECT_EQ(specs[2].pose.tags.size(), 2u);
     EXPECT_NEAR(specs[2].pose.tags[1].object_from_tag.translation().x(), 0.1, 1e-15);
+    EXPECT_EQ(specs[2].pose.predict_s, 0.25);
+    EXPECT_EQ(specs[2].pose.transfer, TransferCurve::linear);
+    EXPECT_EQ(specs[0].pose.transfer, TransferCurve::srgb);  // the default: 8-bit video is sRGB
 
     auto file_error = [&](const std::string& objects) {
         test::write_text_file(folder + "/bad.json", "{\"objects\": [" + objects + "]}");
@@ -153,6 +203,9 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
               std::string::npos);
     EXPECT_NE(file_error(R"({"name": "a", "model": "cube.glb", "pose": {"source": "apriltag", "tag_size": 0.05}})").find("\"tags\""),
               std::string::npos);
+    const std::string tagged = R"({"name": "a", "model": "cube.glb", "pose": {"source": "apriltag", "tag_size": 0.05, "tags": [{"id": 1}], )";
+    EXPECT_NE(file_error(tagged + R"("transfer": "gamma"}})").find("unknown transfer curve \"gamma\" (known: srgb, linear)"), std::string::npos);
+    EXPECT_NE(file_error(tagged + R"("predict_s": -1}})").find("\"predict_s\""), std::string::npos);
     EXPECT_NE(file_error(R"({"name": "a", "model": "cube.glb", "visible": [3, 1], )" + fixed + "}").find("\"visible\""),
               std::string::npos);
     EXPECT_NE(file_error(R"({"name": "a", "model": "cube.glb"})").find("('a'): \"pose\""), std::string::npos);
@@ -162,8 +215,8 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
 
 using ObjectsInTheScene = test::RenderingTest;
 
-// A board on a moving object, seen by a moving camera in rendered frames at 10 Hz: the track of
-// its poses follows the truth within 2 mm.
+// A board on a moving object, seen by a moving camera in rendered frames at 10 Hz (the engine's
+// images are linear in light): the track of its poses follows the truth within 2 mm.
 TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
     const std::string folder = test::temporary_folder("tag_tracked");
     const TagFamily family("tag36h11");
@@ -176,7 +229,7 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
         tags += std::string(tags.empty() ? "" : ", ") + "{\"id\": " + std::to_string(id) + ", \"object_from_tag\": [" +
                 std::to_string(t.x()) + ", " + std::to_string(t.y()) + ", " + std::to_string(t.z()) + ", 0, 0, 0, 1]}";
     }
-    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "tag_size": )" +
+    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "transfer": "linear", "tag_size": )" +
                                              std::to_string(board.layout.tag_size) + ", \"tags\": [" + tags + "]}}]}");
     const auto specs = read_objects_file(folder + "/objects.json");
     const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));  // a speck of map far away
@@ -213,8 +266,24 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
     std::printf("tag-tracked board over 20 frames: worst %.2f mm, %.3f deg\n", worst_mm, worst_deg);
     EXPECT_LT(worst_mm, 2.0);
     EXPECT_LT(worst_deg, 0.5);
-    EXPECT_TRUE(scene.pose_at(*scene.find(id), 2.1).has_value()) << "held half a gap after the last frame";
+    // After the last frame (1.9 s) the board is carried on at its velocity for predict_s (0.4 s
+    // by default), on its true path within what the tag jitter leaves of the velocity.
+    const auto carried = scene.located_at(*scene.find(id), 2.1);
+    ASSERT_TRUE(carried.has_value()) << "carried on after the last frame";
+    EXPECT_EQ(carried->origin, PoseOrigin::predicted);
+    EXPECT_LT((carried->world_from_object.translation() - truth_at(2.1).translation()).norm(), 0.01);
+    EXPECT_EQ(scene.located_at(*scene.find(id), 1.0)->origin, PoseOrigin::measured);
+    EXPECT_EQ(scene.located_at(*scene.find(id), 1.05)->origin, PoseOrigin::interpolated);
     EXPECT_FALSE(scene.pose_at(*scene.find(id), 2.5).has_value()) << "no pose long after the last frame";
+    // Every tag seen in every frame, with its corners and own pose.
+    ASSERT_EQ(scene.tag_observations().size(), 20u * 4u);
+    for (const TagObservation& seen : scene.tag_observations()) {
+        EXPECT_EQ(seen.object_id, id);
+        EXPECT_LT(seen.reprojection_rms_px, 0.5);
+        const Eigen::Isometry3d world_from_camera = translation(0.05 * seen.time, -0.02 * seen.time, 0);
+        const Eigen::Isometry3d truth_tag = world_from_camera.inverse() * truth_at(seen.time) * board.layout.board_from_tag.at(seen.detection.id);
+        EXPECT_LT((seen.camera_from_tag.translation() - truth_tag.translation()).norm(), 0.01) << seen.time << " tag " << seen.detection.id;
+    }
 }
 
 // A cube crossing the view at 1 m/s, its pose streamed at 10 Hz (the frame rate); gaze at 100 Hz

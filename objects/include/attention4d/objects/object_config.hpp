@@ -8,7 +8,9 @@
 //      "aoi": "mug_aoi.json",                       // optional: an AOI file (gaze/aoi_labels.hpp)
 //      "pose": {"source": "apriltag", "family": "tag36h11", "tag_size": 0.05,
 //               "tags": [{"id": 3, "object_from_tag": [tx, ty, tz, qx, qy, qz, qw]}],
-//               "smoothing_s": 0.1, "max_gap_s": 0.5}},
+//               "smoothing_s": 0.1, "max_gap_s": 0.5,
+//               "predict_s": 0.4,                   // optional: carried on unseen (pose_track.hpp)
+//               "transfer": "srgb"}},                // optional: the video's encoding of light
 //     {"name": "robot", "model": "robot.glb", "category": "robot",
 //      "pose": {"source": "stream", "file": "robot_poses.jsonl", "object": "robot", "max_gap_s": 0.2}},
 //     {"name": "sign", "model": "sign.glb", "pose": {"source": "fixed", "world_from_object": [...]}},
@@ -29,6 +31,8 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+
+#include "attention4d/objects/transfer_curve.hpp"
 
 namespace a4d {
 
@@ -53,6 +57,10 @@ struct PoseSourceSpec {
     std::vector<TagMount> tags;       // apriltag: the tags on the object (a board when several); fixed: anchor tags
     double smoothing_s = 0;           // apriltag and stream: centred averaging window
     double max_gap_s = 0.5;           // longest gap interpolated across
+    // apriltag: how long, seconds, an object whose tags are not seen is carried on from its
+    // nearest sighting at its velocity (held where none is known) before it is absent.
+    double predict_s = 0.4;
+    TransferCurve transfer = TransferCurve::srgb;  // apriltag and anchor tags: how the video's values encode light
 };
 
 struct ObjectSpec {

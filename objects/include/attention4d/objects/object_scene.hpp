@@ -18,6 +18,7 @@
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/objects/joint_stream.hpp"
 #include "attention4d/objects/object_config.hpp"
+#include "attention4d/objects/pose_origin.hpp"
 #include "attention4d/objects/pose_stream.hpp"
 #include "attention4d/objects/pose_track.hpp"
 #include "attention4d/objects/tag_detector.hpp"
@@ -25,6 +26,21 @@
 namespace a4d {
 
 class OffscreenRenderer;
+
+// An object's pose at some time and how it was known.
+struct ObjectPose {
+    Eigen::Isometry3d world_from_object = Eigen::Isometry3d::Identity();
+    PoseOrigin origin = PoseOrigin::fixed;
+};
+
+// One tag of a tag-tracked object seen in one frame: objects/tag_detections.csv's row.
+struct TagObservation {
+    double time = 0;
+    std::uint32_t object_id = 0;
+    TagDetection detection;       // corners as refined (detection.linear_edges: in linear light)
+    Pose camera_from_tag = Pose::Identity();  // this tag's own pose (its four corners)
+    double reprojection_rms_px = 0;           // of those corners
+};
 
 class ObjectScene {
 public:
@@ -50,7 +66,7 @@ public:
 
     // AprilTag sources: detects the tags in a scene-camera frame taken at `time` from
     // `world_from_camera`, and adds each tag-tracked object's pose seen there to its track.
-    // Returns how many objects were seen.
+    // Every tag of such an object is kept in tag_observations(). Returns how many objects were seen.
     int observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera, const CalibratedCamera& camera);
 
     // The camera's pose from the tags of fixed objects (anchors: tags whose place in the map is
@@ -69,6 +85,12 @@ public:
     void apply_aois(GazeCaster& lookup) const;
     // One object's pose at `time`, or nullopt when it is absent then.
     std::optional<Eigen::Isometry3d> pose_at(const Object& object, double time) const;
+    // The same with how it was known: a tag track's origin (measured, interpolated, held,
+    // predicted), else the source's (stream, fixed, animation, joints).
+    std::optional<ObjectPose> located_at(const Object& object, double time) const;
+
+    // Every tag of a tag-tracked object seen so far, in the order of the frames.
+    const std::vector<TagObservation>& tag_observations() const { return tag_observations_; }
 
     const std::vector<Object>& objects() const { return objects_; }
     const Object* find(std::uint32_t object_id) const;
@@ -77,7 +99,8 @@ private:
     OffscreenRenderer& renderer_;
     DrawInstance map_;
     std::vector<Object> objects_;
-    std::map<std::string, std::unique_ptr<TagDetector>> detectors_;  // by family
+    std::map<std::string, std::unique_ptr<TagDetector>> detectors_;  // by family and transfer curve
+    std::vector<TagObservation> tag_observations_;
 };
 
 }  // namespace a4d

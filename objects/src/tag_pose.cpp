@@ -52,15 +52,20 @@ double rms(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d
     return std::sqrt(sum / double(image.size()));
 }
 
-// Initial pose of one square tag (IPPE: the exact solution for a planar square, both of its
-// ambiguous solutions considered), in the tag's own frame.
-bool square_pose(const TagDetection& detection, const CalibratedCamera& camera, double tag_size, cv::Mat& rvec, cv::Mat& tvec) {
+// Initial poses of one square tag in its own frame: IPPE's two solutions for a planar square (the
+// exact one and its mirror about the line of sight), best first. A small tag seen nearly face-on
+// fits both almost equally well; which one is right, the board's other corners decide.
+std::vector<Pose> square_poses(const TagDetection& detection, const CalibratedCamera& camera, double tag_size) {
     std::vector<cv::Point3d> object;
     for (const Eigen::Vector3d& c : tag_corners(tag_size)) object.emplace_back(c.x(), c.y(), c.z());
     std::vector<cv::Point2d> image;
     for (const Eigen::Vector2d& c : detection.corners) image.emplace_back(c.x(), c.y());
     // IPPE_SQUARE wants the corners as (-s/2, s/2), (s/2, s/2), (s/2, -s/2), (-s/2, -s/2): our order.
-    return cv::solvePnP(object, image, camera_matrix(camera), distortion(camera), rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
+    std::vector<cv::Mat> rvecs, tvecs;
+    cv::solvePnPGeneric(object, image, camera_matrix(camera), distortion(camera), rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE);
+    std::vector<Pose> poses;
+    for (std::size_t i = 0; i < rvecs.size(); ++i) poses.push_back(to_pose(rvecs[i], tvecs[i]));
+    return poses;
 }
 
 }  // namespace
@@ -75,7 +80,9 @@ TagPose estimate_tag_pose(const TagDetection& detection, const CalibratedCamera&
     TagBoard board;
     board.tag_size = tag_size;
     board.board_from_tag[detection.id] = Pose::Identity();
-    return *estimate_board_pose({detection}, board, camera);
+    const auto pose = estimate_board_pose({detection}, board, camera);
+    if (!pose) throw Error("tag pose: no pose in front of the camera fits tag " + std::to_string(detection.id) + "'s corners");
+    return *pose;
 }
 
 std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& detections, const TagBoard& board,
@@ -102,19 +109,23 @@ std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& dete
         ++used;
     }
     if (!seed) return std::nullopt;
-    cv::Mat rvec, tvec;
-    if (!square_pose(*seed, camera, board.tag_size, rvec, tvec)) return std::nullopt;
-    // The seed tag's pose, moved to the board's frame.
-    const Pose camera_from_board = to_pose(rvec, tvec) * board.board_from_tag.at(seed->id).inverse();
-    to_vectors(camera_from_board, rvec, tvec);
-    // Levenberg–Marquardt on all corners of all the board's tags seen.
-    cv::solvePnPRefineLM(object, image, camera_matrix(camera), distortion(camera), rvec, tvec,
-                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
-    TagPose pose;
-    pose.camera_from_tag = to_pose(rvec, tvec);
-    pose.reprojection_rms_px = rms(object, image, rvec, tvec, camera);
-    pose.tags_used = used;
-    return pose;
+    std::optional<TagPose> best;
+    for (const Pose& seed_pose : square_poses(*seed, camera, board.tag_size)) {
+        // The seed tag's pose, moved to the board's frame.
+        const Pose camera_from_board = seed_pose * board.board_from_tag.at(seed->id).inverse();
+        cv::Mat rvec, tvec;
+        to_vectors(camera_from_board, rvec, tvec);
+        // Levenberg–Marquardt on all corners of all the board's tags seen, from each of IPPE's
+        // solutions; the better fit wins.
+        cv::solvePnPRefineLM(object, image, camera_matrix(camera), distortion(camera), rvec, tvec,
+                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
+        TagPose pose;
+        pose.camera_from_tag = to_pose(rvec, tvec);
+        pose.reprojection_rms_px = rms(object, image, rvec, tvec, camera);
+        pose.tags_used = used;
+        if (pose.camera_from_tag.translation().z() > 0 && (!best || pose.reprojection_rms_px < best->reprojection_rms_px)) best = pose;
+    }
+    return best;
 }
 
 }  // namespace a4d

@@ -6,6 +6,7 @@ a4d_module(pipeline
     src/inspect.cpp
     src/map_gaze.cpp
     src/neon_native_export.cpp
+    src/object_tables.cpp
     src/overlay_video.cpp
     src/pose_lookup.cpp
     src/process.cpp

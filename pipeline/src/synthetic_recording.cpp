@@ -113,7 +113,9 @@ double write_world(const SynthScenario& scenario, const SynthOptions& o) {
         json tags = json::array();
         for (const auto& [id, pose] : board.layout.board_from_tag) tags.push_back({{"id", id}, {"object_from_tag", tum_pose(pose)}});
         process_objects.push_back({{"name", "board"}, {"model", "board.glb"}, {"category", "object"},
-                                   {"pose", {{"source", "apriltag"}, {"family", family.name()}, {"tag_size", board.layout.tag_size}, {"tags", tags}}}});
+                                   {"pose", {{"source", "apriltag"}, {"family", family.name()}, {"tag_size", board.layout.tag_size}, {"tags", tags},
+                                             // The synthetic camera exposes and writes light linearly (synth_camera.hpp).
+                                             {"transfer", "linear"}}}});
         truth_objects.push_back({{"name", "board"}, {"model", "../board.glb"}, {"category", "object"},
                                  {"pose", {{"source", "stream"}, {"file", "board_poses.jsonl"}, {"max_gap_s", 0.05}}}});
         const Trajectory track = sampled_path(scenario.board_pose, o.duration_s);

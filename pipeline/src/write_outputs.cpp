@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/write_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "attention4d/engine/scene_merge.hpp"
 #include "attention4d/gaze/attention_export.hpp"
 #include "attention4d/gaze/event_tables.hpp"
+#include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/pipeline/overlay_video.hpp"
 
 namespace a4d {
@@ -108,6 +110,15 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     std::optional<TraceScope> stage_span(std::in_place, &run.trace, "fixations and metrics");
     const double duration = recording.duration_s().value_or(gaze.fixation_inputs.empty() ? 1.0 : gaze.fixation_inputs.back().time);
     const std::size_t fixations = write_fixation_tables(scene, gaze, o, duration);
+
+    // The objects' trajectories and the tags seen, where any object is measured or streamed.
+    const auto& all = scene.objects().objects();
+    if (std::any_of(all.begin(), all.end(), [](const ObjectScene::Object& object) {
+            return object.spec.pose.source == ObjectPoseSource::apriltag || object.spec.pose.source == ObjectPoseSource::stream;
+        })) {
+        run.at.stage = "object tables";
+        write_object_tables(scene.objects(), frames.tracked, o.out + "/objects");
+    }
 
     run.at.stage = "attention outputs";
     stage_span.emplace(&run.trace, "attention outputs");

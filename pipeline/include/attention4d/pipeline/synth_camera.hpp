@@ -31,7 +31,8 @@ public:
 
     // Averages sub-frame renders (the exposure's motion blur: one is none) into the distorted
     // camera image, vignetted (to 70% in the corners), scaled by `exposure` and with sensor noise
-    // (σ = 2 of 255); BGR, 8-bit.
+    // (σ = 2 of 255); BGR, 8-bit, the values linear in light (no gamma encoding: objects.json
+    // tells a4d process so, "transfer": "linear").
     cv::Mat camera_image(const std::vector<IdPatch>& sub_frames, double exposure, std::mt19937& rng) const;
 
 private:

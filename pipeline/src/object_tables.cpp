@@ -1,0 +1,88 @@
+#include "attention4d/pipeline/object_tables.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/row_file.hpp"
+#include "attention4d/core/table_text.hpp"
+
+namespace a4d {
+
+std::string object_file_stem(const std::string& object_name) {
+    std::string stem = object_name;
+    for (char& c : stem) {
+        const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '_';
+        if (!plain) c = '_';
+    }
+    if (stem.empty() || stem == "." || stem == "..") stem = "_" + stem;
+    return stem;
+}
+
+namespace {
+
+std::string pose_fields(const Eigen::Isometry3d& pose) {
+    const Eigen::Quaterniond q(pose.linear());
+    std::string text;
+    for (const double v : {pose.translation().x(), pose.translation().y(), pose.translation().z(), q.x(), q.y(), q.z(), q.w()}) {
+        text += ',';
+        text += shortest_decimal(v);
+    }
+    return text;
+}
+
+}  // namespace
+
+void write_object_tables(const ObjectScene& objects, const Trajectory& tracked, const std::string& folder) {
+    std::filesystem::create_directories(folder);
+    std::map<std::string, std::string> stems;  // file stem → the object's name
+    for (const ObjectScene::Object& object : objects.objects()) {
+        const ObjectPoseSource source = object.spec.pose.source;
+        if (source != ObjectPoseSource::apriltag && source != ObjectPoseSource::stream) continue;
+        const auto [taken, fresh] = stems.emplace(object_file_stem(object.spec.name), object.spec.name);
+        if (!fresh) {
+            throw Error(folder + "/" + taken->first + ".tum: objects '" + taken->second + "' and '" + object.spec.name +
+                        "' would share this file (rename one in the objects file)");
+        }
+        std::vector<double> times;
+        for (const StampedPose& frame : tracked) times.push_back(frame.time);
+        for (const StampedPose& sample : object.track.samples()) times.push_back(sample.time);
+        std::sort(times.begin(), times.end());
+        times.erase(std::unique(times.begin(), times.end(), [](double a, double b) { return b - a < 1e-9; }), times.end());
+        const std::string stem = folder + "/" + object_file_stem(object.spec.name);
+        Trajectory trajectory;
+        RowFile sources(stem + "_sources.csv", "time_s,source\n");
+        for (const double t : times) {
+            const auto located = objects.located_at(object, t);
+            if (!located) continue;
+            trajectory.push_back({t, located->world_from_object});
+            // The TUM file's own time text, so the two pair line for line.
+            char time_text[64];
+            std::snprintf(time_text, sizeof time_text, "%.9f", t);
+            sources.append(std::string(time_text) + ',' + to_string(located->origin) + '\n');
+        }
+        sources.flush();
+        write_tum(trajectory, stem + ".tum");
+    }
+    const std::vector<TagObservation>& seen = objects.tag_observations();
+    if (seen.empty() && std::none_of(objects.objects().begin(), objects.objects().end(),
+                                     [](const ObjectScene::Object& o) { return o.spec.pose.source == ObjectPoseSource::apriltag; }))
+        return;
+    RowFile detections(folder + "/tag_detections.csv",
+                       "time_s,object,tag_id,hamming,decision_margin,linear_edges,corner0_x_px,corner0_y_px,corner1_x_px,corner1_y_px,"
+                       "corner2_x_px,corner2_y_px,corner3_x_px,corner3_y_px,tx_m,ty_m,tz_m,qx,qy,qz,qw,reprojection_rms_px\n");
+    for (const TagObservation& o : seen) {
+        const ObjectScene::Object* object = objects.find(o.object_id);
+        std::string row = shortest_decimal(o.time) + ',' + csv_field(object ? object->spec.name : std::to_string(o.object_id)) + ',' +
+                          std::to_string(o.detection.id) + ',' + std::to_string(o.detection.hamming) + ',' +
+                          shortest_decimal(o.detection.decision_margin) + ',' + (o.detection.linear_edges ? "1" : "0");
+        for (const Eigen::Vector2d& c : o.detection.corners) row += ',' + shortest_decimal(c.x()) + ',' + shortest_decimal(c.y());
+        row += pose_fields(o.camera_from_tag) + ',' + shortest_decimal(o.reprojection_rms_px) + '\n';
+        detections.append(row);
+    }
+    detections.flush();
+}
+
+}  // namespace a4d

@@ -107,6 +107,66 @@ GazePointError point_error(const std::vector<Eigen::Vector3d>& estimate, const s
     return e;
 }
 
+// The result's objects/NAME.tum against truth/NAME.tum (object → world both).
+std::optional<ObjectTrajectoryEvaluation> object_error(const fs::path& estimate_file, const fs::path& truth_file, const Trajectory& camera,
+                                                       const Trajectory& true_camera) {
+    const Trajectory estimate = read_tum(estimate_file.string()), truth = read_tum(truth_file.string());
+    // How each pose was known, line for line (the companion's times are the TUM file's).
+    std::vector<std::string> origin(estimate.size());
+    const fs::path sources_file = estimate_file.parent_path() / (estimate_file.stem().string() + "_sources.csv");
+    if (fs::exists(sources_file)) {
+        CsvRows csv(sources_file.string());
+        const std::size_t time = csv.column("time_s"), source = csv.column("source");
+        std::vector<std::string> f;
+        std::size_t k = 0;
+        while (csv.next(f)) {
+            if (k >= estimate.size() || std::abs(csv.number(f, time) - estimate[k].time) > 1e-6)
+                throw Error(sources_file.string() + ":" + std::to_string(csv.line_number()) + ": not line for line with " + estimate_file.string());
+            origin[k++] = f[source];
+        }
+        if (k != estimate.size()) throw Error(sources_file.string() + ": has " + std::to_string(k) + " rows, " + estimate_file.string() + " " +
+                                              std::to_string(estimate.size()) + " poses");
+    }
+    ObjectTrajectoryEvaluation e;
+    e.object = estimate_file.stem().string();
+    std::map<std::string, std::size_t> counted;
+    double squares = 0;
+    for (std::size_t k = 0; k < estimate.size(); ++k) {
+        Eigen::Isometry3d true_pose;
+        if (!interpolate_pose(truth, estimate[k].time, true_pose, 0.1)) continue;
+        const double d = (estimate[k].pose.translation() - true_pose.translation()).norm();
+        const double deg = Eigen::AngleAxisd(estimate[k].pose.linear().transpose() * true_pose.linear()).angle() * 180 / 3.14159265358979323846;
+        ++e.poses;
+        ++counted[origin[k].empty() ? "unknown" : origin[k]];
+        e.translation_mean_m += d, squares += d * d, e.translation_max_m = std::max(e.translation_max_m, d);
+        e.rotation_mean_deg += deg, e.rotation_max_deg = std::max(e.rotation_max_deg, deg);
+        // The depth the tags gave: along the ray from the camera that saw them.
+        Eigen::Isometry3d seen_from, truly_from;
+        if (origin[k] != "measured" || !interpolate_pose(camera, estimate[k].time, seen_from, 0.05) ||
+            !interpolate_pose(true_camera, estimate[k].time, truly_from, 0.1))
+            continue;
+        const double distance = (truly_from.inverse() * true_pose.translation()).norm();
+        const double measured = (seen_from.inverse() * estimate[k].pose.translation()).norm();
+        if (!(distance > 0)) continue;
+        const double percent = 100 * (measured - distance) / distance;
+        ++e.depth_poses;
+        e.depth_error_mean_percent += percent;
+        e.depth_error_mean_abs_percent += std::abs(percent);
+        e.depth_error_max_abs_percent = std::max(e.depth_error_max_abs_percent, std::abs(percent));
+    }
+    if (e.poses == 0) return std::nullopt;
+    const double n = double(e.poses);
+    e.translation_rmse_m = std::sqrt(squares / n);
+    e.translation_mean_m /= n;
+    e.rotation_mean_deg /= n;
+    if (e.depth_poses > 0) {
+        e.depth_error_mean_percent /= double(e.depth_poses);
+        e.depth_error_mean_abs_percent /= double(e.depth_poses);
+    }
+    for (const auto& [name, count] : counted) e.sources.emplace_back(name, count);
+    return e;
+}
+
 }  // namespace
 
 SynthEvaluation evaluate_synthetic_result(const std::string& result, const std::string& truth_argument) {
@@ -169,8 +229,19 @@ SynthEvaluation evaluate_synthetic_result(const std::string& result, const std::
         if (name != "all") add_group(name, g);
 
     const std::string trajectory = result + "/trajectory.tum";
+    const Trajectory tracked_camera = fs::exists(trajectory) ? read_tum(trajectory) : Trajectory{};
+    const Trajectory truth_camera = fs::exists(truth + "/camera.tum") ? read_tum(truth + "/camera.tum") : Trajectory{};
+    if (fs::is_directory(result + "/objects")) {
+        std::vector<fs::path> tracks;
+        for (const auto& entry : fs::directory_iterator(result + "/objects"))
+            if (entry.path().extension() == ".tum" && fs::exists(fs::path(truth) / entry.path().filename())) tracks.push_back(entry.path());
+        std::sort(tracks.begin(), tracks.end());
+        for (const fs::path& track : tracks)
+            if (auto scored = object_error(track, fs::path(truth) / track.filename(), tracked_camera, truth_camera)) e.objects.push_back(*scored);
+    }
     if (fs::exists(trajectory) && fs::exists(truth + "/camera.tum")) {
-        const Trajectory estimate = read_tum(trajectory), true_camera = read_tum(truth + "/camera.tum");
+        const Trajectory& estimate = tracked_camera;
+        const Trajectory& true_camera = truth_camera;
         if (estimate.size() >= 3) e.camera_ate = absolute_trajectory_error(estimate, true_camera, false);
         try {
             e.camera_rpe = relative_pose_error(estimate, true_camera, 1.0);
@@ -197,6 +268,21 @@ nlohmann::json to_json(const SynthEvaluation& e) {
     if (e.camera_rpe)
         out["camera_rpe"] = {{"pairs", e.camera_rpe->pairs}, {"delta_s", e.camera_rpe->delta_s}, {"translation_rmse_m", e.camera_rpe->translation_rmse_m},
                              {"rotation_rmse_deg", e.camera_rpe->rotation_rmse_deg}};
+    json objects = json::array();
+    for (const ObjectTrajectoryEvaluation& o : e.objects) {
+        json sources = json::object();
+        for (const auto& [name, count] : o.sources) sources[name] = count;
+        json entry = {{"object", o.object}, {"poses", o.poses}, {"sources", sources}, {"translation_mean_m", o.translation_mean_m},
+                      {"translation_rmse_m", o.translation_rmse_m}, {"translation_max_m", o.translation_max_m},
+                      {"rotation_mean_deg", o.rotation_mean_deg}, {"rotation_max_deg", o.rotation_max_deg}, {"depth_poses", o.depth_poses}};
+        if (o.depth_poses > 0) {
+            entry["depth_error_mean_percent"] = o.depth_error_mean_percent;
+            entry["depth_error_mean_abs_percent"] = o.depth_error_mean_abs_percent;
+            entry["depth_error_max_abs_percent"] = o.depth_error_max_abs_percent;
+        }
+        objects.push_back(entry);
+    }
+    out["objects"] = objects;
     return out;
 }
 
@@ -233,6 +319,20 @@ std::string evaluation_table(const SynthEvaluation& e) {
         if (e.camera_rpe) {
             std::snprintf(line, sizeof line, ", RPE over %.0f s %.4f m / %.3f deg (%zu pairs)", e.camera_rpe->delta_s, e.camera_rpe->translation_rmse_m,
                           e.camera_rpe->rotation_rmse_deg, e.camera_rpe->pairs);
+            text += line;
+        }
+        text += "\n";
+    }
+    for (const ObjectTrajectoryEvaluation& o : e.objects) {
+        std::string sources;
+        for (const auto& [name, count] : o.sources) sources += (sources.empty() ? "" : ", ") + std::to_string(count) + " " + name;
+        std::snprintf(line, sizeof line, "object %s: %zu poses (%s): translation mean %.4f m, RMSE %.4f m, max %.4f m; rotation mean %.2f deg, max %.2f deg",
+                      o.object.c_str(), o.poses, sources.c_str(), o.translation_mean_m, o.translation_rmse_m, o.translation_max_m, o.rotation_mean_deg,
+                      o.rotation_max_deg);
+        text += line;
+        if (o.depth_poses > 0) {
+            std::snprintf(line, sizeof line, "; depth along the camera ray %+.2f %% mean (|mean| %.2f %%, max %.2f %%, %zu measured poses)",
+                          o.depth_error_mean_percent, o.depth_error_mean_abs_percent, o.depth_error_max_abs_percent, o.depth_poses);
             text += line;
         }
         text += "\n";

@@ -166,12 +166,23 @@ TEST(SynthEval, AResultEqualToTheTruthScoresZero) {
     }
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 1e-6);
     EXPECT_LT(e["camera_rpe"]["translation_rmse_m"].get<double>(), 1e-6);
+    EXPECT_TRUE(e["objects"].empty()) << "no objects/ in the result, no object scored";
+    // The board's true track as the result's: zero error.
+    std::filesystem::create_directories(result + "/objects");
+    std::filesystem::copy_file(folder + "/truth/board.tum", result + "/objects/board.tum");
+    const nlohmann::json with_board = evaluate(result, folder);
+    ASSERT_EQ(with_board["objects"].size(), 1u);
+    EXPECT_GT(with_board["objects"][0]["poses"].get<int>(), 100);
+    EXPECT_LT(with_board["objects"][0]["translation_max_m"].get<double>(), 1e-6);
+    EXPECT_LT(with_board["objects"][0]["rotation_max_deg"].get<double>(), 1e-3);
 }
 
 // A scenario end to end, as the README's demo runs it.
-nlohmann::json synth_process_eval(const std::string& scenario, double seconds, const std::string& synth_options = "") {
+nlohmann::json synth_process_eval(const std::string& scenario, double seconds, const std::string& synth_options = "",
+                                  std::string* out_folder = nullptr) {
     const std::string folder = synthesize(scenario, seconds, "640x360", synth_options);
     const std::string out = test::temporary_folder("synth_out_" + scenario);
+    if (out_folder) *out_folder = out;
     std::string pose;
     std::getline(std::ifstream(folder + "/truth/initial_pose.txt"), pose);
     std::string output;
@@ -202,7 +213,8 @@ TEST(SynthEndToEnd, StaticWalkMapsGazeNearTheFloor) {
 }
 
 TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
-    const nlohmann::json e = synth_process_eval("dynamic-still-1.5", 4.0);
+    std::string out;
+    const nlohmann::json e = synth_process_eval("dynamic-still-1.5", 4.0, "", &out);
     const nlohmann::json* board = nullptr;
     for (const auto& group : e["gaze"])
         if (group["object"] == "board") board = &group;
@@ -212,6 +224,36 @@ TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
     EXPECT_LT((*board)["ratio_to_floor"].get<double>(), 1.3);
     EXPECT_GT(e["hit_accuracy"].get<double>(), 0.97);
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
+    // The board's trajectory, how each pose was known, and every tag seen.
+    const Trajectory track = read_tum(out + "/objects/board.tum");
+    EXPECT_GT(track.size(), 90u);
+    CsvRows sources(out + "/objects/board_sources.csv");
+    std::vector<std::string> f;
+    std::size_t rows = 0, measured = 0;
+    while (sources.next(f)) ++rows, measured += f[sources.column("source")] == "measured";
+    EXPECT_EQ(rows, track.size());
+    EXPECT_GT(measured, 90u);
+    CsvRows detections(out + "/objects/tag_detections.csv");
+    std::size_t tags = 0;
+    while (detections.next(f)) {
+        ++tags;
+        EXPECT_EQ(f[detections.column("object")], "board");
+        EXPECT_LT(detections.number(f, detections.column("reprojection_rms_px")), 1.0);
+    }
+    EXPECT_GE(tags, measured);
+    ASSERT_EQ(e["objects"].size(), 1u) << e.dump(2);
+    const nlohmann::json& scored = e["objects"][0];
+    EXPECT_EQ(scored["object"], "board");
+    EXPECT_EQ(scored["poses"].get<std::size_t>(), track.size());
+    // Measured (4 s at 640 × 360: tags of 19 px, the board 1.5 m away): translation RMSE 5.0 mm,
+    // max 11 mm; rotation mean 0.33°, max 1.2°; depth along the ray +0.08 % (|·| 0.19 %).
+    EXPECT_LT(scored["translation_rmse_m"].get<double>(), 0.01);
+    EXPECT_LT(scored["translation_max_m"].get<double>(), 0.025);
+    EXPECT_LT(scored["rotation_mean_deg"].get<double>(), 1.0);
+    EXPECT_LT(scored["rotation_max_deg"].get<double>(), 5.0) << "no pose flipped to the square's mirror solution";
+    EXPECT_GT(scored["depth_poses"].get<int>(), 90);
+    EXPECT_LT(std::abs(scored["depth_error_mean_percent"].get<double>()), 0.5);
+    EXPECT_LT(scored["depth_error_mean_abs_percent"].get<double>(), 0.5);
 }
 
 }  // namespace

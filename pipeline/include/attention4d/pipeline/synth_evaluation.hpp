@@ -9,6 +9,11 @@
 //                 translation), RMSE — the paper's second figure
 //   hit accuracy  the share of samples with a true hit whose mapped object is the true one
 //   camera        trajectory.tum against the true camera: ATE (SE3) and RPE over 1 s
+//   objects       each objects/NAME.tum with a true track (truth/NAME.tum) against it in the world
+//                 frame, no alignment: translation mean, RMSE, max and rotation mean, max over
+//                 every pose written; and on the poses measured in a frame (NAME_sources.csv)
+//                 the depth error along the camera's ray — the object's distance from the
+//                 tracked camera against its true distance from the true camera — in % of it
 // APE, ATE and the ratio use the fixation samples both we and the floor mapped (a sample the
 // result did not map is counted apart, as unmapped).
 #pragma once
@@ -16,6 +21,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -38,6 +44,17 @@ struct GazeEvaluationGroup {
     std::optional<double> ratio;        // ours.ape_mean / floor.ape_mean
 };
 
+struct ObjectTrajectoryEvaluation {
+    std::string object;
+    std::size_t poses = 0;                         // of objects/NAME.tum at a time the truth covers
+    std::vector<std::pair<std::string, std::size_t>> sources;  // how they were known, counted
+    double translation_mean_m = 0, translation_rmse_m = 0, translation_max_m = 0;
+    double rotation_mean_deg = 0, rotation_max_deg = 0;
+    std::size_t depth_poses = 0;                   // measured poses with a tracked camera pose then
+    double depth_error_mean_percent = 0;           // signed: positive is too far
+    double depth_error_mean_abs_percent = 0, depth_error_max_abs_percent = 0;
+};
+
 struct SynthEvaluation {
     std::string scenario;
     std::size_t truth_samples = 0, result_rows = 0, matched = 0;
@@ -46,6 +63,7 @@ struct SynthEvaluation {
     double hit_accuracy = 0, floor_hit_accuracy = 0;
     std::optional<TrajectoryError> camera_ate;
     std::optional<RelativePoseError> camera_rpe;
+    std::vector<ObjectTrajectoryEvaluation> objects;  // by name
 };
 
 // `truth` is the recording folder a4d synth wrote (or its truth/ folder). Throws a4d::Error

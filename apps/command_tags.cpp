@@ -16,7 +16,7 @@ namespace a4d::app {
 namespace {
 
 struct TagsOptions {
-    std::string image, intrinsics, distortion, family = "tag36h11";
+    std::string image, intrinsics, distortion, family = "tag36h11", transfer = "srgb";
     double tag_size = 0;
     float decimate = 1.0f;
     bool json = false;
@@ -44,6 +44,7 @@ void run_tags(const TagsOptions& o) {
     TagDetectorOptions detector_options;
     detector_options.family = o.family;
     detector_options.decimate = o.decimate;
+    detector_options.transfer = transfer_curve_named(o.transfer, "--transfer");
     const TagDetector detector(detector_options);
     const auto detections = detector.detect(grey);
 
@@ -60,6 +61,7 @@ void run_tags(const TagsOptions& o) {
                        {"centre_px", {d.centre.x(), d.centre.y()}},
                        {"hamming", d.hamming},
                        {"decision_margin", d.decision_margin},
+                       {"linear_edges", d.linear_edges},
                        {"translation_m", {t.x(), t.y(), t.z()}},
                        {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
                        {"reprojection_rms_px", pose.reprojection_rms_px}});
@@ -88,6 +90,8 @@ void add_tags_command(CLI::App& app) {
     command->add_option("--tag-size", options->tag_size, "edge of the tag's black square, metres")->required();
     command->add_option("--family", options->family, "tag family")->capture_default_str();
     command->add_option("--decimate", options->decimate, "find quads on an image this many times smaller (faster, misses small tags)")
+        ->capture_default_str();
+    command->add_option("--transfer", options->transfer, "how the image's values encode light: srgb (photos, video) or linear (for the corners' edge fit)")
         ->capture_default_str();
     command->add_flag("--json", options->json, "print a JSON array of detections");
     command->callback([options] { run_tags(*options); });

@@ -7,10 +7,11 @@ namespace a4d {
 
 GazeHitsWriter::GazeHitsWriter(const std::string& path, Namer object_name, Namer category_name)
     : out_(path, "time_s,gaze_x_px,gaze_y_px,status,pose_source,object_id,object,category,aoi,part,primitive,source_triangle,texel,"
-                 "world_x_m,world_y_m,world_z_m,model_x_m,model_y_m,model_z_m,distance_m\n"),
+                 "world_x_m,world_y_m,world_z_m,model_x_m,model_y_m,model_z_m,distance_m,object_pose_source\n"),
       object_name_(std::move(object_name)), category_name_(std::move(category_name)) {}
 
-void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source) {
+void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source,
+                           const std::string& object_pose_source) {
     std::string row = shortest_decimal(time) + ",";
     if (query.valid_gaze && query.pixel.allFinite()) {
         row += shortest_decimal(query.pixel.x()) + "," + shortest_decimal(query.pixel.y()) + ",";
@@ -28,8 +29,9 @@ void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& h
             row += ',';
             row += shortest_decimal(v);
         }
+        row += "," + csv_field(object_pose_source);
     } else {
-        row += ",,,,,,,,,,,,,,";
+        row += ",,,,,,,,,,,,,,,";
     }
     row += "\n";
     out_.append(row);

@@ -75,7 +75,13 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
         if (batch.size() > 1) durations.back() = durations[batch.size() - 2];
         splatter.accumulate(queries, hits, durations, scenes.front(), out.attention);
         for (std::size_t i = 0; i < batch.size(); ++i) {
-            rows.write(batch[i].time, queries[i], hits[i], to_string(sources[i]));
+            std::string object_pose;
+            if (hits[i].status == GazeStatus::hit && hits[i].object_id != 0) {
+                const ObjectScene::Object* object = scene.objects().find(hits[i].object_id);
+                const auto located = object ? scene.objects().located_at(*object, batch[i].time) : std::nullopt;
+                if (located) object_pose = to_string(located->origin);
+            }
+            rows.write(batch[i].time, queries[i], hits[i], to_string(sources[i]), object_pose);
             ++out.rows_by_status[to_string(hits[i].status)];
             OverlaySample shown;
             shown.time = batch[i].time;

@@ -24,6 +24,7 @@ def _gaze_hit_dtypes():
     return {**ids, **floats,
             "status": _categorical(_attention4d.gaze_statuses()),
             "pose_source": _categorical(_attention4d.pose_sources()),
+            "object_pose_source": _categorical(_attention4d.object_pose_sources()),
             "object": "string", "aoi": "string", "category": "string"}
 
 
@@ -44,7 +45,9 @@ def read_gaze_hits(out):
 
     Columns: time_s, gaze_x_px, gaze_y_px (float64); status, pose_source (categorical); object_id,
     part, primitive, source_triangle, texel (UInt32, empty unless hit); object, category, aoi
-    (string); world_x_m … model_z_m, distance_m (float64, NaN unless hit).
+    (string); world_x_m … model_z_m, distance_m (float64, NaN unless hit); object_pose_source
+    (categorical: how the hit object's pose was known — measured, interpolated, held, predicted,
+    stream, fixed, animation, joints; NaN unless an object was hit).
     """
     return _read(os.path.join(out, "gaze_hits.csv"), _gaze_hit_dtypes())
 

@@ -7,6 +7,7 @@
 
 #include "attention4d/engine/draw_list.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/objects/pose_origin.hpp"
 #include "attention4d/pipeline/frame_status.hpp"
 #include "attention4d/pipeline/inspect.hpp"
 #include "attention4d/pipeline/pose_lookup.hpp"
@@ -58,6 +59,7 @@ void bind_recordings(py::module_& m) {
     m.def("trajectory_columns", &trajectory_columns, py::arg("path"), "A TUM trajectory file as columns (time_s, tx … qw).");
     m.def("gaze_statuses", &names_of<GazeStatus>, "gaze_hits.csv's status values, in the library's order.");
     m.def("pose_sources", &names_of<SamplePoseSource>, "gaze_hits.csv's pose_source values.");
+    m.def("object_pose_sources", &names_of<PoseOrigin>, "gaze_hits.csv's object_pose_source values (how the hit object's pose was known).");
     m.def("frame_statuses", &names_of<FrameStatus>, "tracking.csv's status values.");
     m.def("categories", &names_of<Category>, "The engine's own category names (a user's labels are numbers).");
 }

@@ -81,6 +81,7 @@ def test_a_run_round_trips_through_dataframes(static_walk, tmp_path):
                                                        **summary.gaze_rows_by_status}
     assert hits.loc[hits["status"] != "hit", "object_id"].isna().all()
     assert (hits.loc[hits["status"] == "hit", "object"] == "map").all()
+    assert hits["object_pose_source"].isna().all()  # the map is no object with a pose
 
     fixations = attention4d.read_fixations(tmp_path / "out")
     assert len(fixations) == summary.fixations > 0
@@ -97,6 +98,24 @@ def test_a_run_round_trips_through_dataframes(static_walk, tmp_path):
     evaluation = attention4d.evaluate(tmp_path / "out", recording)
     assert evaluation == a4d_json("eval", "--result", str(tmp_path / "out"), "--truth", str(recording), "--json")
     assert evaluation["hit_accuracy"] >= 0.99
+
+
+def test_gaze_hits_say_how_the_hit_objects_pose_was_known(tmp_path):
+    # The writer's header (gaze/gaze_hits_writer.hpp): a board hit while its tags were unseen, the
+    # map (no object pose), a miss.
+    header = ("time_s,gaze_x_px,gaze_y_px,status,pose_source,object_id,object,category,aoi,part,primitive,source_triangle,texel,"
+              "world_x_m,world_y_m,world_z_m,model_x_m,model_y_m,model_z_m,distance_m,object_pose_source\n")
+    rows = ["0.01,320,180,hit,tracked,2,board,object,,0,5,5,17,0.1,1.2,2,0.01,0.02,0,2.1,predicted\n",
+            "0.02,320,181,hit,tracked,0,map,map,,0,3,3,99,1,1,4,1,1,4,4.2,\n",
+            "0.03,320,182,miss,tracked,,,,,,,,,,,,,,,,\n"]
+    (tmp_path / "gaze_hits.csv").write_text(header + "".join(rows))
+    hits = attention4d.read_gaze_hits(tmp_path)
+    assert isinstance(hits["object_pose_source"].dtype, pd.CategoricalDtype)
+    assert set(hits["object_pose_source"].cat.categories) == set(attention4d._attention4d.object_pose_sources())
+    assert {"measured", "interpolated", "predicted", "stream", "fixed"} <= set(attention4d._attention4d.object_pose_sources())
+    assert hits["object_pose_source"].iloc[0] == "predicted"
+    assert hits["object_pose_source"].iloc[1:].isna().all()
+    assert hits["object_id"].iloc[0] == 2 and pd.isna(hits["object_id"].iloc[2])
 
 
 def test_gaze_hits_with_your_own_poses_give_the_floor(static_walk):

@@ -1,4 +1,4 @@
-// gaze_hits.csv: one row per sample whatever its status, 20 columns every row, numbers that read
+// gaze_hits.csv: one row per sample whatever its status, 21 columns every row, numbers that read
 // back to the same doubles, names quoted only when they must be, and a disk that refuses a write
 // reported with the file.
 #include <cstdlib>
@@ -33,7 +33,7 @@ TEST(GazeHitsCsv, HasARowForEverySampleWithItsStatus) {
         hit.world_point = {0.1, -0.2, 1.0 / 3.0};
         hit.model_point = {0.01, 0.02, 0.03};
         hit.distance = 1.2345678901234567;
-        writer.write(0.01, query, hit, "tracked");
+        writer.write(0.01, query, hit, "tracked", "predicted");
         for (GazeStatus status : {GazeStatus::miss, GazeStatus::no_pose, GazeStatus::outside_image}) {
             GazeHit other;
             other.status = status;
@@ -47,20 +47,23 @@ TEST(GazeHitsCsv, HasARowForEverySampleWithItsStatus) {
     }
     CsvRows rows(path);
     const std::size_t status = rows.column("status"), object = rows.column("object"), distance = rows.column("distance_m"),
-                      world_z = rows.column("world_z_m"), x = rows.column("gaze_x_px"), aoi = rows.column("aoi");
+                      world_z = rows.column("world_z_m"), x = rows.column("gaze_x_px"), aoi = rows.column("aoi"),
+                      object_pose = rows.column("object_pose_source");
     std::vector<std::string> fields;
     std::vector<std::string> statuses;
     while (rows.next(fields)) {
-        EXPECT_EQ(fields.size(), 20u) << "line " << rows.line_number();
+        EXPECT_EQ(fields.size(), 21u) << "line " << rows.line_number();
         statuses.push_back(fields[status]);
         if (fields[status] == "hit") {
             EXPECT_EQ(fields[object], "mug");
             EXPECT_EQ(fields[aoi], "handle");
+            EXPECT_EQ(fields[object_pose], "predicted");
             EXPECT_EQ(rows.number(fields, distance), 1.2345678901234567);  // exact round trip
             EXPECT_EQ(rows.number(fields, world_z), 1.0 / 3.0);
             EXPECT_EQ(rows.number(fields, x), 812.25);
         } else {
             EXPECT_TRUE(fields[object].empty());
+            EXPECT_TRUE(fields[object_pose].empty());
         }
     }
     EXPECT_EQ(statuses, (std::vector<std::string>{"hit", "miss", "no_pose", "outside_image", "invalid_gaze"}));

@@ -6,6 +6,8 @@
 //   object_id, object, category, aoi  what was hit (empty unless hit)
 //   part, primitive, source_triangle, texel   the triangle (model numbering, glTF file order) and ID texel
 //   world_x_m … world_z_m, model_x_m … model_z_m, distance_m   the exact hit point
+//   object_pose_source                how the hit object's pose was known then (objects/pose_origin.hpp:
+//                                     measured, interpolated, held, predicted, stream, fixed, …; empty unless hit)
 // Rows are whole lines written in order (a RowFile), so a run that stops — an error, a signal, a
 // full disk — leaves a valid table.
 #pragma once
@@ -27,9 +29,10 @@ public:
     // Throws a4d::Error naming the file when it cannot be created.
     GazeHitsWriter(const std::string& path, Namer object_name = {}, Namer category_name = {});
 
-    // One row. Throws a4d::Error naming the file when the disk refuses it (rows are written in
+    // One row; `object_pose_source` is written for hits only. Throws a4d::Error naming the file when the disk refuses it (rows are written in
     // chunks: the error may come a few rows later, or at flush()).
-    void write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source);
+    void write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source,
+               const std::string& object_pose_source = "");
     void flush();
 
     std::uint64_t rows() const { return rows_; }

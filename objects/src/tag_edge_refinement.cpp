@@ -29,9 +29,8 @@ struct Line {
 };
 
 // Profiles across one outer edge of the black border, from `a` to `b` with `outward` pointing
-// into the white margin: every pixel along its middle (clear of the corners), a quarter pixel
-// apart across, `reach` pixels to each side. s: signed distance outward from the line a–b;
-// t ∈ [−1, 1] along it.
+// into the white margin: along its middle (clear of the corners), `reach` pixels to each side.
+// s: signed distance outward from the line a–b; t ∈ [−1, 1] along it.
 struct EdgeProfiles {
     struct Sample {
         double s, t, value;
@@ -48,8 +47,10 @@ bool take_profiles(const cv::Mat& linear, const Eigen::Vector2d& a, const Eigen:
     out.length = (b - a).norm();
     const Eigen::Vector2d along = (b - a) / out.length;
     out.from = margin_fraction * out.length, out.to = (1 - margin_fraction) * out.length;
-    const int rows = std::max(6, static_cast<int>(std::floor(out.to - out.from)) + 1);
-    const int columns = static_cast<int>(std::ceil(2 * reach / 0.25)) + 1;
+    // A pixel apart along, a quarter pixel across; at most 40 × 49 a side, so that a tag close up
+    // costs no more than one at a few metres.
+    const int rows = std::clamp(static_cast<int>(std::floor(out.to - out.from)) + 1, 6, 40);
+    const int columns = std::min(static_cast<int>(std::ceil(2 * reach / 0.25)) + 1, 49);
     for (int r = 0; r < rows; ++r) {
         const double d = out.from + (out.to - out.from) * r / (rows - 1);
         const double t = 2 * (d / out.length) - 1;

@@ -78,13 +78,15 @@ protected:
         char objects[1024];
         std::snprintf(objects, sizeof objects,
                       R"({"objects": [{"name": "board", "model": "board.glb", "category": "object",
-                          "pose": {"source": "apriltag", "tag_size": %.9f, "tags": [%s], "max_gap_s": 0.5}}]})",
+                          "pose": {"source": "apriltag", "tag_size": %.9f, "tags": [%s], "max_gap_s": 0.5, "transfer": "linear"}}]})",
                       board.layout.tag_size, tags.c_str());
+        // (The engine's pictures are written as they are: values linear in light.)
         test::write_text_file(folder + "/objects.json", objects);
         // The same board as an anchor: fixed where it stands, its tags telling the camera's pose.
         std::snprintf(objects, sizeof objects,
                       R"({"objects": [{"name": "board", "model": "board.glb", "category": "object",
-                          "pose": {"source": "fixed", "world_from_object": [%.9f, %.9f, %.9f, 0, 0, 0, 1], "tag_size": %.9f, "tags": [%s]}}]})",
+                          "pose": {"source": "fixed", "world_from_object": [%.9f, %.9f, %.9f, 0, 0, 0, 1], "tag_size": %.9f, "tags": [%s],
+                                   "transfer": "linear"}}]})",
                       kBoardCentre.x(), kBoardCentre.y(), kBoardCentre.z(), board.layout.tag_size, tags.c_str());
         test::write_text_file(folder + "/anchored.json", objects);
         cv::VideoWriter video(folder + "/scenevideo.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25.0,

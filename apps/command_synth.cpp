@@ -12,6 +12,7 @@ namespace a4d::app {
 void add_synth_command(CLI::App& app) {
     auto o = std::make_shared<SynthOptions>();
     auto size = std::make_shared<std::string>("1920x1080");
+    auto codec = std::make_shared<std::string>("h264");
     auto* command = app.add_subcommand("synth", "Write a recording with known truth (Tobii Pro Glasses 3 layout, truth/ beside it)");
     std::string scenarios;
     for (const std::string& name : synth_scenario_names()) scenarios += (scenarios.empty() ? "" : ", ") + name;
@@ -26,9 +27,13 @@ void add_synth_command(CLI::App& app) {
     command->add_option("--gaze-noise", o->gaze_noise_deg, "angular gaze noise, degrees (1 sigma)")->capture_default_str();
     command->add_option("--gaze-bias", o->gaze_bias_deg, "constant calibration error, degrees")->capture_default_str();
     command->add_option("--motion-blur", o->motion_blur_ms, "exposure time the video is blurred over, ms (0: sharp)")->capture_default_str();
+    command->add_option("--codec", *codec, "scene video: h264 (libx264 through the ffmpeg tool, with B-frames, as users' videos are) or mpeg4 (OpenCV's, no B-frames)")->capture_default_str();
+    command->add_option("--b-frames", o->b_frames, "H.264 B-frames between reference frames (default 3; 0: none)");
+    command->add_flag("--map-gap", o->map_gap, "write map.glb as a scan of the world: another exposure and white balance, blurred textures, mm of geometry noise, small objects missing (the world: truth/world.glb)");
     command->add_option("--person", o->person_model, "a skinned person who walks about: \"figure\" (the project's own) or a glTF with a skin and a walk clip, e.g. CesiumMan.glb");
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
-    command->callback([o, size] {
+    command->callback([o, size, codec] {
+        o->codec = synth_codec(*codec);
         char x = 0;
         std::istringstream in(*size);
         if (!(in >> o->width >> x >> o->height) || x != 'x') throw Error("--size must be WxH, e.g. 1920x1080, got '" + *size + "'");

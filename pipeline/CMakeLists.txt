@@ -19,7 +19,9 @@ a4d_module(pipeline
     src/synth_camera.cpp
     src/synth_evaluation.cpp
     src/synth_gaze_script.cpp
+    src/synth_map_gap.cpp
     src/synth_scenarios.cpp
+    src/synth_video_writer.cpp
     src/synthetic_recording.cpp
     src/top_view_plot.cpp
     src/track_frames.cpp

@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "attention4d/engine/context.hpp"
 #include "attention4d/core/error.hpp"
@@ -28,7 +27,9 @@
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/pipeline/synth_camera.hpp"
 #include "attention4d/pipeline/synth_gaze_script.hpp"
+#include "attention4d/pipeline/synth_map_gap.hpp"
 #include "attention4d/pipeline/synth_scenarios.hpp"
+#include "attention4d/pipeline/synth_video_writer.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -95,18 +96,18 @@ void write_person_joints(const SceneData& model, const Trajectory& root, const s
     if (!out) throw Error(path + ": could not write");
 }
 
-// map.glb (the room, with the board on its stand where the scenario has it), board.glb, the
-// objects for a4d process and for the truth, and the objects' pose streams. Returns the board's
-// tag size.
-double write_world(const SynthScenario& scenario, const SynthOptions& o) {
+// truth/world.glb (the room, with the board on its stand where the scenario has it: what the
+// video shows), map.glb (the same, or the scan of it with --map-gap), board.glb, the objects for
+// a4d process and for the truth, and the objects' pose streams. Returns the board's tag size.
+double write_world(const SynthScenario& scenario, const SynthOptions& o, const SynthMapGap& gap) {
     const TagFamily family("tag36h11");
     const TagBoardModel board = make_tag_board_model(family, 0.24);
     const SceneData room = make_demo_room();
-    if (scenario.board == SynthBoard::in_map) {
-        write_glb(merge_scenes({{&room, Eigen::Isometry3d::Identity(), ""}, {board.model.get(), scenario.board_pose(0), "board"}}), o.out + "/map.glb");
-    } else {
-        write_glb(room, o.out + "/map.glb");
-    }
+    const SceneData world = scenario.board == SynthBoard::in_map
+                                ? merge_scenes({{&room, Eigen::Isometry3d::Identity(), ""}, {board.model.get(), scenario.board_pose(0), "board"}})
+                                : room;
+    write_glb(world, o.out + "/truth/world.glb");
+    write_glb(o.map_gap ? scanned_map(world, gap) : world, o.out + "/map.glb");
     json process_objects = json::array(), truth_objects = json::array();
     if (scenario.board == SynthBoard::carried) {
         write_glb(*board.model, o.out + "/board.glb");
@@ -141,6 +142,26 @@ double write_world(const SynthScenario& scenario, const SynthOptions& o) {
     return board.layout.tag_size;
 }
 
+// How far the image moves over an exposure around t, in pixels: the head's turn (at the focal
+// length), its travel seen at 1 m, and the carried board's and walking person's origins as the
+// camera sees them move, whichever is most.
+double image_motion_px(const SynthScenario& scenario, bool with_person, const CalibratedCamera& camera, double t, double exposure_s) {
+    if (exposure_s <= 0) return 0;
+    const double f = std::max(camera.intrinsics.fx, camera.intrinsics.fy);
+    const Pose a = scenario.head(t - exposure_s / 2), b = scenario.head(t + exposure_s / 2);
+    const double turn = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+    double motion = f * (turn + (b.translation() - a.translation()).norm() / 1.0);
+    const auto seen_moving = [&](const std::function<Pose(double)>& object) {
+        const Eigen::Vector3d pa = a.inverse() * object(t - exposure_s / 2).translation();
+        const Eigen::Vector3d pb = b.inverse() * object(t + exposure_s / 2).translation();
+        if (pa.z() < 0.1 || pb.z() < 0.1) return;  // behind the camera: not in the image
+        motion = std::max(motion, f * (pa.head<2>() / pa.z() - pb.head<2>() / pb.z()).norm());
+    };
+    if (scenario.board == SynthBoard::carried && scenario.board_pose) seen_moving(scenario.board_pose);
+    if (with_person && scenario.person_root) seen_moving(scenario.person_root);
+    return motion;
+}
+
 }  // namespace
 
 ImuSample imu_on_path(const std::function<Eigen::Isometry3d(double)>& world_from_camera, double t,
@@ -163,6 +184,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     if (o.out.empty()) throw Error("a4d synth: --out is required");
     if (o.duration_s <= 0 || o.fps <= 0 || o.gaze_hz <= 0 || o.imu_hz <= 0) throw Error("a4d synth: duration and rates must be positive");
     if (o.width < 64 || o.height < 48) throw Error("a4d synth: the scene camera must be at least 64x48");
+    if (o.b_frames >= 0 && o.codec == SynthCodec::mpeg4 && o.b_frames != 0) throw Error("a4d synth: --b-frames is for --codec h264 (the MPEG-4 writer has none)");
     if (o.motion_blur_ms < 0 || o.motion_blur_ms * 1e-3 > 1.0 / o.fps) throw Error("a4d synth: --motion-blur must be between 0 and a frame's time");
     if (!o.person_model.empty() && o.person_model != kBuiltInFigure && !fs::exists(o.person_model))
         throw Error(o.person_model + ": no such person model (--person: a skinned glTF, or \"" + std::string(kBuiltInFigure) + "\" for the built-in one)");
@@ -170,12 +192,15 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     const CalibratedCamera camera = synth_scene_camera(o.width, o.height);
     const Eigen::Isometry3d camera_from_glasses = synth_camera_from_glasses();
     TobiiRecordingWriter writer(o.out, camera, camera_from_glasses);
-    const double tag_size = write_world(scenario, o);
+    SynthMapGap gap;
+    gap.seed = o.seed;
+    const double tag_size = write_world(scenario, o, gap);
 
-    // The world as it really is: the map as written, the objects as they really moved.
+    // The world as it really is (not the map where there is a gap), the objects as they really
+    // moved: the video and the gaze truth are of it.
     auto context = Context::create();
     OffscreenRenderer renderer(*context);
-    const ModelHandle map = renderer.add_model(std::make_shared<SceneData>(load_gltf(o.out + "/map.glb")));
+    const ModelHandle map = renderer.add_model(std::make_shared<SceneData>(load_gltf(o.out + "/truth/world.glb")));
     ObjectScene scene(renderer, map);
     std::map<std::uint32_t, std::string> names{{0, "map"}};
     std::uint32_t board = 0, person = 0;
@@ -188,42 +213,43 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     SynthSummary summary;
     // The video: each frame exposed over the blur time around its timestamp, through the lens.
     const LensRendering lens(camera);
-    cv::VideoWriter video(o.out + "/scenevideo.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), o.fps,
-                          cv::Size(static_cast<int>(o.width), static_cast<int>(o.height)));
-    if (!video.isOpened()) throw Error(o.out + "/scenevideo.mp4: OpenCV's FFmpeg backend cannot write MPEG-4 video here");
+    const int b_frames = o.b_frames >= 0 ? o.b_frames : o.codec == SynthCodec::h264 ? 3 : 0;
+    SynthVideoWriter video(o.out + "/scenevideo.mp4", o.codec, b_frames, o.fps, static_cast<int>(o.width), static_cast<int>(o.height));
     std::mt19937 rng(o.seed);
-    const int sub_frames = o.motion_blur_ms > 0 ? 3 : 1;
+    const double exposure_s = o.motion_blur_ms * 1e-3;
+    int most_sub_frames = 0;
     Trajectory truth;
     const auto frames = static_cast<std::uint64_t>(std::floor(o.duration_s * o.fps + 1e-9));
     for (std::uint64_t i = 0; i < frames; ++i) {
         const double t = i / o.fps;
         truth.push_back({t, scenario.head(t)});
         if (std::any_of(scenario.dark.begin(), scenario.dark.end(), [t](const auto& d) { return t >= d.first && t < d.second; })) {
-            // The lens covered: black but for the sensor's noise.
-            cv::Mat dark(static_cast<int>(o.height), static_cast<int>(o.width), CV_8UC3, cv::Scalar::all(0));
-            cv::Mat noise(dark.size(), CV_32FC3);
-            cv::RNG sensor(rng());
-            sensor.fill(noise, cv::RNG::NORMAL, 0.0, 2.0);
-            noise.convertTo(dark, CV_8UC3);  // negative noise saturates at 0
-            video.write(dark);
+            // The lens covered: black but for the sensor's read noise.
+            video.write(lens.dark_image(rng));
             ++summary.frames;
             continue;
         }
-        std::vector<IdPatch> exposed;
+        // Sub-frames at the middles of equal slices of the exposure, as many as the image moves
+        // pixels during it (the box filter of a shutter open that long).
+        const int sub_frames = motion_blur_sub_frames(image_motion_px(scenario, !o.person_model.empty(), camera, t, exposure_s), exposure_s);
+        most_sub_frames = std::max(most_sub_frames, sub_frames);
+        ExposureLight light(lens.pinhole().width, lens.pinhole().height);
         for (int k = 0; k < sub_frames; ++k) {
-            const double at = sub_frames == 1 ? t : t + (double(k) / (sub_frames - 1) - 0.5) * o.motion_blur_ms * 1e-3;
+            const double at = sub_frames == 1 ? t : t + ((k + 0.5) / sub_frames - 0.5) * exposure_s;
             RenderView view;
             view.intrinsics = lens.pinhole();
             view.world_from_camera = scenario.head(at);
             view.colour = true;
-            exposed.push_back(renderer.render_full(view, scene.draws_at(at)));
+            light.add(renderer.render_full(view, scene.draws_at(at)));
         }
-        const double exposure = 1.0 + 0.15 * std::sin(2 * kPi * t / 7.0);
-        video.write(lens.camera_image(exposed, exposure, rng));
+        // The auto-exposure hunting: ±15% over 7 s, around a level that keeps the demo room's
+        // white ceiling just short of clipping.
+        const double exposure = 0.85 * (1.0 + 0.15 * std::sin(2 * kPi * t / 7.0));
+        video.write(lens.camera_image(light, exposure, rng));
         ++summary.frames;
         if (!o.quiet && i % 25 == 0) std::printf("synth: frame %llu/%llu\n", static_cast<unsigned long long>(i), static_cast<unsigned long long>(frames));
     }
-    video.release();
+    video.finish();
     write_tum(truth, o.out + "/truth/camera.tum");
 
     // Gaze; the exact gaze point and the floor (the written pixel with the true poses) of each.
@@ -309,7 +335,12 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
         {"gravity_world", vector(kGravity)}, {"imu_frame", "glasses"},
         {"imu", {{"accel_bias", vector(imu.accel_bias)}, {"gyro_bias", vector(imu.gyro_bias)}, {"accel_noise", imu.accel_noise}, {"gyro_noise", imu.gyro_noise}}},
         {"frames", summary.frames}, {"gaze_samples", summary.gaze_samples}, {"imu_samples", summary.imu_samples},
-        {"dark_s", scenario.dark}, {"fast_turns_s", scenario.fast_turns}};
+        {"dark_s", scenario.dark}, {"fast_turns_s", scenario.fast_turns},
+        {"video", {{"codec", to_string(o.codec)}, {"b_frames", b_frames}, {"most_sub_frames", most_sub_frames},
+                   {"colour", "rendered sRGB albedo decoded to linear light; blur, lens, exposure and noise in linear light; sRGB-encoded, 8-bit"},
+                   {"lens_blur_px", lens.optics().lens_blur_px_1080p * o.width / 1920.0}, {"vignetting", lens.optics().vignetting},
+                   {"sensor_full_well", lens.optics().noise.full_well}, {"sensor_read_noise", lens.optics().noise.read_noise}}},
+        {"map_gap", o.map_gap ? describe(gap) : json(nullptr)}};
     write_text(o.out + "/truth/synth.json", description.dump(2) + "\n");
     return summary;
 }

@@ -8,9 +8,11 @@
 // video through the lens, with motion blur, vignetting, exposure drift and sensor noise
 // (synth_camera.hpp).
 //
-// The recording folder: recording.g3, gazedata.gz, imudata.gz, scenevideo.mp4 (Tobii G3), map.glb,
+// The recording folder: recording.g3, gazedata.gz, imudata.gz, scenevideo.mp4 (Tobii G3), map.glb
+// (the world, or with map_gap the scan of it that a user's map would be),
 // objects.json for `a4d process` (the carried board tracked by its AprilTags; the person driven by
 // person_joints.jsonl, as a body estimator's output would), board.glb. And truth/:
+//   world.glb             the world the video shows and the gaze truth is looked up in
 //   camera.tum            camera → world at every frame
 //   camera_at_gaze.tum    … at every gaze sample's time
 //   objects.json          the objects as they really moved (board from board.tum's stream)
@@ -18,7 +20,7 @@
 //   gaze.csv              per gaze sample: phase, exact and written pixel, the fixated target,
 //                         the exact gaze 3D point and its object, and the floor: the written
 //                         (noisy) pixel looked up with the true poses
-//   initial_pose.txt, synth.json (the options, the IMU's bias and noise)
+//   initial_pose.txt, synth.json (the options, the IMU's bias and noise, the camera model, the map gap)
 #pragma once
 
 #include <cstdint>
@@ -28,6 +30,7 @@
 #include <Eigen/Geometry>
 
 #include "attention4d/core/imu_sample.hpp"
+#include "attention4d/pipeline/synth_video_writer.hpp"
 
 namespace a4d {
 
@@ -43,6 +46,9 @@ struct SynthOptions {
     double gaze_noise_deg = 0.5;
     double gaze_bias_deg = 0.0;  // a constant calibration error, to the right
     double motion_blur_ms = 8.0;  // the exposure time the video is blurred over (0: sharp)
+    SynthCodec codec = SynthCodec::h264;  // the scene video's: H.264 as users' videos are, or MPEG-4 Part 2
+    int b_frames = -1;                    // H.264's B-frames between references (-1: 3 for h264, 0 for mpeg4)
+    bool map_gap = false;                 // map.glb as a scan of truth/world.glb (synth_map_gap.hpp), not the world itself
     std::string person_model;     // glTF of a skinned person walking about, or kBuiltInFigure (empty: none)
     bool quiet = false;
 };

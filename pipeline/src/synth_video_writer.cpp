@@ -1,0 +1,103 @@
+#include "attention4d/pipeline/synth_video_writer.hpp"
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <opencv2/videoio.hpp>
+
+#include "attention4d/core/error.hpp"
+
+namespace a4d {
+
+namespace {
+
+// Whether a program of that name is on PATH (popen would only say so by the shell's exit code).
+bool on_path(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    std::stringstream dirs(path ? path : "");
+    for (std::string dir; std::getline(dirs, dir, ':');) {
+        std::error_code error;
+        const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / program;
+        if (std::filesystem::is_regular_file(candidate, error) && access(candidate.c_str(), X_OK) == 0) return true;
+    }
+    return false;
+}
+
+std::string shell_quoted(const std::string& text) {
+    std::string quoted = "'";
+    for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return quoted + "'";
+}
+
+}  // namespace
+
+SynthCodec synth_codec(const std::string& name) {
+    if (name == "h264") return SynthCodec::h264;
+    if (name == "mpeg4") return SynthCodec::mpeg4;
+    throw Error("a4d synth: --codec must be h264 or mpeg4, got '" + name + "'");
+}
+
+std::string to_string(SynthCodec codec) { return codec == SynthCodec::h264 ? "h264" : "mpeg4"; }
+
+struct SynthVideoWriter::OpenCv {
+    cv::VideoWriter video;
+};
+
+SynthVideoWriter::SynthVideoWriter(const std::string& path, SynthCodec codec, int b_frames, double fps, int width, int height)
+    : path_(path), width_(width), height_(height) {
+    if (codec == SynthCodec::mpeg4) {
+        if (b_frames != 0) throw Error("a4d synth: --b-frames is for --codec h264 (OpenCV's MPEG-4 writer has none)");
+        opencv_ = std::make_unique<OpenCv>();
+        opencv_->video.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(width, height));
+        if (!opencv_->video.isOpened()) throw Error(path + ": OpenCV's FFmpeg backend cannot write MPEG-4 video here");
+        return;
+    }
+    if (b_frames < 0 || b_frames > 16) throw Error("a4d synth: --b-frames must be 0 to 16 (H.264's limit), got " + std::to_string(b_frames));
+    if (!on_path("ffmpeg"))
+        throw Error(path + ": --codec h264 needs the ffmpeg command-line tool (Debian package ffmpeg, installed by scripts/setup), "
+                           "and there is no ffmpeg on PATH; or write --codec mpeg4");
+    // Constant frame rate, timestamps frame index / fps; visually lossless (crf 15): the codec's
+    // block structure, chroma subsampling and frame reordering, little more.
+    std::ostringstream command;
+    command.precision(17);
+    command << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s " << width << 'x' << height << " -r " << fps
+            << " -i - -an -c:v libx264 -preset veryfast -crf 15 -bf " << b_frames << " -pix_fmt yuv420p -movflags +faststart "
+            << shell_quoted(path);
+    // A failing ffmpeg closes the pipe: the next write must return an error, not kill a4d.
+    std::signal(SIGPIPE, SIG_IGN);
+    ffmpeg_ = popen(command.str().c_str(), "w");
+    if (!ffmpeg_) throw Error(path + ": could not start ffmpeg");
+}
+
+SynthVideoWriter::~SynthVideoWriter() {
+    if (ffmpeg_) pclose(ffmpeg_);
+}
+
+void SynthVideoWriter::write(const cv::Mat& bgr) {
+    if (bgr.type() != CV_8UC3 || bgr.cols != width_ || bgr.rows != height_) throw Error(path_ + ": a frame of another size or type than the video's");
+    if (opencv_) {
+        opencv_->video.write(bgr);
+        return;
+    }
+    for (int v = 0; v < bgr.rows; ++v) {
+        if (std::fwrite(bgr.ptr(v), 3, std::size_t(bgr.cols), ffmpeg_) != std::size_t(bgr.cols))
+            throw Error(path_ + ": ffmpeg stopped taking frames (its message above)");
+    }
+}
+
+void SynthVideoWriter::finish() {
+    if (opencv_) {
+        opencv_->video.release();
+        return;
+    }
+    if (!ffmpeg_) return;
+    const int status = pclose(ffmpeg_);
+    ffmpeg_ = nullptr;
+    if (status != 0) throw Error(path_ + ": ffmpeg could not encode the video (exit status " + std::to_string(status) + ", its message above)");
+}
+
+}  // namespace a4d

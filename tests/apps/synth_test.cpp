@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "attention4d/core/json_file.hpp"
+#include "attention4d/engine/gltf_loader.hpp"
+#include "attention4d/pipeline/synth_camera.hpp"
 #include "attention4d/core/lens_distortion.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gaze_readers.hpp"
@@ -26,13 +28,17 @@
 namespace a4d {
 namespace {
 
-// Writes a recording with a4d synth; returns its folder.
+// Writes a recording with a4d synth; returns its folder. The video is MPEG-4 (no B-frames) unless
+// the options name a codec: OpenCV's frame times (CAP_PROP_POS_MSEC), which a4d process reads,
+// come back 0 for the last frames of a video with B-frames (a4d synth's default) until the reader
+// takes them from the container's presentation timestamps.
 std::string synthesize(const std::string& scenario, double seconds, const std::string& size, const std::string& options = "") {
     const std::string folder = test::temporary_folder("synth_" + scenario);
     std::string output;
     char duration[32];
     std::snprintf(duration, sizeof duration, "%g", seconds);
-    const int status = test::run_a4d("synth --scenario " + scenario + " --duration " + duration + " --size " + size + " " + options + " --out '" + folder + "'", output);
+    const std::string codec = options.find("--codec") == std::string::npos ? " --codec mpeg4" : "";
+    const int status = test::run_a4d("synth --scenario " + scenario + " --duration " + duration + " --size " + size + " " + options + codec + " --out '" + folder + "'", output);
     EXPECT_EQ(status, 0) << output;
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
     return folder;
@@ -199,6 +205,16 @@ TEST(SynthEndToEnd, StaticWalkMapsGazeNearTheFloor) {
     EXPECT_LT(all["ratio_to_floor"].get<double>(), 1.3);
     EXPECT_GT(e["hit_accuracy"].get<double>(), 0.97);
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
+}
+
+// The same walk tracked against a scan of the room rather than the room itself.
+TEST(SynthEndToEnd, StaticWalkTracksAgainstAScannedMap) {
+    const nlohmann::json e = synth_process_eval("static-walk", 4.0, "--map-gap");
+    const auto& all = e["gaze"][0];
+    EXPECT_GT(all["ours"]["samples"].get<int>(), 300);
+    EXPECT_LT(all["ratio_to_floor"].get<double>(), 1.3);
+    EXPECT_GT(e["hit_accuracy"].get<double>(), 0.95);
+    EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.02);
 }
 
 TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
@@ -480,6 +496,115 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     ASSERT_EQ(test::run_a4d(arguments + " --no-imu --out '" + without + "'", output), 0) << output;
     EXPECT_TRUE(expect_loss_handled(without, truth, trouble, 0.5, "without the IMU").empty());
 #endif
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// The picture types of a video's frames in display order (I, P, B), by ffprobe.
+std::string picture_types(const std::string& video) {
+    const std::string command = "ffprobe -v error -select_streams v:0 -show_entries frame=pict_type -of csv=p=0 '" + video + "'";
+    std::FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return "";
+    std::string types;
+    for (int c; (c = std::fgetc(pipe)) != EOF;)
+        if (c == 'I' || c == 'P' || c == 'B') types += static_cast<char>(c);
+    EXPECT_EQ(pclose(pipe), 0) << command;
+    return types;
+}
+
+TEST(SynthVideo, H264HasTheAskedBFramesAndEveryFrame) {
+    const std::string h264 = synthesize("walk", 2.0, "320x180", "--codec h264 --b-frames 2");
+    const std::string types = picture_types(h264 + "/scenevideo.mp4");
+    const nlohmann::json description = read_json_file(h264 + "/truth/synth.json", "synth description");
+    EXPECT_EQ(types.size(), description["frames"].get<std::size_t>()) << types;
+    EXPECT_EQ(types.size(), 50u);
+    EXPECT_EQ(types.front(), 'I');
+    EXPECT_GT(std::count(types.begin(), types.end(), 'B'), 10) << types;
+    EXPECT_EQ(types.find("BBB"), std::string::npos) << "at most 2 B-frames in a row: " << types;
+    EXPECT_EQ(description["video"]["codec"], "h264");
+    EXPECT_EQ(description["video"]["b_frames"], 2);
+
+    const std::string mpeg4 = synthesize("walk", 1.0, "320x180", "--codec mpeg4");
+    const std::string plain = picture_types(mpeg4 + "/scenevideo.mp4");
+    EXPECT_EQ(plain.size(), 25u);
+    EXPECT_EQ(plain.find('B'), std::string::npos) << plain;
+
+    std::string output;
+    EXPECT_NE(test::run_a4d("synth --codec mpeg4 --b-frames 2 --duration 1 --size 320x180 --out '" + test::temporary_folder("synth_bad_codec") + "'", output), 0);
+    EXPECT_NE(output.find("--b-frames is for --codec h264"), std::string::npos) << output;
+    EXPECT_NE(test::run_a4d("synth --codec vp9 --duration 1 --size 320x180 --out '" + test::temporary_folder("synth_bad_codec") + "'", output), 0);
+    EXPECT_NE(output.find("--codec must be h264 or mpeg4"), std::string::npos) << output;
+}
+
+// Vertices of a part by its node's name.
+std::map<std::string, std::vector<Eigen::Vector3d>> vertices_by_part(const SceneData& scene) {
+    std::map<std::string, std::vector<Eigen::Vector3d>> parts;
+    for (const Part& part : scene.parts) {
+        auto& points = parts[scene.nodes[static_cast<std::size_t>(part.node)].name];
+        for (std::uint32_t v = 0; v < part.vertex_count; ++v) {
+            const float* p = scene.vertices[static_cast<std::size_t>(part.vertex_offset) + v].position;
+            points.emplace_back(p[0], p[1], p[2]);
+        }
+    }
+    return parts;
+}
+
+std::map<std::string, std::uint32_t> triangles_by_part(const SceneData& scene) {
+    std::map<std::string, std::uint32_t> parts;
+    for (const Part& part : scene.parts) parts[scene.nodes[static_cast<std::size_t>(part.node)].name] += part.index_count / 3;
+    return parts;
+}
+
+// --map-gap: map.glb is a scan of truth/world.glb (textures regraded, vertices moved by
+// millimetres, the cups and a box missing).
+TEST(SynthMapGap, TheMapIsAScanOfTheWorld) {
+    const std::string folder = synthesize("static-walk", 1.0, "320x180", "--map-gap");
+    EXPECT_EQ(test::validate_gltf({folder + "/map.glb", folder + "/truth/world.glb"}), 0);
+    const SceneData map = load_gltf(folder + "/map.glb"), world = load_gltf(folder + "/truth/world.glb");
+
+    const auto map_triangles = triangles_by_part(map), world_triangles = triangles_by_part(world);
+    ASSERT_TRUE(world_triangles.count("cups") && world_triangles.count("boxes"));
+    EXPECT_FALSE(map_triangles.count("cups")) << "the cups were not scanned";
+    EXPECT_EQ(map_triangles.at("boxes") * 3, world_triangles.at("boxes") * 2) << "one of the three boxes missing";
+    EXPECT_EQ(map_triangles.at("table"), world_triangles.at("table"));
+
+    const auto map_vertices = vertices_by_part(map), world_vertices = vertices_by_part(world);
+    double sum2 = 0, largest = 0;
+    std::size_t n = 0, unmoved = 0;
+    for (const auto& [name, points] : map_vertices) {
+        ASSERT_EQ(points.size(), world_vertices.at(name).size()) << name;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const double d = (points[i] - world_vertices.at(name)[i]).norm();
+            sum2 += d * d, largest = std::max(largest, d), ++n, unmoved += d < 1e-5;
+        }
+    }
+    const double rms_per_axis = std::sqrt(sum2 / n / 3);
+    EXPECT_GT(rms_per_axis, 0.0015);
+    EXPECT_LT(rms_per_axis, 0.0025);
+    EXPECT_LT(largest, 0.012);
+    EXPECT_LT(unmoved, n / 100);
+
+    ASSERT_EQ(map.textures.size(), world.textures.size());
+    for (std::size_t t = 0; t < map.textures.size(); ++t) {
+        ASSERT_EQ(map.textures[t].rgba.size(), world.textures[t].rgba.size());
+        // The light of each channel (blurring keeps it) scaled by exposure × white balance.
+        double map_light[3] = {0, 0, 0}, world_light[3] = {0, 0, 0};
+        for (std::size_t i = 0; i < map.textures[t].rgba.size(); i += 4)
+            for (std::size_t c = 0; c < 3; ++c) {
+                map_light[c] += srgb_to_linear(map.textures[t].rgba[i + c] / 255.0);
+                world_light[c] += srgb_to_linear(world.textures[t].rgba[i + c] / 255.0);
+            }
+        const double gains[3] = {0.8 * 1.08, 0.8 * 1.0, 0.8 * 0.9};
+        for (std::size_t c = 0; c < 3; ++c)
+            EXPECT_NEAR(map_light[c] / world_light[c], gains[c], 0.02) << map.textures[t].name << " channel " << c;
+    }
+    const nlohmann::json gap = read_json_file(folder + "/truth/synth.json", "synth description")["map_gap"];
+    EXPECT_EQ(gap["geometry_noise_m"], 0.002);
+    EXPECT_EQ(gap["missing"].size(), 3u);
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
     synth.duration_s = options.quick ? 2.0 : 10.0;
     if (options.quick) synth.width = 640, synth.height = 360;
     synth.quiet = true;
+    synth.codec = SynthCodec::mpeg4;  // what the baselines were measured on (and no B-frames: see tests/apps/synth_test.cpp)
     const SynthSummary made = write_synthetic_recording(synth);
     const Trajectory truth = read_tum(synth.out + "/truth/camera.tum");
     const std::string name = std::to_string(synth.width) + "x" + std::to_string(synth.height) + "_" +

@@ -145,14 +145,16 @@ def gaze_hits(map, poses, gaze_pixels, camera):
 
 
 def synth(out, scenario="walk", duration=10.0, size=(1920, 1080), seed=1, fps=25.0, gaze_hz=100.0, imu_hz=100.0, gaze_noise_deg=0.5,
-          gaze_bias_deg=0.0, motion_blur_ms=8.0, person=None):
+          gaze_bias_deg=0.0, motion_blur_ms=8.0, person=None, codec="h264", b_frames=None, map_gap=False):
     """A synthetic recording with known truth, as `a4d synth` writes it (a Tobii Pro Glasses 3
     folder with map.glb, objects.json and truth/): scenario is one of static-walk,
     dynamic-still-1.0 … 2.5, dynamic-follow, walk, demo, tracking-loss; person "figure" or a
-    skinned glTF walking in the scene. Returns the counts and the first frame's pose."""
+    skinned glTF walking in the scene; codec "h264" (with b_frames B-frames, 3 unless given) or
+    "mpeg4"; map_gap: map.glb as a scan of the world (truth/world.glb). Returns the counts and the
+    first frame's pose."""
     return _attention4d.synth(os.fspath(out), scenario, float(duration), int(size[0]), int(size[1]), int(seed), float(fps), float(gaze_hz),
                               float(imu_hz), float(gaze_noise_deg), float(gaze_bias_deg), float(motion_blur_ms),
-                              "" if person is None else os.fspath(person))
+                              "" if person is None else os.fspath(person), codec, -1 if b_frames is None else int(b_frames), bool(map_gap))
 
 
 def evaluate(result, truth):

@@ -16,7 +16,8 @@ void bind_truth(py::module_& m) {
     m.def(
         "synth",
         [](const std::string& out, const std::string& scenario, double duration_s, std::uint32_t width, std::uint32_t height, std::uint32_t seed,
-           double fps, double gaze_hz, double imu_hz, double gaze_noise_deg, double gaze_bias_deg, double motion_blur_ms, const std::string& person) {
+           double fps, double gaze_hz, double imu_hz, double gaze_noise_deg, double gaze_bias_deg, double motion_blur_ms, const std::string& person,
+           const std::string& codec, int b_frames, bool map_gap) {
             SynthOptions o;
             o.out = out;
             o.scenario = scenario;
@@ -31,6 +32,9 @@ void bind_truth(py::module_& m) {
             o.gaze_bias_deg = gaze_bias_deg;
             o.motion_blur_ms = motion_blur_ms;
             o.person_model = person;
+            o.codec = synth_codec(codec);
+            o.b_frames = b_frames;
+            o.map_gap = map_gap;
             o.quiet = true;
             SynthSummary made;
             {
@@ -46,7 +50,8 @@ void bind_truth(py::module_& m) {
             return summary;
         },
         py::arg("out"), py::arg("scenario"), py::arg("duration_s"), py::arg("width"), py::arg("height"), py::arg("seed"), py::arg("fps"),
-        py::arg("gaze_hz"), py::arg("imu_hz"), py::arg("gaze_noise_deg"), py::arg("gaze_bias_deg"), py::arg("motion_blur_ms"), py::arg("person"));
+        py::arg("gaze_hz"), py::arg("imu_hz"), py::arg("gaze_noise_deg"), py::arg("gaze_bias_deg"), py::arg("motion_blur_ms"), py::arg("person"),
+        py::arg("codec"), py::arg("b_frames"), py::arg("map_gap"));
     m.def(
         "evaluate",
         [](const std::string& result, const std::string& truth) {

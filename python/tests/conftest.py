@@ -41,5 +41,7 @@ def static_walk(tmp_path_factory):
     import attention4d
 
     folder = tmp_path_factory.mktemp("static_walk") / "recording"
-    made = attention4d.synth(folder, scenario="static-walk", duration=2.0, size=(480, 270))
+    # mpeg4: no B-frames, whose last frames' times OpenCV gives as 0 until the reader takes the
+    # container's timestamps.
+    made = attention4d.synth(folder, scenario="static-walk", duration=2.0, size=(480, 270), codec="mpeg4")
     return folder, made

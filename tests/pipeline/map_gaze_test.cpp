@@ -25,6 +25,9 @@ TEST(PipelineStages, MapGazeWithTheTruePosesGivesTheFloor) {
     synth.duration_s = 2.0;
     synth.width = 480, synth.height = 270;
     synth.quiet = true;
+    // No B-frames: the frame times a4d process reads from OpenCV are 0 for a B-frame video's last
+    // frames until the reader takes the container's presentation timestamps.
+    synth.codec = SynthCodec::mpeg4;
     const SynthSummary made = write_synthetic_recording(synth);
 
     ::setenv("A4D_VALIDATION", "1", 1);

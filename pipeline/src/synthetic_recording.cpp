@@ -116,7 +116,7 @@ double write_world(const SynthScenario& scenario, const SynthOptions& o, const S
         process_objects.push_back({{"name", "board"}, {"model", "board.glb"}, {"category", "object"},
                                    // The synthetic camera sRGB-encodes its light as a real one does (synth_camera.hpp):
                                    // the tags' default transfer curve.
-                                   {"pose", {{"source", "apriltag"}, {"family", family.name()}, {"tag_size", board.layout.tag_size}, {"tags", tags}}}}});
+                                   {"pose", {{"source", "apriltag"}, {"family", family.name()}, {"tag_size", board.layout.tag_size}, {"tags", tags}}}});
         truth_objects.push_back({{"name", "board"}, {"model", "../board.glb"}, {"category", "object"},
                                  {"pose", {{"source", "stream"}, {"file", "board_poses.jsonl"}, {"max_gap_s", 0.05}}}});
         const Trajectory track = sampled_path(scenario.board_pose, o.duration_s);

@@ -199,8 +199,12 @@ void FrameTracker::replay(const TrackingRow& done, std::uint64_t index, double t
 void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
     ChromeTrace& trace = run_.trace;
     grey_frame_.release();
-    // The IMU up to this frame.
-    while (next_imu_ < imu_.size() && imu_[next_imu_].time <= time) filter_->add_imu(imu_[next_imu_++]);
+    // The IMU up to this frame, including a sample at the frame's own time: a microsecond's
+    // tolerance, because the same instant computed two ways (the container's timescale, the
+    // decoder's milliseconds) differs by a few 1e-16 s, and whether that sample is taken before
+    // the frame moves the filter's guess (the feature baseline's worst frame went from 15 to 44 mm).
+    constexpr double kSameInstant = 1e-6;
+    while (next_imu_ < imu_.size() && imu_[next_imu_].time <= time + kSameInstant) filter_->add_imu(imu_[next_imu_++]);
     if (index < done_frames_.size()) {
         replay(done_frames_[index], index, time, decoded);
         return;

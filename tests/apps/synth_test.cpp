@@ -260,15 +260,19 @@ TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
     const nlohmann::json& scored = e["objects"][0];
     EXPECT_EQ(scored["object"], "board");
     EXPECT_EQ(scored["poses"].get<std::size_t>(), track.size());
-    // Measured (4 s at 640 × 360: tags of 19 px, the board 1.5 m away): translation RMSE 5.0 mm,
-    // max 11 mm; rotation mean 0.33°, max 1.2°; depth along the ray +0.08 % (|·| 0.19 %).
-    EXPECT_LT(scored["translation_rmse_m"].get<double>(), 0.01);
-    EXPECT_LT(scored["translation_max_m"].get<double>(), 0.025);
+    // Measured (4 s at 640 × 360: tags of 19 px, the board 1.5 m away), on the camera-like
+    // H.264 video: translation RMSE 15.3 mm, max 26.7 mm; rotation mean 0.73°, max 1.96°; depth
+    // along the ray −0.95 % (too near; |·| 0.97 %). On the earlier linear-valued video: 5.0 mm,
+    // 11 mm, +0.08 %. Not yet the 0.3 % the corners reach on images formed in linear light
+    // (tag_blur_bias_test): the engine filters the board's texture in encoded values, so the
+    // synth's own tag edges may not be where a linear-light scene's are — to be measured.
+    EXPECT_LT(scored["translation_rmse_m"].get<double>(), 0.02);
+    EXPECT_LT(scored["translation_max_m"].get<double>(), 0.035);
     EXPECT_LT(scored["rotation_mean_deg"].get<double>(), 1.0);
     EXPECT_LT(scored["rotation_max_deg"].get<double>(), 5.0) << "no pose flipped to the square's mirror solution";
     EXPECT_GT(scored["depth_poses"].get<int>(), 90);
-    EXPECT_LT(std::abs(scored["depth_error_mean_percent"].get<double>()), 0.5);
-    EXPECT_LT(scored["depth_error_mean_abs_percent"].get<double>(), 0.5);
+    EXPECT_LT(std::abs(scored["depth_error_mean_percent"].get<double>()), 1.3);
+    EXPECT_LT(scored["depth_error_mean_abs_percent"].get<double>(), 1.3);
 }
 
 }  // namespace

@@ -654,16 +654,20 @@ TEST_F(ProcessCommand, FailuresPartWayLoseNothingAndResumeFinishesTheRun) {
         const auto tracking = whole_table(out + "/tracking.csv");
         ASSERT_EQ(tracking.size(), std::size_t(frames_) + 1);
         EXPECT_EQ(tracking[30][column_of(tracking, "status")], "undecodable");
-        // Its gaze is posed from the frames either side, 80 ms apart.
+        // Its gaze is posed from the frames either side, 80 ms apart, with the IMU's motion between
+        // them (the recording has an IMU).
         const auto rows = whole_table(out + "/gaze_hits.csv");
-        int near_it = 0;
+        int near_it = 0, bridged = 0;
         for (std::size_t i = 1; i < rows.size(); ++i) {
             const double t = std::stod(rows[i][0]);
             if (t < 1.12 || t > 1.20) continue;
             ++near_it;
-            EXPECT_EQ(rows[i][column_of(rows, "pose_source")], "tracked") << t;
+            const std::string source = rows[i][column_of(rows, "pose_source")];
+            EXPECT_TRUE(source == "imu_bridged" || source == "tracked") << t << ": " << source;  // tracked: at a tracked frame's own time
+            bridged += source == "imu_bridged";
         }
         EXPECT_GE(near_it, 7);
+        EXPECT_GE(bridged, 6);
     }
 }
 

@@ -171,7 +171,7 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
         // Re-render at the guess (the key frame may be stale) and search around it.
         if (!far) render_key_frame_at(initial_guess);
         const int evaluations = result.evaluations;
-        result = search(pyramid, initial_guess, config_.recovery_budget - budget_spent_);
+        result = search(pyramid, initial_guess);
         result.evaluations += evaluations;
         result.recovered = result.status == TrackingStatus::tracked;
         if (result.recovered) {
@@ -187,7 +187,7 @@ TrackingResult NidTracker::track(const GreyImage& live, double time, const Pose&
     return result;
 }
 
-TrackingResult NidTracker::search(const std::vector<GreyImage>& pyramid, const Pose& guess, double budget) {
+TrackingResult NidTracker::search(const std::vector<GreyImage>& pyramid, const Pose& guess) {
     std::vector<Pose> starts{guess};
     for (int axis = 0; axis < 6; ++axis) {
         for (double sign : {-1.0, 1.0}) {
@@ -206,9 +206,8 @@ TrackingResult NidTracker::search(const std::vector<GreyImage>& pyramid, const P
     //    rank them (the finer levels then solve the best to the recovery tolerance).
     int evaluations = 0;
     std::vector<std::pair<double, Pose>> ranked;
-    const double limit = budget_spent_ + budget;
     for (const Pose& start : starts) {
-        if (budget_spent_ >= limit) break;
+        if (budget_spent_ >= config_.recovery_budget) break;
         double cost = 0;
         const TrackingResult coarse = track_from(pyramid, start, false, &cost, 1);
         budget_spent_ += cost;
@@ -221,7 +220,7 @@ TrackingResult NidTracker::search(const std::vector<GreyImage>& pyramid, const P
     TrackingResult best;
     best.quality.final_nid = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < ranked.size() && k < static_cast<std::size_t>(config_.recovery_refined); ++k) {
-        if (k > 0 && budget_spent_ >= limit) break;
+        if (k > 0 && budget_spent_ >= config_.recovery_budget) break;
         double cost = 0;
         TrackingResult attempt = track_from(pyramid, ranked[k].second, true, &cost);
         budget_spent_ += cost;

@@ -103,8 +103,8 @@ private:
     // `searching`: a start of the recovery search (solved to recovery_function_tolerance).
     TrackingResult track_from(const std::vector<GreyImage>& pyramid, const Pose& guess, bool searching = false, double* cost = nullptr,
                               int levels = 1 << 30);
-    // The recovery search around `guess`; `budget`: evaluations it may spend (full-resolution equivalents).
-    TrackingResult search(const std::vector<GreyImage>& pyramid, const Pose& guess, double budget);
+    // The recovery search around `guess`, within what is left of this frame's recovery budget.
+    TrackingResult search(const std::vector<GreyImage>& pyramid, const Pose& guess);
 
 
     Context& context_;

@@ -6,6 +6,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Sources compiled eight to a translation unit: most of a file's compile time here is parsing
+# Eigen, OpenCV and Ceres headers, so a build takes a fraction of the time (the release build of
+# the recordings library on 2 cores: 251 s of compiler time file by file, 81 s in unity batches).
+# -DCMAKE_UNITY_BUILD=OFF builds file by file (what a sanitizer report or an IDE may prefer).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -47,11 +54,6 @@ add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 if(A4D_SANITIZE OR A4D_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
-endif()
-if(A4D_SANITIZE)
-  # The longest end-to-end tests run a smaller share of their cases under the sanitizers
-  # (the release suite runs them all): the same code paths, a third of the time.
-  add_compile_definitions(A4D_SANITIZED_BUILD=1)
 endif()
 if(A4D_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -9,7 +9,7 @@ namespace a4d {
 
 namespace {
 
-cv::Mat camera_matrix(const PinholeIntrinsics& k) {
+cv::Mat intrinsic_matrix(const PinholeIntrinsics& k) {
     return (cv::Mat_<double>(3, 3) << k.fx, k.skew, k.cx, 0, k.fy, k.cy, 0, 0, 1);
 }
 
@@ -23,7 +23,7 @@ LiveFrameUndistorter::LiveFrameUndistorter(const CalibratedCamera& camera, const
     : camera_(camera), target_(target), maps_(new Maps) {
     (void)distort_normalized(camera.distortion, Eigen::Vector2d::Zero());  // throws for a wrong coefficient count
     // OpenCV's rectification maps: for each target pixel, where to sample the distorted frame.
-    cv::initUndistortRectifyMap(camera_matrix(camera.intrinsics), cv::Mat(camera.distortion), cv::Mat(), camera_matrix(target),
+    cv::initUndistortRectifyMap(intrinsic_matrix(camera.intrinsics), cv::Mat(camera.distortion), cv::Mat(), intrinsic_matrix(target),
                                 cv::Size(static_cast<int>(target.width), static_cast<int>(target.height)), CV_32FC1,
                                 maps_->map1, maps_->map2);
 }

@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/synth_gaze_script.hpp"
 
+#include <numbers>
 #include <string>
 
 #include "attention4d/core/error.hpp"
@@ -7,7 +8,6 @@
 namespace a4d {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 SynthGazeScript::SynthGazeScript(GazeHitLookup& lookup, const ObjectScene& scene, const SynthScenario& scenario, std::uint32_t board,
@@ -60,7 +60,7 @@ Eigen::Vector3d SynthGazeScript::perturbed(const Eigen::Vector3d& ray) {
     std::normal_distribution<double> unit(0, 1);
     const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(ray).normalized();  // image x
     const Eigen::Vector3d down = ray.cross(right).normalized();
-    const double sigma = noise_.sigma_deg * kPi / 180, bias = noise_.bias_deg * kPi / 180;
+    const double sigma = noise_.sigma_deg * std::numbers::pi / 180, bias = noise_.bias_deg * std::numbers::pi / 180;
     return (ray + right * (bias + sigma * unit(rng_)) + down * (sigma * unit(rng_))).normalized();
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -38,7 +39,6 @@ namespace a4d {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const Eigen::Vector3d kGravity(0, -9.81, 0);  // the demo room is y-up
 constexpr double kPoseRate = 100.0;            // Hz of the objects' pose streams
 
@@ -246,7 +246,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
         }
         // The auto-exposure hunting: ±15% over 7 s, around a level that keeps the demo room's
         // white ceiling just short of clipping.
-        const double exposure = 0.85 * (1.0 + 0.15 * std::sin(2 * kPi * t / 7.0));
+        const double exposure = 0.85 * (1.0 + 0.15 * std::sin(2 * std::numbers::pi * t / 7.0));
         video.write(lens.camera_image(light, exposure, rng));
         ++summary.frames;
         if (!o.quiet && i % 25 == 0) std::printf("synth: frame %llu/%llu\n", static_cast<unsigned long long>(i), static_cast<unsigned long long>(frames));

@@ -585,11 +585,8 @@ TEST_F(ProcessCommand, FailuresPartWayLoseNothingAndResumeFinishesTheRun) {
         {"allocation=" + std::to_string(allocations / 2), "frames", "failed: VK_ERROR_OUT_OF_DEVICE_MEMORY"},
         {"submit=" + std::to_string(submissions / 2), "frames", "vkQueueSubmit2 (injected by A4D_FAULT_INJECTION) failed: VK_ERROR_DEVICE_LOST"},
         {"disk_full=gaze_hits.csv:9000", "gaze", "gaze_hits.csv: the disk refused a write (No space left on device)"},
+        {"disk_full=tracking.csv:9000", "frames", "tracking.csv: the disk refused a write (No space left on device)"},
     };
-#ifndef A4D_SANITIZED_BUILD
-    // (Under the sanitizers the full disk is tried once, under gaze_hits.csv: the same RowFile.)
-    faults.push_back({"disk_full=tracking.csv:9000", "frames", "tracking.csv: the disk refused a write (No space left on device)"});
-#endif
     for (const Fault& fault : faults) {
         SCOPED_TRACE(fault.plan);
         const std::string out = test::temporary_folder("process_fault");

@@ -105,7 +105,8 @@ TEST(PupilPlayerProcess, DamagedExportsEndInAClearError) {
 TEST(PupilPlayerProcess, ASyntheticExportGivesTheSameRunAsItsTobiiOriginal) {
     const std::string tobii = test::temporary_folder("pupil_player_synth_tobii");
     std::string output;
-    ASSERT_EQ(test::run_a4d("synth --scenario static-walk --size 480x270 --duration 2 --out '" + tobii + "'", output), 0) << output;
+    // Sharp frames (one render a frame): the layout is under test, not the picture.
+    ASSERT_EQ(test::run_a4d("synth --scenario static-walk --size 480x270 --duration 2 --motion-blur 0 --out '" + tobii + "'", output), 0) << output;
     const std::string player = test::temporary_folder("pupil_player_synth_export");
     write_pupil_player_export(tobii, player);
     for (const char* name : {"world.mp4", "world_timestamps.csv", "gaze_positions.csv", "camera.json"}) EXPECT_TRUE(fs::exists(player + "/" + name)) << name;

@@ -36,7 +36,7 @@ int shell(const std::string& command, std::string& output) {
 
 class RecordingVariants : public ::testing::Test {
 protected:
-    // One walk, made once for the suite: 3 s at 320×180 (MPEG-4 part 2, no B-frames).
+    // One walk, made once for the suite: 3 s at 320×180 (the synth's default video), re-encoded by each test.
     static void SetUpTestSuite() {
         original_ = new std::string(test::temporary_folder("variants_original"));
         std::string output;

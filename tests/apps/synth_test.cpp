@@ -453,7 +453,9 @@ void expect_the_same_run(const std::string& original, const std::string& rewritt
 }
 
 TEST(SynthEndToEnd, AG2SegmentOfTheSameRecordingTracksTheSame) {
-    const std::string g3 = synthesize("static-walk", 2.0, "480x270");
+    // Sharp frames (--motion-blur 0: one render a frame, not one per pixel of motion): the layout
+    // is under test here, not the picture.
+    const std::string g3 = synthesize("static-walk", 2.0, "480x270", "--motion-blur 0");
     const std::string g2 = test::temporary_folder("synth_g2_segment");
     write_tobii_g2_segment(g3, g2);
     ASSERT_EQ(open_recording(g2)->format(), RecordingFormat::tobii_g2);
@@ -464,7 +466,7 @@ TEST(SynthEndToEnd, AG2SegmentOfTheSameRecordingTracksTheSame) {
 // gives back its streams — gaze to float32's precision, the IMU turned into Neon's axes and back —
 // and a4d process the same run.
 TEST(SynthEndToEnd, ANeonNativeRecordingOfTheSameRecordingTracksTheSame) {
-    const std::string tobii = synthesize("static-walk", 2.0, "1600x1200");
+    const std::string tobii = synthesize("static-walk", 2.0, "1600x1200", "--motion-blur 0");  // sharp: as the G2 test
     const std::string neon = test::temporary_folder("synth_neon_native");
     write_neon_native_recording(tobii, neon);
     const std::unique_ptr<Recording> original = open_recording(tobii), rewritten = open_recording(neon);
@@ -575,7 +577,6 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     EXPECT_LT(shorter.size(), forward.size());
     EXPECT_GE(shorter.size(), 15u);
 
-#ifndef A4D_SANITIZED_BUILD  // (the release suite's: the same code but for the filter, a third of this test's time)
     // Without the IMU: nothing bridges the dark; the recovery search finds the view again.
     const std::string without = test::temporary_folder("synth_out_loss_no_imu");
     output.clear();
@@ -584,7 +585,6 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     // the camera-like video it is tracked 65 mm off (NID 0.794, in range), and the next frame is
     // back within 15 mm.
     EXPECT_TRUE(expect_loss_handled(without, truth, trouble, 0.5, "without the IMU", nullptr, false, 0.08).empty());
-#endif
 }
 
 }  // namespace

@@ -32,6 +32,6 @@ install(FILES ${python_files} DESTINATION ${A4D_PYTHON_INSTALL_DIR})
 if(A4D_BUILD_TESTS)
   # The pytest suite (python/tests) as one ctest test, on the module just built.
   add_test(NAME Python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 900
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 900 COST 100  # started early, as tests/CMakeLists.txt says of LONG
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;A4D_CLI=$<TARGET_FILE:a4d>;A4D_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

@@ -10,15 +10,22 @@ include(GoogleTest)
 # linked with the shared test support (validation on, the real data's location) and GoogleTest;
 # ctest runs each test case on its own (gtest_discover_tests), so a failure names its test and the
 # suite runs in parallel on CI's two cores.
+# LONG: the executable's tests include end-to-end runs of a minute or more. CTest starts those
+# first (COST) even in a fresh build without its timing history, as CI's is, so that the suite
+# does not end on one long test with the other core idle.
 function(a4d_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "LONG" "TIMEOUT" "LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
+  endif()
+  set(cost 0)
+  if(ARG_LONG)
+    set(cost 100)
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE a4d_test_support GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/shaders/include)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT} COST ${cost})
 endfunction()
 
 add_subdirectory(oracles)

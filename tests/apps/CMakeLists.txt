@@ -4,11 +4,11 @@ target_include_directories(a4d_cli_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(a4d_cli_runner PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
 add_dependencies(a4d_cli_runner a4d)
 
-a4d_test(process_test TIMEOUT 900
+a4d_test(process_test LONG TIMEOUT 900
   LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner ZLIB::ZLIB nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_videoio)
 target_compile_definitions(process_test PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
 add_dependencies(process_test a4d)
-a4d_test(synth_test TIMEOUT 900 LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)
-a4d_test(pupil_player_test TIMEOUT 900
+a4d_test(synth_test LONG TIMEOUT 900 LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)
+a4d_test(pupil_player_test LONG TIMEOUT 900
   LIBS attention4d::pipeline attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json opencv_core opencv_videoio)
-a4d_test(recording_variants_test TIMEOUT 600 LIBS attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)
+a4d_test(recording_variants_test LONG TIMEOUT 600 LIBS attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)

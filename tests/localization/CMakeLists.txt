@@ -5,7 +5,7 @@ target_link_libraries(a4d_localization_test_support PUBLIC attention4d::localiza
 a4d_test(error_state_filter_test LIBS a4d_localization_test_support)
 a4d_test(euroc_test LIBS a4d_localization_test_support)
 a4d_test(nid_test LIBS a4d_localization_test_support)
-a4d_test(nid_tracker_test LIBS a4d_localization_test_support)
+a4d_test(nid_tracker_test LONG LIBS a4d_localization_test_support)
 a4d_test(feature_localizer_test LIBS a4d_localization_test_support)
 a4d_test(live_frame_test LIBS a4d_localization_test_support opencv_core opencv_calib3d)
 a4d_test(gyro_bridge_test LIBS attention4d::localization)

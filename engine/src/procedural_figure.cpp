@@ -16,8 +16,9 @@ namespace {
 
 using procedural::Builder;
 using procedural::rgba;
+using std::numbers::pi;
 
-constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr double kDegree = pi / 180.0;
 constexpr double kWalkCycle = 1.1;    // s, one stride of each leg
 constexpr int kWalkKeys = 24;         // keyframe intervals per cycle (the last key repeats the first)
 constexpr double kHipHeight = 0.95;   // m, the hips joint in the rest pose
@@ -207,7 +208,7 @@ Animation walk_clip(const std::map<std::string, int>& joint_index) {
     std::vector<double> times;
     for (int k = 0; k <= kWalkKeys; ++k) {
         times.push_back(kWalkCycle * k / kWalkKeys);
-        keys.push_back(walk_pose(2 * std::numbers::pi * (k % kWalkKeys) / kWalkKeys));  // the last key is the first: a seamless loop
+        keys.push_back(walk_pose(2 * pi * (k % kWalkKeys) / kWalkKeys));  // the last key is the first: a seamless loop
     }
     for (const auto& [name, ignored] : keys[0].rotations) {
         AnimationSampler sampler;

@@ -15,6 +15,7 @@ namespace {
 
 using procedural::Builder;
 using procedural::rgba;
+using std::numbers::pi;
 
 // A grid of `cells` × `cells` squares, each colour a or b as `dark(column, row)` says.
 TextureImage cells_texture(const std::string& name, std::uint32_t size, std::uint32_t cells, std::uint32_t a, std::uint32_t b,
@@ -130,9 +131,9 @@ SceneData make_sphere_mesh(std::uint32_t triangle_count, double radius) {
     std::vector<std::uint32_t> indices;
     vertices.reserve(std::size_t(rings + 1) * (segments + 1));
     for (std::uint32_t r = 0; r <= rings; ++r) {
-        const double theta = std::numbers::pi * r / rings;
+        const double theta = pi * r / rings;
         for (std::uint32_t s = 0; s <= segments; ++s) {
-            const double phi = 2 * std::numbers::pi * s / segments;
+            const double phi = 2 * pi * s / segments;
             const double bump = radius * (1.0 + 0.03 * std::sin(7 * theta) * std::cos(5 * phi));
             Vertex v{};
             v.position[0] = static_cast<float>(bump * std::sin(theta) * std::cos(phi));

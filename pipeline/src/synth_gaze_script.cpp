@@ -8,6 +8,7 @@
 namespace a4d {
 
 namespace {
+using std::numbers::pi;
 }
 
 SynthGazeScript::SynthGazeScript(GazeHitLookup& lookup, const ObjectScene& scene, const SynthScenario& scenario, std::uint32_t board,
@@ -60,7 +61,7 @@ Eigen::Vector3d SynthGazeScript::perturbed(const Eigen::Vector3d& ray) {
     std::normal_distribution<double> unit(0, 1);
     const Eigen::Vector3d right = Eigen::Vector3d::UnitY().cross(ray).normalized();  // image x
     const Eigen::Vector3d down = ray.cross(right).normalized();
-    const double sigma = noise_.sigma_deg * std::numbers::pi / 180, bias = noise_.bias_deg * std::numbers::pi / 180;
+    const double sigma = noise_.sigma_deg * pi / 180, bias = noise_.bias_deg * pi / 180;
     return (ray + right * (bias + sigma * unit(rng_)) + down * (sigma * unit(rng_))).normalized();
 }
 

@@ -11,6 +11,8 @@ namespace a4d {
 
 namespace {
 
+using std::numbers::pi;
+
 const Eigen::Vector3d kDown(0, -1, 0);
 
 // Still until 1 s, then a quintic fade to full motion over 1.5 s: `ramp` is the share of full
@@ -42,8 +44,8 @@ Pose board_facing(const Eigen::Vector3d& centre, const Eigen::Vector3d& viewer, 
 // The demo room's walk round the table (the end-to-end tests' and `a4d bench process`'s path).
 Pose walk_head(double t) {
     const MotionFade m(t);
-    const double phase = 2 * std::numbers::pi / 24.0 * m.travelled;
-    const Eigen::Vector3d eye(2.0 + 1.2 * std::sin(phase), 1.6 + m.ramp * 0.015 * std::sin(2 * std::numbers::pi * 1.8 * m.moving_for), 3.0 - 2.0 * std::cos(phase));
+    const double phase = 2 * pi / 24.0 * m.travelled;
+    const Eigen::Vector3d eye(2.0 + 1.2 * std::sin(phase), 1.6 + m.ramp * 0.015 * std::sin(2 * pi * 1.8 * m.moving_for), 3.0 - 2.0 * std::cos(phase));
     const double s = m.moving_for;
     const Eigen::Vector3d target =
         Eigen::Vector3d(1.9, 0.9, 3.0) + m.ramp * Eigen::Vector3d(0.5 * std::sin(0.7 * s), 0.2 * std::sin(0.45 * s), 0.6 * std::sin(0.5 * s));
@@ -58,7 +60,7 @@ std::function<Pose(double)> with_shoulder_check(std::function<Pose(double)> head
         Pose pose = head(t);
         const double u = (t - start) / duration;
         if (u <= 0 || u >= 1) return pose;
-        const double s = std::sin(std::numbers::pi * u);
+        const double s = std::sin(pi * u);
         pose.linear() = Eigen::AngleAxisd(amplitude * s * s, Eigen::Vector3d::UnitY()).toRotationMatrix() * pose.linear();
         return pose;
     };
@@ -72,10 +74,10 @@ Pose board_on_stand(double) { return board_facing(kStandCentre, kStandCentre - E
 // the bearing ±34° (10 s); the head keeps the board near the middle of the view.
 Pose static_walk_head(double t) {
     const MotionFade m(t);
-    const double distance = 1.75 + 0.75 * std::cos(2 * std::numbers::pi * m.travelled / 14.0);
-    const double bearing = 0.6 * std::sin(2 * std::numbers::pi * m.travelled / 10.0);
+    const double distance = 1.75 + 0.75 * std::cos(2 * pi * m.travelled / 14.0);
+    const double bearing = 0.6 * std::sin(2 * pi * m.travelled / 10.0);
     const double s = m.moving_for;
-    const Eigen::Vector3d eye = kStandCentre + Eigen::Vector3d(distance * std::sin(bearing), 0.3 + m.ramp * 0.015 * std::sin(2 * std::numbers::pi * 1.8 * s),
+    const Eigen::Vector3d eye = kStandCentre + Eigen::Vector3d(distance * std::sin(bearing), 0.3 + m.ramp * 0.015 * std::sin(2 * pi * 1.8 * s),
                                                                -distance * std::cos(bearing));
     const Eigen::Vector3d aim = kStandCentre + m.ramp * Eigen::Vector3d(0.08 * std::sin(0.9 * s), 0.05 * std::sin(0.6 * s), 0);
     return look_at(eye, aim, kDown);
@@ -103,7 +105,7 @@ Pose board_on_east_wall(double) {
 // The carried board's path in front of a standing wearer: ±0.4 m across (6 s), ±8 cm up and down
 // (4 s), ±10 cm nearer and further (8 s); it turns ±20° and tips ±10° as a hand holds it.
 Eigen::Vector3d carried_centre(double t) {
-    return kStandCentre + Eigen::Vector3d(0.4 * std::sin(2 * std::numbers::pi * t / 6.0), 0.08 * std::sin(2 * std::numbers::pi * t / 4.0), 0.1 * std::sin(2 * std::numbers::pi * t / 8.0));
+    return kStandCentre + Eigen::Vector3d(0.4 * std::sin(2 * pi * t / 6.0), 0.08 * std::sin(2 * pi * t / 4.0), 0.1 * std::sin(2 * pi * t / 8.0));
 }
 
 SynthScenario dynamic_still(double distance) {
@@ -118,13 +120,13 @@ SynthScenario dynamic_still(double distance) {
         const MotionFade m(t);
         const double u = m.moving_for;
         const Eigen::Vector3d eye =
-            stand + m.ramp * Eigen::Vector3d(0.01 * std::sin(2 * std::numbers::pi * 0.23 * u), 0.005 * std::sin(2 * std::numbers::pi * 0.31 * u), 0.01 * std::sin(2 * std::numbers::pi * 0.17 * u));
+            stand + m.ramp * Eigen::Vector3d(0.01 * std::sin(2 * pi * 0.23 * u), 0.005 * std::sin(2 * pi * 0.31 * u), 0.01 * std::sin(2 * pi * 0.17 * u));
         const Eigen::Vector3d aim = kStandCentre + m.ramp * (2.0 / 3.0) * (carried_centre(t) - kStandCentre);
         return look_at(eye, aim, kDown);
     };
     s.board = SynthBoard::carried;
     s.board_pose = [stand](double t) {
-        return board_facing(carried_centre(t), stand, 0.35 * std::sin(2 * std::numbers::pi * t / 5.0), 0.17 * std::sin(2 * std::numbers::pi * t / 7.0));
+        return board_facing(carried_centre(t), stand, 0.35 * std::sin(2 * pi * t / 5.0), 0.17 * std::sin(2 * pi * t / 7.0));
     };
     s.gaze_on_board = true;
     return s;
@@ -161,15 +163,15 @@ SynthScenario synth_scenario(const std::string& name) {
         s.head = [](double t) {
             const MotionFade m(t);
             const double angle = kFollowRate * m.travelled;
-            const Eigen::Vector3d eye = on_loop(angle, 1.6 + m.ramp * 0.015 * std::sin(2 * std::numbers::pi * 1.8 * m.moving_for));
+            const Eigen::Vector3d eye = on_loop(angle, 1.6 + m.ramp * 0.015 * std::sin(2 * pi * 1.8 * m.moving_for));
             return look_at(eye, on_loop(angle + kBoardAhead, 1.3), kDown);
         };
         s.board = SynthBoard::carried;
         s.board_pose = [](double t) {
             const MotionFade m(t);
             const double angle = kFollowRate * m.travelled;
-            const Eigen::Vector3d centre = on_loop(angle + kBoardAhead, 1.3 + 0.05 * std::sin(2 * std::numbers::pi * t / 3.0));
-            return board_facing(centre, on_loop(angle, 1.6), 0.26 * std::sin(2 * std::numbers::pi * t / 5.0), 0.1 * std::sin(2 * std::numbers::pi * t / 7.0));
+            const Eigen::Vector3d centre = on_loop(angle + kBoardAhead, 1.3 + 0.05 * std::sin(2 * pi * t / 3.0));
+            return board_facing(centre, on_loop(angle, 1.6), 0.26 * std::sin(2 * pi * t / 5.0), 0.1 * std::sin(2 * pi * t / 7.0));
         };
         s.gaze_on_board = true;
     } else if (name == "walk" || name == "demo") {
@@ -182,7 +184,7 @@ SynthScenario synth_scenario(const std::string& name) {
     } else if (name == "tracking-loss") {
         // Once the walk is at full speed (2.5 s): a second of dark, a second of walking, and the
         // turn — 100° out and back in a second: 200°/s on average, 314°/s at the peak.
-        s.head = with_shoulder_check(walk_head, 4.5, 1.0, 100.0 * std::numbers::pi / 180.0);
+        s.head = with_shoulder_check(walk_head, 4.5, 1.0, 100.0 * pi / 180.0);
         s.dark = {{2.5, 3.5}};
         s.fast_turns = {{4.5, 5.5}};
     } else {

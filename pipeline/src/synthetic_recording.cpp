@@ -39,6 +39,8 @@ namespace a4d {
 
 namespace {
 
+using std::numbers::pi;
+
 const Eigen::Vector3d kGravity(0, -9.81, 0);  // the demo room is y-up
 constexpr double kPoseRate = 100.0;            // Hz of the objects' pose streams
 
@@ -246,7 +248,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
         }
         // The auto-exposure hunting: ±15% over 7 s, around a level that keeps the demo room's
         // white ceiling just short of clipping.
-        const double exposure = 0.85 * (1.0 + 0.15 * std::sin(2 * std::numbers::pi * t / 7.0));
+        const double exposure = 0.85 * (1.0 + 0.15 * std::sin(2 * pi * t / 7.0));
         video.write(lens.camera_image(light, exposure, rng));
         ++summary.frames;
         if (!o.quiet && i % 25 == 0) std::printf("synth: frame %llu/%llu\n", static_cast<unsigned long long>(i), static_cast<unsigned long long>(frames));

@@ -3,6 +3,7 @@
 // to the engine (procedural_scenes.cpp, procedural_figure.cpp).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -12,8 +13,20 @@
 
 namespace a4d::procedural {
 
-// Opaque RGBA8 as Vertex::color packs it (R in the low byte).
+// Opaque RGBA8 as Vertex::color packs it (R in the low byte): code values, as a texture holds them.
 inline std::uint32_t rgba(std::uint8_t r, std::uint8_t g, std::uint8_t b) { return r | (g << 8) | (b << 16) | (0xFFu << 24); }
+
+// A vertex colour picked as sRGB code values (what an image shows), stored as glTF's COLOR_0 is:
+// linear in light. The render then shows the colour as picked, give or take the 8-bit linear
+// steps in the shadows.
+inline std::uint32_t vertex_colour(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    const auto linear = [](std::uint8_t code) {
+        const double e = code / 255.0;
+        const double l = e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+        return static_cast<std::uint8_t>(std::lround(255 * l));
+    };
+    return rgba(linear(r), linear(g), linear(b));
+}
 
 struct Builder {
     SceneData scene;

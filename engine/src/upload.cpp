@@ -38,13 +38,13 @@ Image create_texture_rgba8(CommandRunner& runner, const std::uint8_t* rgba, std:
     Context& context = runner.context();
     if (width == 0 || height == 0) throw Error("create_texture_rgba8: empty image");
     VkFormatProperties format_props{};
-    context.vk().vkGetPhysicalDeviceFormatProperties(context.physical_device(), VK_FORMAT_R8G8B8A8_UNORM, &format_props);
+    context.vk().vkGetPhysicalDeviceFormatProperties(context.physical_device(), kBaseColourTextureFormat, &format_props);
     const bool can_blit = (format_props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) &&
                           (format_props.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_SRC_BIT) &&
                           (format_props.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_DST_BIT);
     const std::uint32_t mips = generate_mips && can_blit ? full_mip_chain(width, height) : 1;
 
-    Image image(context, {width, height, VK_FORMAT_R8G8B8A8_UNORM,
+    Image image(context, {width, height, kBaseColourTextureFormat,
                           VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                           mips});
     Buffer staging = staging_copy(context, rgba, std::size_t(width) * height * 4);

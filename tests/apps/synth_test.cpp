@@ -236,7 +236,7 @@ TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
     ASSERT_NE(board, nullptr) << e.dump(2);
     EXPECT_GT((*board)["ours"]["samples"].get<int>(), 300);
     EXPECT_LT((*board)["unmapped"].get<double>(), 0.05 * (*board)["fixation_samples"].get<double>());
-    EXPECT_LT((*board)["ratio_to_floor"].get<double>(), 1.3);
+    EXPECT_LT((*board)["ratio_to_floor"].get<double>(), 1.1);  // measured 1.024
     EXPECT_GT(e["hit_accuracy"].get<double>(), 0.97);
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.01);
     // The board's trajectory, how each pose was known, and every tag seen.
@@ -260,19 +260,17 @@ TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
     const nlohmann::json& scored = e["objects"][0];
     EXPECT_EQ(scored["object"], "board");
     EXPECT_EQ(scored["poses"].get<std::size_t>(), track.size());
-    // Measured (4 s at 640 × 360: tags of 19 px, the board 1.5 m away), on the camera-like
-    // H.264 video: translation RMSE 15.3 mm, max 26.7 mm; rotation mean 0.73°, max 1.96°; depth
-    // along the ray −0.95 % (too near; |·| 0.97 %). On the earlier linear-valued video: 5.0 mm,
-    // 11 mm, +0.08 %. Not yet the 0.3 % the corners reach on images formed in linear light
-    // (tag_blur_bias_test): the engine filters the board's texture in encoded values, so the
-    // synth's own tag edges may not be where a linear-light scene's are — to be measured.
-    EXPECT_LT(scored["translation_rmse_m"].get<double>(), 0.02);
-    EXPECT_LT(scored["translation_max_m"].get<double>(), 0.035);
+    // Measured (4 s at 640 × 360: tags of 19 px, the board 1.5 m away, the camera-like H.264
+    // video): translation RMSE 5.7 mm, max 31.5 mm; rotation mean 0.59°, max 2.34°; depth along
+    // the ray −0.01 % (|·| 0.20 %, worst pose 1.92 %). With the board's texture filtered in code
+    // values rather than in light, the tags looked 1 % too near (RMSE 15.3 mm, depth −0.95 %).
+    EXPECT_LT(scored["translation_rmse_m"].get<double>(), 0.01);
+    EXPECT_LT(scored["translation_max_m"].get<double>(), 0.045);
     EXPECT_LT(scored["rotation_mean_deg"].get<double>(), 1.0);
     EXPECT_LT(scored["rotation_max_deg"].get<double>(), 5.0) << "no pose flipped to the square's mirror solution";
     EXPECT_GT(scored["depth_poses"].get<int>(), 90);
-    EXPECT_LT(std::abs(scored["depth_error_mean_percent"].get<double>()), 1.3);
-    EXPECT_LT(scored["depth_error_mean_abs_percent"].get<double>(), 1.3);
+    EXPECT_LT(std::abs(scored["depth_error_mean_percent"].get<double>()), 0.15);
+    EXPECT_LT(scored["depth_error_mean_abs_percent"].get<double>(), 0.3);
 }
 
 }  // namespace

@@ -66,29 +66,32 @@ protected:
 };
 
 TEST_F(FeatureLocalization, LocalizesFrom5cmAnd3Degrees) {
-    // Measured: mean 8.2 mm, worst 13.5 mm / 0.22° (NidTracker: within 5 mm / 0.2°). ORB's
-    // corners sit on whole pixels of their pyramid level (1 px = 12 mm at 3 m here).
+    // Measured: mean 15.2 mm, worst 25.9 mm / 0.34° (NidTracker: within 5 mm / 0.2°). ORB's
+    // corners sit on whole pixels of their pyramid level (1 px = 12 mm at 3 m here). Textures
+    // minified in light (as a camera sees them) keep less of their fine dark detail than they did
+    // minified in code values (8.2 and 13.5 mm then): fewer corners at 320 px.
     const Errors errors = localize(false, 0.05, 3.0);
     EXPECT_EQ(errors.lost, 0);
-    EXPECT_LT(errors.worst_mm, 25.0);
-    EXPECT_LT(errors.worst_deg, 0.4);
+    EXPECT_LT(errors.worst_mm, 35.0);
+    EXPECT_LT(errors.worst_deg, 0.5);
 }
 
 TEST_F(FeatureLocalization, LocalizesAReLitLiveFrame) {
-    // Measured: mean 11.1 mm, worst 13.5 mm / 0.20° (NidTracker: within 10 mm / 0.5°).
+    // Measured: mean 16.8 mm, worst 27.5 mm / 0.46° (NidTracker: within 10 mm / 0.5°).
     const Errors errors = localize(true, 0.05, 3.0);
     EXPECT_EQ(errors.lost, 0);
-    EXPECT_LT(errors.worst_mm, 25.0);
-    EXPECT_LT(errors.worst_deg, 0.4);
+    EXPECT_LT(errors.worst_mm, 35.0);
+    EXPECT_LT(errors.worst_deg, 0.6);
 }
 
 // Further off, the key frame rendered at the guess shares fewer corners with the live frame:
-// one of the six is lost (reported so, not as a wrong pose), the others within 6.5 cm / 1.5°
-// (measured: mean 34.5 mm, worst 59.6 mm / 1.25°; the bounds leave a tenth for other drivers).
+// one of the six may be lost (reported so, not as a wrong pose), the others within 8.5 cm / 1.5°
+// (measured: none lost, mean 42.6 mm, worst 73.7 mm / 0.88°; the bounds leave a tenth for other
+// drivers).
 TEST_F(FeatureLocalization, LocalizesMostFrom20cmAnd8Degrees) {
     const Errors errors = localize(true, 0.20, 8.0);
     EXPECT_LE(errors.lost, 1);
-    EXPECT_LT(errors.worst_mm, 65.0);
+    EXPECT_LT(errors.worst_mm, 85.0);
     EXPECT_LT(errors.worst_deg, 1.5);
 }
 

@@ -229,7 +229,7 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
         tags += std::string(tags.empty() ? "" : ", ") + "{\"id\": " + std::to_string(id) + ", \"object_from_tag\": [" +
                 std::to_string(t.x()) + ", " + std::to_string(t.y()) + ", " + std::to_string(t.z()) + ", 0, 0, 0, 1]}";
     }
-    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "transfer": "linear", "tag_size": )" +
+    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "tag_size": )" +
                                              std::to_string(board.layout.tag_size) + ", \"tags\": [" + tags + "]}}]}");
     const auto specs = read_objects_file(folder + "/objects.json");
     const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));  // a speck of map far away

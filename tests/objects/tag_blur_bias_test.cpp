@@ -56,12 +56,14 @@ double srgb_encode(double linear) {
     return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
 }
 
+double srgb_decode(double code) { return code <= 0.04045 ? code / 12.92 : std::pow((code + 0.055) / 1.055, 2.4); }
+
 // The 8-bit image a camera would record of `fine` (rendered kSupersampling times finer).
 cv::Mat camera_image(const IdPatch& fine, const Exposure& e, std::mt19937& rng) {
     cv::Mat light(static_cast<int>(fine.rect.height), static_cast<int>(fine.rect.width), CV_32F);
     for (std::size_t i = 0; i < fine.colour.size(); ++i) {
         const std::uint32_t rgba = fine.colour[i];
-        const double reflectance = (rgba & 0xFF) / 255.0;
+        const double reflectance = srgb_decode((rgba & 0xFF) / 255.0);  // the render holds code values
         light.at<float>(static_cast<int>(i)) =
             static_cast<float>((rgba >> 24) == 0 ? e.wall : e.ink + (e.paper - e.ink) * reflectance);
     }

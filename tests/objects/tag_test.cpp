@@ -146,10 +146,9 @@ TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
     DrawInstance instance;
     instance.model = renderer_->add_model(board.model);
     const CalibratedCamera camera{{900, 900, 639.5, 359.5, 0, 1280, 720}, {}};
-    // The engine writes the texture's values as they are: an image linear in light.
-    TagDetectorOptions linear_image;
-    linear_image.transfer = TransferCurve::linear;
-    const TagDetector detector(linear_image);
+    // The engine filters in light and stores sRGB code values, as a camera's video does: the
+    // detector's default curve.
+    const TagDetector detector;
     double worst_mm = 0, worst_deg = 0, worst_corner = 0;
     for (int pose_index = 0; pose_index < 4; ++pose_index) {
         // 1.5 m ahead, turned by up to 35°, off the optical axis.

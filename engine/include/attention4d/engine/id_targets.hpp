@@ -4,7 +4,8 @@
 //   primitive R32_UINT   triangle index within the model
 //   category  R8_UINT    map / object / human / ..., 0 = nothing
 //   depth     D32_SFLOAT reversed infinite depth near / z, 0 = nothing
-//   colour    R8G8B8A8_UNORM albedo (optional: key frames need it, gaze lookups do not)
+//   colour    R8G8B8A8_SRGB albedo, shaded in linear light and stored sRGB-encoded as a camera's
+//             video is (optional: key frames need it, gaze lookups do not)
 // Between engine operations every target is in VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL (ready to be
 // copied); an operation that samples one moves it to a read-only layout and back.
 #pragma once
@@ -22,7 +23,7 @@ public:
     static constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
     static constexpr VkFormat kCategoryFormat = VK_FORMAT_R8_UINT;
     static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-    static constexpr VkFormat kColourFormat = VK_FORMAT_R8G8B8A8_UNORM;
+    static constexpr VkFormat kColourFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
     IdTargets(Context& context, std::uint32_t width, std::uint32_t height, bool with_colour);
 

@@ -3,11 +3,13 @@
 #include <chrono>
 #include <memory>
 
+#include "attention4d/engine/context.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/nid_gpu.hpp"
+#include "attention4d/localization/nid_native.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 
 namespace a4d::bench {
@@ -17,6 +19,9 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
     DrawInstance room;
     room.model = renderer.add_model(std::make_shared<SceneData>(make_demo_room()));
     std::vector<BenchRecord> records;
+    // The Vulkan kernel the device would run: the chunk kernel on a CPU driver, atomics on a GPU.
+    const NidKernel shader_kernel =
+        context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? NidKernel::private_chunks : NidKernel::shared_atomics;
     const std::vector<std::pair<std::uint32_t, std::uint32_t>> sizes =
         options.quick ? std::vector<std::pair<std::uint32_t, std::uint32_t>>{{160, 120}}
                       : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{160, 120}, {320, 240}, {640, 480}};
@@ -31,10 +36,10 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         const GreyImage live = render_grey(renderer, live_view, {room});
         const Eigen::Isometry3d live_from_key = live_view.world_from_camera.inverse() * view.world_from_camera;
 
-        NidGpu gpu(context, 16, default_nid_kernel(context));
+        NidGpu gpu(context, 16, shader_kernel);
         gpu.set_key_frame(key.points);
         gpu.set_live_image(live);
-        std::vector<double> gpu_ms, wall_ms, cpu_ms;
+        std::vector<double> gpu_ms, wall_ms, cpu_ms, native_ms;
         for (int i = 0; i < options.warmup + options.iterations; ++i) {
             NidGpuTiming timing;
             const auto start = std::chrono::steady_clock::now();
@@ -43,23 +48,30 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
             const auto cpu_start = std::chrono::steady_clock::now();
             const NidValue reference = nid_from_histograms(nid_histograms_cpu(key.points, live, view.intrinsics, live_from_key, 16, 2));
             const double cpu = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
+            const auto native_start = std::chrono::steady_clock::now();
+            const NidValue native = nid_from_histograms(nid_histograms_native(key.points, live, view.intrinsics, live_from_key, 16, 2));
+            const double native_wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - native_start).count();
             if (std::abs(value.nid - reference.nid) > 1e-4) throw std::runtime_error("nid benchmark: GPU and CPU disagree");
+            if (std::abs(native.nid - reference.nid) > 1e-4) throw std::runtime_error("nid benchmark: the native kernel and the reference disagree");
             if (i < options.warmup) continue;
             if (timing.gpu_ms >= 0) gpu_ms.push_back(timing.gpu_ms);
             wall_ms.push_back(wall);
             cpu_ms.push_back(cpu);
+            native_ms.push_back(native_wall);
         }
         const std::string name = std::to_string(w) + "x" + std::to_string(h);
         if (!gpu_ms.empty()) records.push_back({"nid", name, "gpu_ms", median(gpu_ms), "ms"});
         records.push_back({"nid", name, "wall_ms", median(wall_ms), "ms"});
         records.push_back({"nid", name, "cpu_ref_ms", median(cpu_ms), "ms"});
         records.push_back({"nid", name, "ratio_gpu_to_cpu", median(wall_ms) / median(cpu_ms), "x"});
+        records.push_back({"nid", name, "native_cpu_ms", median(native_ms), "ms"});
+        records.push_back({"nid", name, "ratio_to_native", median(wall_ms) / median(native_ms), "x"});
         records.push_back({"nid", name, "key_pixels", double(key.points.points.size()), "pixels"});
         if (w != 320) continue;
 
         // Tracking at 320×240: a walk of frames 1 cm and 0.5° apart, each tracked from the
-        // previous result (the constant-pose guess a tracker without an IMU would use).
-        NidTracker tracker(context, renderer, {room}, view.intrinsics);
+        // previous result (the constant-pose guess a tracker without an IMU would use), with the
+        // device's default kernel (track_fps) and with its shader (track_fps_shader).
         const int frames = options.quick ? 3 : 12;
         std::vector<GreyImage> live_frames;
         std::vector<Pose> truths;
@@ -70,19 +82,28 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
             truths.push_back(v.world_from_camera);
             live_frames.push_back(render_grey(renderer, v, {room}));
         }
-        Pose guess = truths.front();
-        int evaluations = 0;
-        const auto start = std::chrono::steady_clock::now();
-        for (int i = 0; i < frames; ++i) {
-            const TrackingResult r = tracker.track(live_frames[static_cast<std::size_t>(i)], i / 25.0, guess);
-            evaluations += r.evaluations;
-            guess = r.world_from_camera;
+        const NidKernel default_kernel = default_nid_kernel(context);
+        std::vector<NidKernel> kernels = {default_kernel};
+        if (shader_kernel != default_kernel) kernels.push_back(shader_kernel);
+        for (const NidKernel kernel : kernels) {
+            NidTrackerConfig config;
+            config.kernel = kernel;
+            NidTracker tracker(context, renderer, {room}, view.intrinsics, config);
+            Pose guess = truths.front();
+            int evaluations = 0;
+            const auto start = std::chrono::steady_clock::now();
+            for (int i = 0; i < frames; ++i) {
+                const TrackingResult r = tracker.track(live_frames[static_cast<std::size_t>(i)], i / 25.0, guess);
+                evaluations += r.evaluations;
+                guess = r.world_from_camera;
+            }
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double drift = (guess.translation() - truths.back().translation()).norm();
+            if (drift > 0.02) throw std::runtime_error("nid benchmark: tracking drifted " + std::to_string(drift) + " m (" + nid_kernel_name(kernel) + ")");
+            const bool shader = kernel != default_kernel;
+            records.push_back({"nid", name, shader ? "evals_per_frame_shader" : "evals_per_frame", double(evaluations) / frames, "evaluations"});
+            records.push_back({"nid", name, shader ? "track_fps_shader" : "track_fps", frames / seconds, "frames/s"});
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double drift = (guess.translation() - truths.back().translation()).norm();
-        if (drift > 0.02) throw std::runtime_error("nid benchmark: tracking drifted " + std::to_string(drift) + " m");
-        records.push_back({"nid", name, "evals_per_frame", double(evaluations) / frames, "evaluations"});
-        records.push_back({"nid", name, "track_fps", frames / seconds, "frames/s"});
     }
     return records;
 }

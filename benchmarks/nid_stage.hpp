@@ -4,9 +4,15 @@
 //   wall_ms           push, dispatch, wait, read back the histograms, NID and gradient on the CPU
 //   cpu_ref_ms        baseline: the double-precision CPU reference, 2 threads, same data
 //   ratio_gpu_to_cpu  wall_ms / cpu_ref_ms (below 1: the GPU path is faster)
+//   native_cpu_ms     baseline: the single-precision CPU kernel (nid_native.hpp), 2 threads —
+//                     the fastest CPU code for the same histograms, what a CPU driver competes with
+//   ratio_to_native   wall_ms / native_cpu_ms (on lavapipe, how far the shader is from the CPU's best)
 // and at 320×240, tracking a walk of frames 1 cm / 0.5° apart from the previous pose:
 //   evals_per_frame   NID + gradient evaluations per tracked frame (both pyramid levels)
-//   track_fps         tracked frames per second (key-frame renders, pyramid, BFGS included)
+//   track_fps         tracked frames per second (key-frame renders, pyramid, BFGS included), with
+//                     the device's default kernel (nid_evaluator.hpp: native-cpu on a CPU device)
+//   evals_per_frame_shader, track_fps_shader   the same with the Vulkan kernel, where that is not
+//                     the default
 #pragma once
 
 #include <vector>

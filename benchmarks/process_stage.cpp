@@ -9,6 +9,8 @@
 
 #include "attention4d/core/camera.hpp"
 #include "attention4d/core/json_file.hpp"
+#include "attention4d/engine/context.hpp"
+#include "attention4d/localization/nid_evaluator.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/pipeline/process.hpp"
 #include "attention4d/pipeline/synthetic_recording.hpp"
@@ -46,17 +48,27 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
                              std::to_string(static_cast<int>(synth.duration_s)) + "s";
 
     std::vector<BenchRecord> records;
-    for (const std::uint32_t width : options.quick ? std::vector<std::uint32_t>{320} : std::vector<std::uint32_t>{320, 640}) {
+    // Each tracking width with the device's own NID kernel; at 320 also with its Vulkan shader
+    // where that is not the default (on a CPU device: the native kernel's gain, in the same run).
+    struct Case {
+        std::uint32_t width;
+        std::string nid_kernel;
+    };
+    std::vector<Case> cases = {{320, "auto"}};
+    if (default_nid_kernel(*Context::create()) == NidKernel::native_cpu) cases.push_back({320, "private-chunks"});
+    if (!options.quick) cases.push_back({640, "auto"});
+    for (const auto& [width, nid_kernel] : cases) {
         ProcessOptions process;
         process.recording = synth.out;
         process.map = "demo";
         process.initial_pose = parse_pose(made.initial_pose);
-        process.out = (folder / ("out_" + std::to_string(width))).string();
+        process.out = (folder / ("out_" + std::to_string(width) + "_" + nid_kernel)).string();
         process.tracking_width = width;
+        process.nid_kernel = nid_kernel;
         process.quiet = true;
         run_process(process);
         const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
-        const std::string c = name + "_track" + std::to_string(width);
+        const std::string c = name + "_track" + std::to_string(width) + (nid_kernel == "auto" ? "" : "_" + nid_kernel);
         const double frames = summary["frames"].get<double>();
         records.push_back({"process", c, "real_time_factor", summary["real_time_factor"].get<double>(), "x"});
         records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});

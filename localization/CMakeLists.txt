@@ -9,7 +9,9 @@ a4d_module(localization
     src/key_frame.cpp
     src/live_frame.cpp
     src/nid.cpp
+    src/nid_evaluator.cpp
     src/nid_gpu.cpp
+    src/nid_native.cpp
     src/nid_tracker.cpp
     src/still_interval.cpp
     src/visual_measurement.cpp

@@ -40,10 +40,6 @@ void check_bins(int bins) {
 static_assert(sizeof(gpu::NidPush) == 80);
 static_assert(sizeof(gpu::NidChunk) == 16);
 
-NidKernel default_nid_kernel(const Context& context) {
-    return context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? NidKernel::private_chunks : NidKernel::shared_atomics;
-}
-
 NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workgroup_size, std::uint32_t chunk_points)
     : context_(context),
       bins_(bins),
@@ -56,6 +52,8 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
       histograms_(context, (7 * std::size_t(bins) * bins + 1) * sizeof(float),
                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUsage::readback) {
     check_bins(bins);
+    if (kernel != NidKernel::shared_atomics && kernel != NidKernel::private_chunks)
+        throw Error("NidGpu runs the Vulkan kernels only; " + nid_kernel_name(kernel) + " is not one of them");
     const std::vector<SpecializationConstant> constants = {{0, workgroup_size_}, {1, static_cast<std::uint32_t>(bins)}};
     const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     if (kernel == NidKernel::shared_atomics) {

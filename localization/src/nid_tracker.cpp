@@ -8,13 +8,14 @@
 #include <ceres/gradient_problem_solver.h>
 
 #include "attention4d/engine/offscreen_renderer.hpp"
+#include "attention4d/localization/nid_native.hpp"
 #include "attention4d/localization/so3.hpp"
 
 namespace a4d {
 
 struct NidTracker::Level {
     PinholeIntrinsics intrinsics;
-    std::unique_ptr<NidGpu> nid;
+    std::unique_ptr<NidEvaluator> nid;
 };
 
 namespace {
@@ -40,12 +41,12 @@ void to_increment(const double* y, double* xi) {
 // NID of the live frame against the key frame as a function of the scaled increment.
 class NidCost final : public ceres::FirstOrderFunction {
 public:
-    NidCost(NidGpu& nid, const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, int& evaluations)
+    NidCost(NidEvaluator& nid, const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, int& evaluations)
         : nid_(nid), intrinsics_(intrinsics), start_(live_from_key), evaluations_(evaluations) {}
     bool Evaluate(const double* y, double* cost, double* gradient) const override {
         double xi[6];
         to_increment(y, xi);
-        const NidValue value = nid_from_histograms(nid_.evaluate(intrinsics_, exp_left(xi, start_)));
+        const NidValue value = nid_from_histograms(nid_.histograms(intrinsics_, exp_left(xi, start_)));
         ++evaluations_;
         if (value.count < 100) return false;  // out of view: Ceres backs off the step
         *cost = value.nid;
@@ -59,7 +60,7 @@ public:
     int NumParameters() const override { return 6; }
 
 private:
-    NidGpu& nid_;
+    NidEvaluator& nid_;
     PinholeIntrinsics intrinsics_;
     Eigen::Isometry3d start_;
     int& evaluations_;
@@ -98,7 +99,7 @@ NidTracker::NidTracker(Context& context, OffscreenRenderer& renderer, DrawList m
     for (int level = 0; level < std::max(1, config.pyramid_levels); ++level) {
         auto l = std::make_unique<Level>();
         l->intrinsics = k;
-        l->nid = std::make_unique<NidGpu>(context, config.bins, default_nid_kernel(context));
+        l->nid = make_nid_evaluator(context, config.bins, config.kernel.value_or(default_nid_kernel(context)));
         levels_.push_back(std::move(l));
         k = half_size(k);
     }
@@ -121,8 +122,8 @@ void NidTracker::render_key_frame_at(const Pose& pose) {
         if (&level == &levels_.front()) {
             // What a perfect match scores: the key frame against its own (prepared) image.
             const GreyImage self = config_.equalize ? equalized(key.intensity) : key.intensity;
-            key_frame_self_nid_ = nid_from_histograms(nid_histograms_cpu(key.points, self, view.intrinsics,
-                                                                         Eigen::Isometry3d::Identity(), config_.bins)).nid;
+            key_frame_self_nid_ = nid_from_histograms(nid_histograms_native(key.points, self, view.intrinsics,
+                                                                            Eigen::Isometry3d::Identity(), config_.bins)).nid;
         }
     }
     key_pose_ = pose;
@@ -265,7 +266,7 @@ TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, con
             if (Eigen::Map<const Eigen::Matrix<double, 6, 1>>(xi).norm() < config_.converged_step) break;
         }
         if (level == finest) {
-            final_value = nid_from_histograms(l.nid->evaluate(l.intrinsics, live_from_key));
+            final_value = nid_from_histograms(l.nid->histograms(l.intrinsics, live_from_key));
             ++result.evaluations;
         }
         // A level's evaluation costs its share of the full-resolution pixels.

@@ -64,6 +64,12 @@ void add_process_options(CLI::App& command, ProcessArguments& a) {
                     "nid: direct NID tracking, gaze through the ID pass; features: the paper's baseline (ORB + PnP, Embree gaze rays)")
         ->check(CLI::IsMember({"nid", "features"}))
         ->capture_default_str();
+    command
+        .add_option("--nid-kernel", o->nid_kernel,
+                    "where nid computes NID: auto (native-cpu on a CPU device such as lavapipe, shared-atomics on a GPU), native-cpu, "
+                    "shared-atomics or private-chunks (the Vulkan kernels)")
+        ->check(CLI::IsMember({"auto", "native-cpu", "shared-atomics", "private-chunks"}))
+        ->capture_default_str();
     command.add_option("--max-pose-gap", o->max_pose_gap_s, "gaze between tracked frames further apart than this many seconds gets no tracked pose")
         ->capture_default_str();
     command

@@ -52,6 +52,7 @@ Relocalization relocalize(Context& context, OffscreenRenderer& renderer, const D
         // search: the scatter is the search.
         NidTrackerConfig config;
         config.recover = false;
+        config.kernel = nid_kernel_named(o.nid_kernel);
         NidTracker tracker(context, renderer, map, intrinsics, config);
         const TrackingResult result = tracker.track(frame, time, guess);
         best_nid_seen = std::min(best_nid_seen, result.quality.final_nid);

@@ -37,8 +37,12 @@ namespace {
 // The localizer `--localizer` names: the paper's C* (NID tracking) or the baseline it compares
 // against (ORB features and PnP).
 std::unique_ptr<FrameLocalizer> make_localizer(const std::string& name, Context& context, OffscreenRenderer& renderer, const DrawList& map,
-                                               const PinholeIntrinsics& intrinsics) {
-    if (name == "nid") return std::make_unique<NidTracker>(context, renderer, map, intrinsics);
+                                               const PinholeIntrinsics& intrinsics, std::optional<NidKernel> nid_kernel) {
+    if (name == "nid") {
+        NidTrackerConfig config;
+        config.kernel = nid_kernel;
+        return std::make_unique<NidTracker>(context, renderer, map, intrinsics, config);
+    }
     if (name == "features") return std::make_unique<FeatureLocalizer>(context, renderer, map, intrinsics);
     throw Error("--localizer must be nid or features, got '" + name + "'");
 }
@@ -99,7 +103,9 @@ FrameTracker::FrameTracker(const Recording& recording, RunScene& scene, const Pr
         o.tracking_width > 0 ? o.tracking_width : o.localizer == "features" ? std::min(960u, camera.intrinsics.width) : 320u;
     out_.tracking = tracking_intrinsics(camera, tracking_width);
     undistorter_ = std::make_unique<LiveFrameUndistorter>(camera, out_.tracking);
-    tracker_ = make_localizer(o.localizer, scene.context(), scene.renderer(), map_, out_.tracking);
+    const NidKernel nid_kernel = nid_kernel_named(o.nid_kernel).value_or(default_nid_kernel(scene.context()));
+    tracker_ = make_localizer(o.localizer, scene.context(), scene.renderer(), map_, out_.tracking, nid_kernel);
+    if (o.localizer == "nid") out_.nid_kernel = nid_kernel_name(nid_kernel);
     if (!video_.open(recording.files().video, cv::CAP_FFMPEG)) throw Error(recording.files().video + ": cannot open the scene video (FFmpeg)");
     listed_times_ = listed_frame_times(recording, &run.notes);
     frame_total_ = !listed_times_.empty() ? listed_times_.size() : static_cast<std::uint64_t>(std::max(0.0, video_.get(cv::CAP_PROP_FRAME_COUNT)));

@@ -147,6 +147,7 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["format"] = to_string(recording.format());
     out["localizer"] = o.localizer;
     out["tracking_width"] = frames.tracking.width;
+    if (!frames.nid_kernel.empty()) out["nid_kernel"] = frames.nid_kernel;
     out["frames"] = summary.frames;
     out["tracked_frames"] = summary.tracked_frames;
     out["blank_frames"] = summary.blank_frames;

@@ -1,17 +1,21 @@
-// NID and its analytic gradient: the CPU reference against finite differences, the GPU kernel
-// against the CPU reference, and the properties that make NID the right cost for a map that
-// never looks like the camera image: minimal at the true pose, blind to monotone intensity maps.
+// NID and its analytic gradient: the CPU reference against finite differences, the GPU kernels
+// and the single-precision CPU kernel against the CPU reference, and the properties that make
+// NID the right cost for a map that never looks like the camera image: minimal at the true pose,
+// blind to monotone intensity maps.
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "attention4d/core/error.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/core/imu_sample.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/nid_gpu.hpp"
+#include "attention4d/localization/nid_native.hpp"
 #include "attention4d/localization/so3.hpp"
 #include "test_support.hpp"
 
@@ -73,6 +77,35 @@ TEST_F(Nid, AnalyticGradientMatchesFiniteDifferences) {
     }
 }
 
+// `h` against the double-precision reference `c`, to what float accumulation can resolve.
+void expect_same_histograms(const char* name, int bins, const NidHistograms& h, const NidHistograms& c) {
+    EXPECT_EQ(h.count, c.count) << name << ", " << bins << " bins";
+    // Errors relative to each histogram's total mass (L1): the derivative histograms sum
+    // contributions of both signs, so single bins can be small differences of large sums
+    // that float accumulation cannot resolve better than ~1e-7 of the mass.
+    auto relative_error = [&](std::size_t offset, std::size_t size) {
+        double mass = 0, error = 0;
+        for (std::size_t i = offset; i < offset + size; ++i) mass += std::abs(c.derivative[i]);
+        for (std::size_t i = offset; i < offset + size; ++i) error = std::max(error, std::abs(h.derivative[i] - c.derivative[i]));
+        return error / mass;
+    };
+    double joint_mass = 0, joint_error = 0, derivative_error = 0;
+    for (std::size_t i = 0; i < c.joint.size(); ++i) {
+        joint_mass += c.joint[i];
+        joint_error = std::max(joint_error, std::abs(h.joint[i] - c.joint[i]));
+    }
+    const std::size_t b2 = std::size_t(bins) * bins;
+    for (int k = 0; k < 6; ++k) derivative_error = std::max(derivative_error, relative_error(k * b2, b2));
+    const NidValue hv = nid_from_histograms(h), cv = nid_from_histograms(c);
+    std::printf("%s, %d bins: histogram error %.2e, derivative histogram error %.2e (of their mass), NID %.8f vs %.8f, "
+                "gradient error %.2e\n",
+                name, bins, joint_error / joint_mass, derivative_error, hv.nid, cv.nid, (hv.gradient - cv.gradient).norm() / cv.gradient.norm());
+    EXPECT_LT(joint_error, 1e-4 * joint_mass) << name << ", " << bins << " bins";
+    EXPECT_LT(derivative_error, 1e-4) << name << ", " << bins << " bins";
+    EXPECT_NEAR(hv.nid, cv.nid, 1e-4 * cv.nid) << name << ", " << bins << " bins";
+    EXPECT_LT((hv.gradient - cv.gradient).norm(), 1e-4 * cv.gradient.norm()) << name << ", " << bins << " bins";
+}
+
 TEST_F(Nid, GpuHistogramsEqualTheCpuReference) {
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
     truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
@@ -84,35 +117,37 @@ TEST_F(Nid, GpuHistogramsEqualTheCpuReference) {
         gpu.set_key_frame(key_.points);
         gpu.set_live_image(live);
         const Eigen::Isometry3d at = exp_left((Vector6d() << 0.01, 0, 0.005, 0, 0.004, 0).finished(), truth);
-        const NidHistograms g = gpu.evaluate(key_.intrinsics, at);
-        const NidHistograms c = nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins);
-        EXPECT_EQ(g.count, c.count) << bins << " bins";
-        // Errors relative to each histogram's total mass (L1): the derivative histograms sum
-        // contributions of both signs, so single bins can be small differences of large sums
-        // that float accumulation cannot resolve better than ~1e-7 of the mass.
-        auto relative_error = [&](std::size_t offset, std::size_t size) {
-            double mass = 0, error = 0;
-            for (std::size_t i = offset; i < offset + size; ++i) mass += std::abs(c.derivative[i]);
-            for (std::size_t i = offset; i < offset + size; ++i) error = std::max(error, std::abs(g.derivative[i] - c.derivative[i]));
-            return error / mass;
-        };
-        double joint_mass = 0, joint_error = 0, derivative_error = 0;
-        for (std::size_t i = 0; i < c.joint.size(); ++i) {
-            joint_mass += c.joint[i];
-            joint_error = std::max(joint_error, std::abs(g.joint[i] - c.joint[i]));
-        }
-        const std::size_t b2 = std::size_t(bins) * bins;
-        for (int k = 0; k < 6; ++k) derivative_error = std::max(derivative_error, relative_error(k * b2, b2));
-        const NidValue gv = nid_from_histograms(g), cv = nid_from_histograms(c);
-        std::printf("%s, %d bins: histogram error %.2e, derivative histogram error %.2e (of their mass), NID %.8f vs %.8f, "
-                    "gradient error %.2e\n",
-                    kernel == NidKernel::shared_atomics ? "shared atomics" : "private chunks", bins, joint_error / joint_mass, derivative_error, gv.nid, cv.nid,
-                    (gv.gradient - cv.gradient).norm() / cv.gradient.norm());
-        EXPECT_LT(joint_error, 1e-4 * joint_mass);
-        EXPECT_LT(derivative_error, 1e-4);
-        EXPECT_NEAR(gv.nid, cv.nid, 1e-4 * cv.nid);
-        EXPECT_LT((gv.gradient - cv.gradient).norm(), 1e-4 * cv.gradient.norm());
+        expect_same_histograms(kernel == NidKernel::shared_atomics ? "shared atomics" : "private chunks", bins,
+                               gpu.evaluate(key_.intrinsics, at), nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins));
     }
+}
+
+// The single-precision CPU kernel (the benchmark's baseline) computes the same histograms, with
+// one thread or several (each its own accumulators).
+TEST_F(Nid, NativeHistogramsEqualTheCpuReference) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
+    truth.linear() = so3::exp(Eigen::Vector3d(-0.02, 0.02, 0.01)).toRotationMatrix();
+    const GreyImage live = live_at(truth);
+    const Eigen::Isometry3d at = exp_left((Vector6d() << 0.01, 0, 0.005, 0, 0.004, 0).finished(), truth);
+    for (int threads : {1, 3})
+        for (int bins : {8, 16, 32}) {
+            const std::string name = "native, " + std::to_string(threads) + " thread" + (threads > 1 ? "s" : "");
+            expect_same_histograms(name.c_str(), bins, nid_histograms_native(key_.points, live, key_.intrinsics, at, bins, threads),
+                                   nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins));
+        }
+    EXPECT_THROW(nid_histograms_native(key_.points, live, key_.intrinsics, at, 3), std::invalid_argument);
+    // Through the evaluator the tracker uses, and the names the command line takes.
+    const std::unique_ptr<NidEvaluator> native = make_nid_evaluator(context(), 16, NidKernel::native_cpu);
+    native->set_key_frame(key_.points);
+    native->set_live_image(live);
+    EXPECT_EQ(native->key_points(), key_.points.points.size());
+    expect_same_histograms("native evaluator", 16, native->histograms(key_.intrinsics, at),
+                           nid_histograms_cpu(key_.points, live, key_.intrinsics, at, 16));
+    EXPECT_THROW(NidGpu(context(), 16, NidKernel::native_cpu), Error);
+    for (const NidKernel kernel : {NidKernel::shared_atomics, NidKernel::private_chunks, NidKernel::native_cpu})
+        EXPECT_EQ(nid_kernel_named(nid_kernel_name(kernel)), kernel);
+    EXPECT_FALSE(nid_kernel_named("auto").has_value());
 }
 
 TEST_F(Nid, IdenticalImagesAreTheMinimumOverNearbyPoses) {

@@ -2,6 +2,7 @@
 // the live frame re-lit the way a camera differs from the map's albedo, it still does.
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include <algorithm>
@@ -22,7 +23,10 @@ namespace {
 
 class NidTracking : public test::RoomFramesTest {
 protected:
-    void expect_converges(bool relit, double offset_metres, double offset_degrees, double max_translation, double max_rotation_deg) {
+    void expect_converges(bool relit, double offset_metres, double offset_degrees, double max_translation, double max_rotation_deg,
+                          std::optional<NidKernel> kernel = std::nullopt) {
+        NidTrackerConfig config;
+        config.kernel = kernel;
         std::mt19937 rng(11);
         const std::vector<Pose> truths = {look_at({0.8, 1.5, 0.9}, {2.0, 0.8, 3.0}, {0, -1, 0}),
                                           look_at({3.2, 1.6, 1.0}, {1.5, 0.9, 4.0}, {0, -1, 0}),
@@ -30,7 +34,7 @@ protected:
         int trial = 0;
         for (const Pose& truth : truths) {
             for (int repeat = 0; repeat < 2; ++repeat, ++trial) {
-                NidTracker tracker(context(), *renderer_, {room_}, intrinsics_);
+                NidTracker tracker(context(), *renderer_, {room_}, intrinsics_, config);
                 GreyImage live = render(truth);
                 if (relit) live = test::relight(live, trial % 2 ? 0.6 : 1.6, 100 + trial);
                 const Pose guess = test::perturbed(truth, rng, offset_metres, offset_degrees);
@@ -51,6 +55,15 @@ protected:
 };
 
 TEST_F(NidTracking, ConvergesFrom5cmAnd3Degrees) { expect_converges(false, 0.05, 3.0, 0.005, 0.2); }
+
+// The tracker on either kind of evaluator: the default on lavapipe is the native kernel, so the
+// Vulkan kernels are tracked with here too (a GPU's default is shared_atomics).
+TEST_F(NidTracking, ConvergesWithEveryKernelItCanRun) {
+    for (const NidKernel kernel : {NidKernel::native_cpu, NidKernel::private_chunks}) {
+        std::printf("kernel %s\n", nid_kernel_name(kernel).c_str());
+        expect_converges(false, 0.05, 3.0, 0.005, 0.2, kernel);
+    }
+}
 
 TEST_F(NidTracking, ConvergesOnAReLitLiveFrame) { expect_converges(true, 0.05, 3.0, 0.01, 0.5); }
 

@@ -17,6 +17,7 @@
 #include "attention4d/engine/compute_pipeline.hpp"
 #include "attention4d/engine/gpu_profiler.hpp"
 #include "attention4d/localization/nid.hpp"
+#include "attention4d/localization/nid_evaluator.hpp"
 
 namespace a4d {
 
@@ -27,11 +28,8 @@ struct NidGpuTiming {
     double wall_ms = 0;  // record, submit, wait, read back and convert
 };
 
-enum class NidKernel { shared_atomics, private_chunks };
-// private_chunks on CPU devices, shared_atomics on GPUs.
-NidKernel default_nid_kernel(const Context& context);
 
-class NidGpu {
+class NidGpu final : public NidEvaluator {
 public:
     // Throws a4d::Error when the kernel cannot run on the device (float atomics, shared memory).
     // chunk_points: points per invocation of the chunk kernel. 256 measured best on lavapipe
@@ -42,15 +40,18 @@ public:
     NidGpu(Context& context, int bins = 16, NidKernel kernel = NidKernel::private_chunks, std::uint32_t workgroup_size = 0,
            std::uint32_t chunk_points = 256);
 
-    void set_key_frame(const KeyFramePoints& key);
+    void set_key_frame(const KeyFramePoints& key) override;
     // The live image stays in host-visible memory; call again for every new frame.
-    void set_live_image(const GreyImage& image);
+    void set_live_image(const GreyImage& image) override;
     NidHistograms evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key,
                            NidGpuTiming* timing = nullptr);
 
     int bins() const { return bins_; }
     NidKernel kernel() const { return kernel_; }
-    std::size_t key_points() const { return key_count_; }
+    std::size_t key_points() const override { return key_count_; }
+    NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key) override {
+        return evaluate(intrinsics, live_from_key);
+    }
 
 private:
     void record_chunks(VkCommandBuffer cmd, const void* push);

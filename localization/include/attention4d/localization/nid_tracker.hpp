@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "attention4d/core/camera.hpp"
@@ -27,7 +28,7 @@
 #include "attention4d/localization/frame_localizer.hpp"
 #include "attention4d/localization/key_frame.hpp"
 #include "attention4d/localization/nid.hpp"
-#include "attention4d/localization/nid_gpu.hpp"
+#include "attention4d/localization/nid_evaluator.hpp"
 
 namespace a4d {
 
@@ -36,6 +37,7 @@ class OffscreenRenderer;
 
 struct NidTrackerConfig {
     int bins = 16;
+    std::optional<NidKernel> kernel;  // where NID is computed (nid_evaluator.hpp); none: the device's default
     int pyramid_levels = 2;           // level 0 is full resolution; each level halves the size
     double blur_sigma = 0.0;          // Gaussian blur of key and live frames at every level (pixels)
     // normalize_illumination() of key and live frames (full-resolution pixels; 0: off). Measured

@@ -47,6 +47,9 @@ struct ProcessOptions {
     // "nid": the C* tracker and gaze through the ID pass; "features": the paper's baseline
     // (ORB + PnP against rendered key frames, gaze rays cast with Embree).
     std::string localizer = "nid";
+    // Where nid computes NID (nid_evaluator.hpp): "auto" (native-cpu on a CPU device, the
+    // shared-atomics shader on a GPU), "native-cpu", "shared-atomics" or "private-chunks".
+    std::string nid_kernel = "auto";
     double max_pose_gap_s = 0.25;                   // gaze between tracked frames further apart: no_pose (or IMU only)
     double imu_only_horizon_s = 0.5;                // with an IMU: gaze up to this long after the last tracked frame gets an IMU-only pose
     double imu_bridge_max_s = 2.0;                  // with an IMU: stretches of untracked frames up to this long are bridged (pose_source imu_bridged)

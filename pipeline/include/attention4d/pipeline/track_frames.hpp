@@ -24,6 +24,7 @@ namespace a4d {
 // What tracking gives the later stages.
 struct FrameTrack {
     PinholeIntrinsics tracking;       // the camera frames were tracked with (undistorted, at the tracking width)
+    std::string nid_kernel;           // where nid computed NID (nid_kernel_name); empty for another localizer
     std::vector<double> frame_times;  // every decoded frame's time, as tracking used it (video_frame_times.hpp)
     Trajectory tracked;               // camera → world of each tracked frame
     Trajectory imu;                   // the filter's camera poses at IMU rate (its estimates as it had them)

@@ -148,6 +148,7 @@ TEST_F(ProcessCommand, TheFeatureBaselineTracksTheSameRecording) {
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
     const nlohmann::json summary = read_summary(out);
     EXPECT_EQ(summary["localizer"], "features");
+    EXPECT_FALSE(summary.contains("nid_kernel"));
     EXPECT_TRUE(summary["accounted"].get<bool>());
     EXPECT_EQ(summary["gaze_samples"], gaze_samples_);
     const Trajectory trajectory = read_tum(out + "/trajectory.tum");
@@ -404,11 +405,12 @@ TEST_F(ProcessCommand, DamagedGazeIsNamedAndEveryLineKeepsItsRow) {
     const std::string out = test::temporary_folder("process_damaged");
     std::string output;
     const int status = run_process("--recording '" + recording + "' --map demo --initial-pose " + true_start_argument() +
-                                       " --tracking-width 160 --no-overlay --out '" + out + "'",
+                                       " --tracking-width 160 --nid-kernel private-chunks --no-overlay --out '" + out + "'",
                                    output);
     ASSERT_EQ(status, 0) << output;
     EXPECT_NE(output.find("gazedata.gz:100: not a JSON object"), std::string::npos) << output;
     const nlohmann::json summary = read_summary(out);
+    EXPECT_EQ(summary["nid_kernel"], "private-chunks") << "the Vulkan kernel, as asked (lavapipe's default is native-cpu)";
     EXPECT_EQ(summary["gaze_samples"].get<int>(), int(lines.size()));
     EXPECT_EQ(summary["gaze_rows"].get<int>(), int(lines.size()));
     EXPECT_TRUE(summary["accounted"].get<bool>());

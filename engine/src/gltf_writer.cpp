@@ -1,9 +1,12 @@
 #include "attention4d/engine/gltf_writer.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include <tiny_gltf.h>
 
@@ -137,6 +140,32 @@ void write_animations(const SceneData& scene, const std::vector<int>& file_node,
     }
 }
 
+// Every texture's PNG, the textures spread over the cores: zlib is most of the time an attention
+// model takes to write (the map's photographs, re-encoded with the heat blended in).
+std::vector<std::vector<std::uint8_t>> encode_textures(const std::vector<TextureImage>& textures) {
+    std::vector<std::vector<std::uint8_t>> pngs(textures.size());
+    std::vector<std::exception_ptr> failures(textures.size());
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+        for (std::size_t i; (i = next++) < textures.size();) {
+            try {
+                pngs[i] = encode_png_rgba(textures[i].rgba.data(), textures[i].width, textures[i].height);
+            } catch (...) {
+                failures[i] = std::current_exception();
+            }
+        }
+    };
+    {
+        const std::size_t helpers = std::min<std::size_t>(textures.size(), std::max(1u, std::thread::hardware_concurrency())) - (textures.empty() ? 0 : 1);
+        std::vector<std::jthread> threads;
+        for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(work);
+        work();
+    }
+    for (const std::exception_ptr& failure : failures)
+        if (failure) std::rethrow_exception(failure);
+    return pngs;
+}
+
 }  // namespace
 
 void write_glb(const SceneData& scene, const std::string& path) {
@@ -145,10 +174,12 @@ void write_glb(const SceneData& scene, const std::string& path) {
     model.asset.generator = "attention4d";
     model.buffers.emplace_back();
 
-    for (const TextureImage& texture : scene.textures) {
+    const std::vector<std::vector<std::uint8_t>> pngs = encode_textures(scene.textures);
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         // PNG bytes in the binary chunk, as a GLB should hold images (a data URI would be a
         // third larger and draws the validator's DATA_URI_GLB warning).
-        const std::vector<std::uint8_t> png = encode_png_rgba(texture.rgba.data(), texture.width, texture.height);
+        const TextureImage& texture = scene.textures[i];
+        const std::vector<std::uint8_t>& png = pngs[i];
         tinygltf::Image image;
         image.name = texture.name;
         image.mimeType = "image/png";

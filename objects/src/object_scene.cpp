@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <thread>
 
 #include "attention4d/core/error.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
@@ -13,6 +14,16 @@
 namespace a4d {
 
 namespace {
+
+// The detector an object's tags need. libapriltag's own threads over every core: the frame loop
+// waits on the detection (measured at 640×360 with the board in view: 45 ms a frame on one thread).
+TagDetectorOptions detector_options(const PoseSourceSpec& pose) {
+    TagDetectorOptions options;
+    options.family = pose.family;
+    options.transfer = pose.transfer;
+    options.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    return options;
+}
 
 // The tags of an object as a board whose frame is the object's: each placed by its object_from_tag.
 TagBoard board_of(const PoseSourceSpec& pose) {
@@ -47,10 +58,7 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
     switch (spec.pose.source) {
     case ObjectPoseSource::fixed:
         if (!spec.pose.tags.empty() && !detectors_.count(detector_key(spec.pose))) {
-            TagDetectorOptions options;
-            options.family = spec.pose.family;
-            options.transfer = spec.pose.transfer;
-            detectors_[detector_key(spec.pose)] = std::make_unique<TagDetector>(options);
+            detectors_[detector_key(spec.pose)] = std::make_unique<TagDetector>(detector_options(spec.pose));
         }
         break;
     case ObjectPoseSource::stream: {
@@ -92,10 +100,7 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
     }
     case ObjectPoseSource::apriltag:
         if (!detectors_.count(detector_key(spec.pose))) {
-            TagDetectorOptions options;
-            options.family = spec.pose.family;
-            options.transfer = spec.pose.transfer;
-            detectors_[detector_key(spec.pose)] = std::make_unique<TagDetector>(options);
+            detectors_[detector_key(spec.pose)] = std::make_unique<TagDetector>(detector_options(spec.pose));
         }
         break;
     }

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -156,7 +156,8 @@ std::vector<std::vector<std::uint8_t>> encode_textures(const std::vector<Texture
         }
     };
     {
-        const std::size_t helpers = std::min<std::size_t>(textures.size(), std::max(1u, std::thread::hardware_concurrency())) - (textures.empty() ? 0 : 1);
+        const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+        const std::size_t helpers = textures.empty() ? 0 : std::min(textures.size(), cores) - 1;  // this thread is one
         std::vector<std::jthread> threads;
         for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(work);
         work();

@@ -12,8 +12,8 @@ namespace {
 // A joint bin's count and its six derivative sums (and one lane of padding) as two four-lane
 // vectors: GCC's and Clang's vector extension, so the multiply-adds are vector operations whatever
 // the optimiser decides. Four lanes, the width every x86-64 and ARM64 CPU has: a wider generic
-// vector on a CPU without it is split through memory (measured 1.3x slower than the double-
-// precision reference).
+// vector on a CPU without it is split through memory (eight lanes measured 1.8x slower than
+// four, docs/lavapipe.md).
 typedef float Quad __attribute__((vector_size(16)));
 struct Lanes {
     Quad low{}, high{};  // [count, ∂/∂ξ0, ∂/∂ξ1, ∂/∂ξ2], [∂/∂ξ3, ∂/∂ξ4, ∂/∂ξ5, 0]

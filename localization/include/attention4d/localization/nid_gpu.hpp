@@ -28,7 +28,6 @@ struct NidGpuTiming {
     double wall_ms = 0;  // record, submit, wait, read back and convert
 };
 
-
 class NidGpu final : public NidEvaluator {
 public:
     // Throws a4d::Error when the kernel cannot run on the device (float atomics, shared memory).

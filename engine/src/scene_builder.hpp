@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "attention4d/core/srgb.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
 namespace a4d::procedural {
@@ -20,11 +21,7 @@ inline std::uint32_t rgba(std::uint8_t r, std::uint8_t g, std::uint8_t b) { retu
 // linear in light. The render then shows the colour as picked, give or take the 8-bit linear
 // steps in the shadows.
 inline std::uint32_t vertex_colour(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    const auto linear = [](std::uint8_t code) {
-        const double e = code / 255.0;
-        const double l = e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
-        return static_cast<std::uint8_t>(std::lround(255 * l));
-    };
+    const auto linear = [](std::uint8_t code) { return static_cast<std::uint8_t>(std::lround(255 * srgb_to_linear(code / 255.0))); };
     return rgba(linear(r), linear(g), linear(b));
 }
 

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/srgb.hpp"
 
 namespace a4d {
 
@@ -33,11 +34,6 @@ const std::array<std::array<std::uint8_t, 3>, 256>& turbo() {
     return table;
 }
 
-double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
-double linear_to_srgb(double c) {
-    c = std::clamp(c, 0.0, 1.0);
-    return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055;
-}
 std::uint8_t to_byte(double unit) { return static_cast<std::uint8_t>(std::lround(std::clamp(unit, 0.0, 1.0) * 255)); }
 
 // The page as pictures show it: blurred when the style asks.

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/srgb.hpp"
 
 namespace a4d {
 
@@ -27,8 +28,7 @@ cv::Mat linear_light(const cv::Mat& grey8, TransferCurve curve) {
     std::array<float, 256> table{};
     for (int v = 0; v < 256; ++v) {
         const double c = v / 255.0;
-        // IEC 61966-2-1's decoding curve.
-        const double l = curve == TransferCurve::linear ? c : (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+        const double l = curve == TransferCurve::linear ? c : srgb_to_linear(c);
         table[static_cast<std::size_t>(v)] = static_cast<float>(l);
     }
     cv::Mat out(grey8.rows, grey8.cols, CV_32FC1);

@@ -23,16 +23,6 @@ Eigen::Isometry3d synth_camera_from_glasses() {
     return t;
 }
 
-double srgb_to_linear(double e) {
-    e = std::clamp(e, 0.0, 1.0);
-    return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
-}
-
-double linear_to_srgb(double l) {
-    l = std::clamp(l, 0.0, 1.0);
-    return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
-}
-
 double SensorNoise::sigma(double signal) const {
     return std::sqrt(read_noise * read_noise + (full_well > 0 ? std::max(signal, 0.0) / full_well : 0.0));
 }

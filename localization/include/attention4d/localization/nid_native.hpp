@@ -2,8 +2,8 @@
 // CPU kernel we can write, and so the baseline the Vulkan kernels are measured against on a CPU
 // driver (`a4d bench nid`: native_cpu_ms, ratio_to_native).
 //
-// Each joint bin holds its count and its six derivative sums side by side (eight floats, one
-// vector): a pixel's 4 × 4 spline support is then sixteen vector multiply-adds, where the
+// Each joint bin holds its count and its six derivative sums side by side (eight floats, two
+// four-lane vectors): a pixel's 4 × 4 spline support is then 32 vector multiply-adds, where the
 // bin-by-bin layout of NidHistograms would take 112 scattered scalar ones. Each thread sums into
 // its own accumulators; the threads' sums are added in double precision at the end.
 #pragma once

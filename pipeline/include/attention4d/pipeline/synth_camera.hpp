@@ -16,6 +16,7 @@
 #include "attention4d/core/camera.hpp"
 #include "attention4d/engine/id_readback.hpp"
 #include "attention4d/core/lens_distortion.hpp"
+#include "attention4d/core/srgb.hpp"
 
 namespace a4d {
 
@@ -25,10 +26,6 @@ CalibratedCamera synth_scene_camera(std::uint32_t width, std::uint32_t height);
 // Glasses → camera as on a Tobii G3: glasses y up and x to the wearer's left, camera y down and
 // x right, the camera a little above and in front of the glasses' origin.
 Eigen::Isometry3d synth_camera_from_glasses();
-
-// The sRGB transfer curve (IEC 61966-2-1), values in [0, 1].
-double srgb_to_linear(double encoded);
-double linear_to_srgb(double linear);
 
 // The sensor's noise in linear light, full scale = 1: photon shot noise (variance signal /
 // full_well, the electrons a full pixel holds at this gain) and read noise (σ, signal-free).

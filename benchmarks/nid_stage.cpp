@@ -39,7 +39,10 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         NidGpu gpu(context, 16, shader_kernel);
         gpu.set_key_frame(key.points);
         gpu.set_live_image(live);
-        std::vector<double> gpu_ms, wall_ms, cpu_ms, native_ms;
+        NidNative native_evaluator(16, 2);
+        native_evaluator.set_key_frame(key.points);
+        native_evaluator.set_live_image(live);
+        std::vector<double> gpu_ms, wall_ms, cpu_ms, native_ms, native_histograms_ms;
         for (int i = 0; i < options.warmup + options.iterations; ++i) {
             NidGpuTiming timing;
             const auto start = std::chrono::steady_clock::now();
@@ -48,16 +51,23 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
             const auto cpu_start = std::chrono::steady_clock::now();
             const NidValue reference = nid_from_histograms(nid_histograms_cpu(key.points, live, view.intrinsics, live_from_key, 16, 2));
             const double cpu = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
+            const auto histograms_start = std::chrono::steady_clock::now();
+            const NidValue native_histograms = nid_from_histograms(nid_histograms_native(key.points, live, view.intrinsics, live_from_key, 16, 2));
+            const double histograms_wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - histograms_start).count();
             const auto native_start = std::chrono::steady_clock::now();
-            const NidValue native = nid_from_histograms(nid_histograms_native(key.points, live, view.intrinsics, live_from_key, 16, 2));
+            const NidValue native = native_evaluator.evaluate(view.intrinsics, live_from_key);
             const double native_wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - native_start).count();
             if (std::abs(value.nid - reference.nid) > 1e-4) throw std::runtime_error("nid benchmark: GPU and CPU disagree");
-            if (std::abs(native.nid - reference.nid) > 1e-4) throw std::runtime_error("nid benchmark: the native kernel and the reference disagree");
+            for (const NidValue* v : {&native_histograms, &native}) {
+                if (std::abs(v->nid - reference.nid) > 1e-4 || (v->gradient - reference.gradient).norm() > 1e-3 * reference.gradient.norm())
+                    throw std::runtime_error("nid benchmark: the native kernel and the reference disagree");
+            }
             if (i < options.warmup) continue;
             if (timing.gpu_ms >= 0) gpu_ms.push_back(timing.gpu_ms);
             wall_ms.push_back(wall);
             cpu_ms.push_back(cpu);
             native_ms.push_back(native_wall);
+            native_histograms_ms.push_back(histograms_wall);
         }
         const std::string name = std::to_string(w) + "x" + std::to_string(h);
         if (!gpu_ms.empty()) records.push_back({"nid", name, "gpu_ms", median(gpu_ms), "ms"});
@@ -66,6 +76,7 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         records.push_back({"nid", name, "ratio_gpu_to_cpu", median(wall_ms) / median(cpu_ms), "x"});
         records.push_back({"nid", name, "native_cpu_ms", median(native_ms), "ms"});
         records.push_back({"nid", name, "ratio_to_native", median(wall_ms) / median(native_ms), "x"});
+        records.push_back({"nid", name, "native_histograms_ms", median(native_histograms_ms), "ms"});
         records.push_back({"nid", name, "key_pixels", double(key.points.points.size()), "pixels"});
         if (w != 320) continue;
 

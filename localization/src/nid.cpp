@@ -136,6 +136,33 @@ NidValue nid_from_histograms(const NidHistograms& h) {
     return out;
 }
 
+std::vector<double> nid_gradient_coefficients(const NidHistograms& h, const NidValue& value) {
+    const int b = h.bins;
+    std::vector<double> c(std::size_t(b) * b, 0.0);
+    const double joint = value.joint_entropy;
+    if (h.count <= 0 || joint <= 0) return c;  // nid_from_histograms' gradient is zero there too
+    // From nid_from_histograms: gradient = (H · Σ (1 + log p_l) ∂p_l − (H_r + H_l) · Σ (1 + log p) ∂p) / H²,
+    // where ∂p = derivative / count and ∂p_l sums the live bin's column.
+    const double inv = 1.0 / h.count;
+    const double marginals = value.reference_entropy + value.live_entropy;
+    std::vector<double> live_term(b, 0.0);
+    for (int l = 0; l < b; ++l) {
+        double p_live = 0;
+        for (int r = 0; r < b; ++r) p_live += h.joint[std::size_t(r) * b + l] * inv;
+        if (p_live > 0) live_term[l] = joint * (1.0 + std::log(p_live));
+    }
+    const double scale = inv / (joint * joint);
+    for (int r = 0; r < b; ++r) {
+        for (int l = 0; l < b; ++l) {
+            const std::size_t i = std::size_t(r) * b + l;
+            const double p = h.joint[i] * inv;
+            const double joint_term = p > 0 ? marginals * (1.0 + std::log(p)) : 0.0;
+            c[i] = (live_term[l] - joint_term) * scale;
+        }
+    }
+    return c;
+}
+
 namespace {
 
 void accumulate_range(const KeyFramePoints& key, const GreyImage& live, const PinholeIntrinsics& k,

@@ -46,7 +46,7 @@ public:
     bool Evaluate(const double* y, double* cost, double* gradient) const override {
         double xi[6];
         to_increment(y, xi);
-        const NidValue value = nid_from_histograms(nid_.histograms(intrinsics_, exp_left(xi, start_)));
+        const NidValue value = nid_.evaluate(intrinsics_, exp_left(xi, start_), gradient != nullptr);
         ++evaluations_;
         if (value.count < 100) return false;  // out of view: Ceres backs off the step
         *cost = value.nid;
@@ -266,7 +266,7 @@ TrackingResult NidTracker::track_from(const std::vector<GreyImage>& pyramid, con
             if (Eigen::Map<const Eigen::Matrix<double, 6, 1>>(xi).norm() < config_.converged_step) break;
         }
         if (level == finest) {
-            final_value = nid_from_histograms(l.nid->histograms(l.intrinsics, live_from_key));
+            final_value = l.nid->evaluate(l.intrinsics, live_from_key, false);
             ++result.evaluations;
         }
         // A level's evaluation costs its share of the full-resolution pixels.

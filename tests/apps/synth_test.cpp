@@ -580,9 +580,10 @@ TEST(SynthEndToEnd, TrackingLossIsReportedBridgedAndRecovered) {
     output.clear();
     ASSERT_EQ(test::run_a4d(arguments + " --no-imu --out '" + without + "'", output), 0) << output;
     // Without the IMU the first frame after the dark starts from the pose a second before it: on
-    // the camera-like video it is tracked 65 mm off (NID 0.794, in range), and the next frame is
-    // back within 15 mm.
-    EXPECT_TRUE(expect_loss_handled(without, truth, trouble, 0.5, "without the IMU", nullptr, false, 0.08).empty());
+    // the camera-like video it is tracked 65–82 mm off (NID 0.79–0.81 where the frames around it
+    // score 0.67, within the loss margin; where in that wrong basin it stops moves with the
+    // kernel's float rounding), and the next frame is back within 15 mm.
+    EXPECT_TRUE(expect_loss_handled(without, truth, trouble, 0.5, "without the IMU", nullptr, false, 0.09).empty());
 }
 
 }  // namespace

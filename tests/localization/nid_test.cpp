@@ -150,6 +150,71 @@ TEST_F(Nid, NativeHistogramsEqualTheCpuReference) {
     EXPECT_FALSE(nid_kernel_named("auto").has_value());
 }
 
+TEST_F(Nid, GradientCoefficientsGiveTheGradientFromTheDerivativeHistograms) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(0.03, 0.01, -0.02);
+    const Eigen::Isometry3d at = exp_left((Vector6d() << -0.01, 0.015, 0, 0.006, 0, -0.004).finished(), truth);
+    for (int bins : {8, 16, 32}) {
+        const NidHistograms h = nid_histograms_cpu(key_.points, live_at(truth), key_.intrinsics, at, bins);
+        const NidValue value = nid_from_histograms(h);
+        const std::vector<double> c = nid_gradient_coefficients(h, value);
+        ASSERT_EQ(c.size(), std::size_t(bins) * bins);
+        Vector6d gradient = Vector6d::Zero();
+        for (int k = 0; k < 6; ++k)
+            for (std::size_t bin = 0; bin < c.size(); ++bin) gradient[k] += c[bin] * h.derivative[k * c.size() + bin];
+        ASSERT_GT(value.gradient.norm(), 0.1) << bins << " bins";
+        EXPECT_LT((gradient - value.gradient).norm(), 1e-9 * value.gradient.norm()) << bins << " bins";
+    }
+    // Nothing counted: no gradient.
+    const NidHistograms empty(16);
+    for (double c : nid_gradient_coefficients(empty, nid_from_histograms(empty))) EXPECT_EQ(c, 0.0);
+}
+
+TEST_F(Nid, NativeEvaluationWithoutDerivativeHistogramsEqualsTheCpuReference) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
+    truth.linear() = so3::exp(Eigen::Vector3d(-0.02, 0.02, 0.01)).toRotationMatrix();
+    const GreyImage live = live_at(truth);
+    // Two poses: 2 mm and 0.06° from the truth, and 3 cm and 1° from it.
+    for (const Vector6d& offset : {(Vector6d() << 0.002, 0, 0, 0, 0.001, 0).finished(),
+                                   (Vector6d() << 0.02, -0.01, 0.015, 0.01, -0.008, 0.012).finished()}) {
+        const Eigen::Isometry3d at = exp_left(offset, truth);
+        for (int threads : {1, 3}) {
+            for (int bins : {8, 16, 32}) {
+                NidNative native(bins, threads);
+                native.set_key_frame(key_.points);
+                native.set_live_image(live);
+                const NidValue reference = nid_from_histograms(nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins));
+                // Twice: what one evaluation leaves in the evaluator must not leak into the next.
+                for (int round = 0; round < 2; ++round) {
+                    const NidValue value = native.evaluate(key_.intrinsics, at);
+                    std::printf("%d threads, %d bins: NID %.8f vs %.8f, gradient error %.2e of %.3e\n", threads, bins, value.nid,
+                                reference.nid, (value.gradient - reference.gradient).norm() / reference.gradient.norm(),
+                                reference.gradient.norm());
+                    EXPECT_EQ(value.count, reference.count);
+                    EXPECT_NEAR(value.nid, reference.nid, 1e-5 * reference.nid);
+                    EXPECT_NEAR(value.joint_entropy, reference.joint_entropy, 1e-5 * reference.joint_entropy);
+                    EXPECT_NEAR(value.mutual_information, reference.mutual_information, 1e-4 * reference.mutual_information);
+                    EXPECT_LT((value.gradient - reference.gradient).norm(), 1e-4 * reference.gradient.norm());
+                }
+                const NidValue value_only = native.evaluate(key_.intrinsics, at, false);
+                EXPECT_NEAR(value_only.nid, reference.nid, 1e-5 * reference.nid);
+                EXPECT_EQ(value_only.gradient, Vector6d::Zero());
+            }
+        }
+    }
+    // Every point out of view: nothing counted, NID at its maximum, no gradient.
+    NidNative native(16, 2);
+    native.set_key_frame(key_.points);
+    native.set_live_image(live);
+    Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+    behind.translation() = Eigen::Vector3d(0, 0, -100);
+    const NidValue nothing = native.evaluate(key_.intrinsics, behind);
+    EXPECT_EQ(nothing.count, 0);
+    EXPECT_EQ(nothing.nid, 1.0);
+    EXPECT_EQ(nothing.gradient, Vector6d::Zero());
+}
+
 TEST_F(Nid, IdenticalImagesAreTheMinimumOverNearbyPoses) {
     // (No gradient check here: at T = I every point lands on a pixel centre, where the bilinear
     // interpolant has a kink and its derivative is one-sided.)

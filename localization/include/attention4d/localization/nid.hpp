@@ -60,6 +60,13 @@ struct NidValue {
 // Entropies, NID and its gradient from the histograms (the CPU side of every implementation).
 NidValue nid_from_histograms(const NidHistograms& histograms);
 
+// NID's gradient is linear in the derivative histograms: gradient[k] = Σ_bin C[bin] ·
+// derivative[k · bins² + bin], with C = ∂NID/∂(a derivative sum) set by the joint histogram alone.
+// Returns C (bins², zero where nothing was counted). A kernel that has the joint histogram first
+// can then sum each pixel's C-weighted spline derivatives into six numbers, instead of 6 · 16
+// derivative sums a pixel (nid_native.hpp).
+std::vector<double> nid_gradient_coefficients(const NidHistograms& histograms, const NidValue& value);
+
 // The double-precision reference of the whole evaluation, split over `threads` threads.
 NidHistograms nid_histograms_cpu(const KeyFramePoints& key, const GreyImage& live, const PinholeIntrinsics& intrinsics,
                                  const Eigen::Isometry3d& live_from_key, int bins, int threads = 2);

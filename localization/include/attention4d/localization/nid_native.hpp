@@ -1,17 +1,30 @@
-// The NID histograms (nid.hpp) in single precision, compiled for the CPU it runs on: the fastest
-// CPU kernel we can write, and so the baseline the Vulkan kernels are measured against on a CPU
-// driver (`a4d bench nid`: native_cpu_ms, ratio_to_native).
+// NID (nid.hpp) in single precision, compiled for the CPU it runs on: the fastest CPU code we
+// can write, and so the baseline the Vulkan kernels are measured against on a CPU driver
+// (`a4d bench nid`: native_cpu_ms, ratio_to_native). Two forms:
 //
-// Each joint bin holds its count and its six derivative sums side by side (eight floats, two
-// four-lane vectors): a pixel's 4 × 4 spline support is then 32 vector multiply-adds, where the
-// bin-by-bin layout of NidHistograms would take 112 scattered scalar ones. Each thread sums into
-// its own accumulators; the threads' sums are added in double precision at the end.
+// - nid_histograms_native(): the histograms themselves, as the Vulkan kernels give them. Each
+//   joint bin holds its count and its six derivative sums side by side (two four-lane vectors):
+//   a pixel's 4 × 4 spline support is 32 vector multiply-adds.
+// - NidNative::evaluate(), what the tracker calls: NID and its gradient without the derivative
+//   histograms (nid_gradient_coefficients), four pixels a vector through projection, sampling
+//   and spline weights.
+//
+// Each thread sums into its own accumulators; the threads' sums are added in double precision.
 #pragma once
 
+#include <memory>
+#include <vector>
+
+#include "attention4d/core/worker_team.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/nid_evaluator.hpp"
 
 namespace a4d {
+
+namespace native_nid {
+struct KeyQuads;
+struct Share;
+}  // namespace native_nid
 
 // The same histograms as nid_histograms_cpu() to single precision, over `threads` threads (the
 // calling thread is one of them).
@@ -23,15 +36,24 @@ class NidNative final : public NidEvaluator {
 public:
     // threads 0: one per hardware thread.
     explicit NidNative(int bins = 16, int threads = 0);
-    void set_key_frame(const KeyFramePoints& key) override { key_ = key; }
+    ~NidNative() override;
+    void set_key_frame(const KeyFramePoints& key) override;
     void set_live_image(const GreyImage& image) override { live_ = image; }
     NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key) override;
     std::size_t key_points() const override { return key_.points.size(); }
+    // Without the derivative histograms: a first pass sums the joint histogram, from which
+    // nid_gradient_coefficients() gives each joint bin's weight on the gradient; a second pass
+    // sums each point's weighted spline derivatives into the six numbers (16 + 16 + 6
+    // multiply-adds a point instead of 112). with_gradient false: the first pass alone.
+    NidValue evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient = true) override;
 
 private:
     int bins_, threads_;
     KeyFramePoints key_;
     GreyImage live_;
+    std::unique_ptr<native_nid::KeyQuads> quads_;  // the key frame laid out for the evaluation
+    std::unique_ptr<WorkerTeam> team_;              // threads_ members, shares_[k] member k's
+    std::vector<native_nid::Share> shares_;  // one a thread, kept from one evaluation to the next
 };
 
 }  // namespace a4d

@@ -1,16 +1,14 @@
 #include "attention4d/engine/gltf_writer.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cstring>
-#include <exception>
 #include <filesystem>
 #include <map>
-#include <thread>
 
 #include <tiny_gltf.h>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/parallel_for.hpp"
 #include "attention4d/engine/png_encoder.hpp"
 
 namespace a4d {
@@ -140,42 +138,25 @@ void write_animations(const SceneData& scene, const std::vector<int>& file_node,
     }
 }
 
-// Every texture's PNG, the textures spread over the cores: zlib is most of the time an attention
-// model takes to write (the map's photographs, re-encoded with the heat blended in).
+}  // namespace
+
 std::vector<std::vector<std::uint8_t>> encode_textures(const std::vector<TextureImage>& textures) {
     std::vector<std::vector<std::uint8_t>> pngs(textures.size());
-    std::vector<std::exception_ptr> failures(textures.size());
-    std::atomic<std::size_t> next{0};
-    const auto work = [&] {
-        for (std::size_t i; (i = next++) < textures.size();) {
-            try {
-                pngs[i] = encode_png_rgba(textures[i].rgba.data(), textures[i].width, textures[i].height);
-            } catch (...) {
-                failures[i] = std::current_exception();
-            }
-        }
-    };
-    {
-        const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-        const std::size_t helpers = textures.empty() ? 0 : std::min(textures.size(), cores) - 1;  // this thread is one
-        std::vector<std::jthread> threads;
-        for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(work);
-        work();
-    }
-    for (const std::exception_ptr& failure : failures)
-        if (failure) std::rethrow_exception(failure);
+    parallel_for(textures.size(), [&](std::size_t i) { pngs[i] = encode_png_rgba(textures[i].rgba.data(), textures[i].width, textures[i].height); });
     return pngs;
 }
 
-}  // namespace
-
-void write_glb(const SceneData& scene, const std::string& path) {
+void write_glb(const SceneData& scene, const std::string& path, const std::vector<std::vector<std::uint8_t>>* encoded) {
+    if (encoded && encoded->size() != scene.textures.size()) {
+        throw Error(path + ": " + std::to_string(encoded->size()) + " encoded textures for a scene of " + std::to_string(scene.textures.size()));
+    }
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "attention4d";
     model.buffers.emplace_back();
 
-    const std::vector<std::vector<std::uint8_t>> pngs = encode_textures(scene.textures);
+    const std::vector<std::vector<std::uint8_t>> own = encoded ? std::vector<std::vector<std::uint8_t>>{} : encode_textures(scene.textures);
+    const std::vector<std::vector<std::uint8_t>>& pngs = encoded ? *encoded : own;
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         // PNG bytes in the binary chunk, as a GLB should hold images (a data URI would be a
         // third larger and draws the validator's DATA_URI_GLB warning).

@@ -1,11 +1,13 @@
 #include "attention4d/engine/png_encoder.hpp"
 
+#include <algorithm>
 #include <array>
 #include <fstream>
 
 #include <zlib.h>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/parallel_for.hpp"
 
 namespace a4d {
 
@@ -22,6 +24,58 @@ void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::ui
     out.insert(out.end(), type, type + 4);
     if (size > 0) out.insert(out.end(), data, data + size);
     put_u32(out, static_cast<std::uint32_t>(crc32(0, out.data() + start, static_cast<uInt>(size + 4))));
+}
+
+// Level 3: within a few percent of level 9's size on these images at a fraction of the time.
+constexpr int kLevel = 3;
+
+// Raw deflate of one stripe of rows; all but the last end on a byte boundary with BFINAL clear
+// (Z_SYNC_FLUSH), so the stripes' streams joined end to end are one deflate stream.
+std::vector<std::uint8_t> deflate_stripe(const std::uint8_t* data, std::size_t size, bool last, std::uint32_t width, std::uint32_t height) {
+    z_stream z{};
+    const auto fail = [&] {
+        return Error("PNG encoding: zlib could not compress a " + std::to_string(width) + "x" + std::to_string(height) + " image");
+    };
+    if (deflateInit2(&z, kLevel, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw fail();
+    std::vector<std::uint8_t> out(deflateBound(&z, static_cast<uLong>(size)) + 16);
+    z.next_in = const_cast<Bytef*>(data);
+    z.avail_in = static_cast<uInt>(size);
+    z.next_out = out.data();
+    z.avail_out = static_cast<uInt>(out.size());
+    const int status = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+    const bool done = last ? status == Z_STREAM_END : status == Z_OK && z.avail_in == 0;
+    out.resize(out.size() - z.avail_out);
+    deflateEnd(&z);
+    if (!done) throw fail();
+    return out;
+}
+
+// The zlib stream of the filtered rows (RFC 1950: header, deflate data, Adler-32). A large image
+// is deflated in stripes of rows over the cores, as pigz does: each stripe starts without the
+// history before it, which costs a few hundred bytes a stripe.
+std::vector<std::uint8_t> zlib_stream(const std::vector<std::uint8_t>& filtered, std::size_t row_bytes, std::uint32_t width,
+                                      std::uint32_t height) {
+    constexpr std::size_t kStripeBytes = std::size_t(1) << 22;
+    const std::size_t rows_per_stripe = std::max<std::size_t>(1, kStripeBytes / row_bytes);
+    const std::size_t stripes = (height + rows_per_stripe - 1) / rows_per_stripe;
+    std::vector<std::vector<std::uint8_t>> deflated(stripes);
+    std::vector<uLong> adler(stripes);
+    parallel_for(stripes, [&](std::size_t i) {
+        const std::size_t begin = i * rows_per_stripe * row_bytes;
+        const std::size_t size = std::min(filtered.size(), begin + rows_per_stripe * row_bytes) - begin;
+        deflated[i] = deflate_stripe(filtered.data() + begin, size, i + 1 == stripes, width, height);
+        adler[i] = adler32(adler32(0, nullptr, 0), filtered.data() + begin, static_cast<uInt>(size));
+    });
+    uLong checksum = adler32(0, nullptr, 0);
+    for (std::size_t i = 0; i < stripes; ++i) {
+        const std::size_t begin = i * rows_per_stripe * row_bytes;
+        const std::size_t size = std::min(filtered.size(), begin + rows_per_stripe * row_bytes) - begin;
+        checksum = adler32_combine(checksum, adler[i], static_cast<z_off_t>(size));
+    }
+    std::vector<std::uint8_t> out = {0x78, 0x5E};  // deflate, 32 KiB window, "default" level class; (0x785E % 31 == 0)
+    for (const std::vector<std::uint8_t>& d : deflated) out.insert(out.end(), d.begin(), d.end());
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<std::uint8_t>(checksum >> shift));
+    return out;
 }
 
 }  // namespace
@@ -43,14 +97,9 @@ std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_
             for (std::size_t i = 0; i < row; ++i) out[1 + i] = static_cast<std::uint8_t>(line[i] - above[i]);
         }
     }
-    uLongf packed_size = compressBound(static_cast<uLong>(filtered.size()));
-    std::vector<std::uint8_t> packed(packed_size);
-    // Level 3: within a few percent of level 9's size on these images at a fraction of the time.
-    if (compress2(packed.data(), &packed_size, filtered.data(), static_cast<uLong>(filtered.size()), 3) != Z_OK) {
-        throw Error("PNG encoding: zlib could not compress a " + std::to_string(width) + "x" + std::to_string(height) + " image");
-    }
+    const std::vector<std::uint8_t> packed = zlib_stream(filtered, row + 1, width, height);
     std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-    png.reserve(packed_size + 64);
+    png.reserve(packed.size() + 64);
     std::array<std::uint8_t, 13> header{};
     for (int i = 0; i < 4; ++i) {
         header[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(width >> (24 - 8 * i));
@@ -59,7 +108,7 @@ std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_
     header[8] = 8;   // bits per channel
     header[9] = 6;   // colour type: RGBA
     put_chunk(png, "IHDR", header.data(), header.size());  // compression, filter method, interlace: 0
-    put_chunk(png, "IDAT", packed.data(), packed_size);
+    put_chunk(png, "IDAT", packed.data(), packed.size());
     put_chunk(png, "IEND", nullptr, 0);
     return png;
 }

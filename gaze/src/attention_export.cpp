@@ -6,12 +6,13 @@
 #include <filesystem>
 #include <map>
 
-#include <opencv2/imgcodecs.hpp>
 #include <tiffio.h>
 #include <opencv2/imgproc.hpp>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/parallel_for.hpp"
 #include "attention4d/core/srgb.hpp"
+#include "attention4d/engine/png_encoder.hpp"
 
 namespace a4d {
 
@@ -90,11 +91,14 @@ std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention
     return pages;
 }
 
-double heatmap_scale(const std::vector<AttentionPage>& pages, const HeatmapStyle& style) {
+namespace {
+
+// The value at the top of the colour map, from the pages as pictures show them.
+double scale_of_shown(const std::vector<std::vector<float>>& shown, const HeatmapStyle& style) {
     if (style.max_seconds > 0) return style.max_seconds;
     std::vector<float> attended;
-    for (const AttentionPage& page : pages) {
-        for (float seconds : displayed(page, style))
+    for (const std::vector<float>& page : shown) {
+        for (float seconds : page)
             if (seconds > 0) attended.push_back(seconds);
     }
     if (attended.empty()) return 0;
@@ -104,8 +108,23 @@ double heatmap_scale(const std::vector<AttentionPage>& pages, const HeatmapStyle
     return attended[rank];
 }
 
-std::vector<std::uint8_t> heatmap_rgba(const AttentionPage& page, double scale, const HeatmapStyle& style) {
-    const std::vector<float> shown = displayed(page, style);
+// An object's pages with attention, as pictures show them (blurred once), and the scale.
+struct ShownPages {
+    std::vector<AttentionPage> pages;
+    std::vector<std::vector<float>> shown;  // a page each
+    double scale = 0;
+};
+
+ShownPages shown_pages(const AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model, const HeatmapStyle& style) {
+    ShownPages out;
+    out.pages = attention_pages(attention, object_id, model);
+    out.shown.resize(out.pages.size());
+    parallel_for(out.pages.size(), [&](std::size_t i) { out.shown[i] = displayed(out.pages[i], style); });
+    out.scale = scale_of_shown(out.shown, style);
+    return out;
+}
+
+std::vector<std::uint8_t> heatmap_of_shown(const std::vector<float>& shown, double scale, const HeatmapStyle& style) {
     std::vector<std::uint8_t> rgba(shown.size() * 4, 0);
     for (std::size_t i = 0; i < shown.size(); ++i) {
         const Heat heat = heat_of(shown[i], scale, style);
@@ -114,6 +133,18 @@ std::vector<std::uint8_t> heatmap_rgba(const AttentionPage& page, double scale, 
         rgba[i * 4 + 3] = to_byte(heat.alpha);
     }
     return rgba;
+}
+
+}  // namespace
+
+double heatmap_scale(const std::vector<AttentionPage>& pages, const HeatmapStyle& style) {
+    std::vector<std::vector<float>> shown;
+    for (const AttentionPage& page : pages) shown.push_back(displayed(page, style));
+    return scale_of_shown(shown, style);
+}
+
+std::vector<std::uint8_t> heatmap_rgba(const AttentionPage& page, double scale, const HeatmapStyle& style) {
+    return heatmap_of_shown(displayed(page, style), scale, style);
 }
 
 void write_attention_tiff(const AttentionPage& page, const std::string& path) {
@@ -147,43 +178,41 @@ void write_attention_tiff(const AttentionPage& page, const std::string& path) {
 
 void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapStyle& style, const std::string& path) {
     ensure_parent(path);
-    std::vector<std::uint8_t> rgba = heatmap_rgba(page, scale, style);
-    cv::Mat image(static_cast<int>(page.height), static_cast<int>(page.width), CV_8UC4, rgba.data());
-    cv::Mat bgra;
-    cv::cvtColor(image, bgra, cv::COLOR_RGBA2BGRA);
-    bool written = false;
-    try {
-        written = cv::imwrite(path, bgra);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": could not write the heatmap (" + e.what() + ")");
-    }
-    if (!written) throw Error(path + ": could not write the heatmap");
+    const std::vector<std::uint8_t> rgba = heatmap_rgba(page, scale, style);
+    write_png_rgba(path, rgba.data(), page.width, page.height);
 }
 
 std::vector<std::string> write_attention_images(const AttentionAccumulator& attention, std::uint32_t object_id,
                                                 const SceneData& model, const std::string& folder, const std::string& name,
                                                 const HeatmapStyle& style) {
-    const std::vector<AttentionPage> pages = attention_pages(attention, object_id, model);
-    const double scale = heatmap_scale(pages, style);
+    const ShownPages pages = shown_pages(attention, object_id, model, style);
     std::vector<std::string> files;
-    for (const AttentionPage& page : pages) {
+    for (const AttentionPage& page : pages.pages) {
         const std::string stem = folder + "/" + name + "_page" + std::to_string(page.page);
-        write_attention_tiff(page, stem + ".tiff");
-        write_heatmap_png(page, scale, style, stem + ".png");
         files.push_back(stem + ".tiff");
         files.push_back(stem + ".png");
     }
+    // Every file its own piece of work (zlib is most of the time): a map's floor page is most
+    // of the texels, and its two files then go to two cores.
+    parallel_for(files.size(), [&](std::size_t f) {
+        const AttentionPage& page = pages.pages[f / 2];
+        if (f % 2 == 0) {
+            write_attention_tiff(page, files[f]);
+        } else {
+            ensure_parent(files[f]);
+            const std::vector<std::uint8_t> rgba = heatmap_of_shown(pages.shown[f / 2], pages.scale, style);
+            write_png_rgba(files[f], rgba.data(), page.width, page.height);
+        }
+    });
     return files;
 }
 
 SceneData bake_attention(const SceneData& model, const AttentionAccumulator& attention, std::uint32_t object_id,
                          const HeatmapStyle& style) {
-    const std::vector<AttentionPage> pages = attention_pages(attention, object_id, model);
-    const double scale = heatmap_scale(pages, style);
-    std::map<std::uint32_t, const AttentionPage*> page_of;
-    for (const AttentionPage& page : pages) page_of[page.page] = &page;
-    std::map<std::uint32_t, std::vector<float>> shown;
-    for (const AttentionPage& page : pages) shown[page.page] = displayed(page, style);
+    const ShownPages pages = shown_pages(attention, object_id, model, style);
+    const double scale = pages.scale;
+    std::map<std::uint32_t, const std::vector<float>*> shown;
+    for (std::size_t i = 0; i < pages.pages.size(); ++i) shown[pages.pages[i].page] = &pages.shown[i];
 
     SceneData baked = model;
     baked.textures.clear();
@@ -199,40 +228,59 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         if (page.per_triangle) continue;
         const Material* material = page.material >= 0 ? &model.materials[static_cast<std::size_t>(page.material)] : nullptr;
         const Eigen::Vector4f factor = material ? material->base_color_factor : Eigen::Vector4f::Ones();
-        // The base colour under each page texel: the page spans uv_extent repeats of the texture,
-        // sampled at texel centres (exactly the texture's own texels when the page is uncapped).
         const TextureImage* texture = material && material->base_color_texture >= 0
                                           ? &model.textures[static_cast<std::size_t>(material->base_color_texture)]
                                           : nullptr;
-        // The base colour factored in linear light, as a table from the texture's sRGB bytes.
+        // The base colour factored in linear light, as tables from the texture's sRGB bytes: in
+        // [0, 1] for blending under heat, and as the byte written where there is none.
         std::array<std::array<double, 256>, 3> base_srgb{};
-        for (int c = 0; c < 3; ++c)
-            for (int b = 0; b < 256; ++b) base_srgb[c][b] = linear_to_srgb(linear[static_cast<std::size_t>(b)] * factor[c]);
-        auto base_at = [&](std::uint32_t column, std::uint32_t row) -> const std::uint8_t* {
-            static const std::uint8_t white[4] = {255, 255, 255, 255};
-            if (!texture) return white;
-            const double u = page.uv_origin.x() + (column + 0.5) / page.width * page.uv_extent.x();
-            const double v = page.uv_origin.y() + (row + 0.5) / page.height * page.uv_extent.y();
-            const auto x = std::min<std::uint32_t>(texture->width - 1, static_cast<std::uint32_t>((u - std::floor(u)) * texture->width));
-            const auto y = std::min<std::uint32_t>(texture->height - 1, static_cast<std::uint32_t>((v - std::floor(v)) * texture->height));
-            return texture->rgba.data() + (std::size_t(y) * texture->width + x) * 4;
+        std::array<std::array<std::uint8_t, 256>, 4> base_byte{};
+        for (int b = 0; b < 256; ++b) {
+            for (int c = 0; c < 3; ++c) {
+                base_srgb[c][b] = linear_to_srgb(linear[static_cast<std::size_t>(b)] * factor[c]);
+                base_byte[c][b] = to_byte(base_srgb[c][b]);
+            }
+            base_byte[3][b] = to_byte(b / 255.0 * factor[3]);
+        }
+        // The texture texel under each page column and row: the page spans uv_extent repeats of
+        // the texture, sampled at texel centres (the texture's own texels when it is uncapped).
+        const auto texel_of = [](double origin, double extent, std::uint32_t cells, std::uint32_t size) {
+            std::vector<std::uint32_t> index(cells);
+            for (std::uint32_t i = 0; i < cells; ++i) {
+                const double t = origin + (i + 0.5) / cells * extent;
+                index[i] = std::min<std::uint32_t>(size - 1, static_cast<std::uint32_t>((t - std::floor(t)) * size));
+            }
+            return index;
         };
+        const std::vector<std::uint32_t> texture_x = texture ? texel_of(page.uv_origin.x(), page.uv_extent.x(), page.width, texture->width) : std::vector<std::uint32_t>{};
+        const std::vector<std::uint32_t> texture_y = texture ? texel_of(page.uv_origin.y(), page.uv_extent.y(), page.height, texture->height) : std::vector<std::uint32_t>{};
+        static const std::uint8_t white[4] = {255, 255, 255, 255};
         TextureImage out;
         out.name = (material ? material->name : std::string("untextured")) + " attention";
         out.width = page.width;
         out.height = page.height;
         out.rgba.resize(std::size_t(page.width) * page.height * 4);
         const auto found = shown.find(p);
-        for (std::size_t i = 0; i < std::size_t(page.width) * page.height; ++i) {
-            const std::uint8_t* b = base_at(static_cast<std::uint32_t>(i % page.width), static_cast<std::uint32_t>(i / page.width));
-            double rgb[3];
-            for (int c = 0; c < 3; ++c) rgb[c] = base_srgb[static_cast<std::size_t>(c)][b[c]];
-            const Heat heat = found == shown.end() ? Heat{{0, 0, 0}, 0.0} : heat_of(found->second[i], scale, style);
-            for (int c = 0; c < 3; ++c) {
-                out.rgba[i * 4 + c] = to_byte(rgb[c] * (1 - heat.alpha) + heat.rgb[static_cast<std::size_t>(c)] / 255.0 * heat.alpha);
+        const std::vector<float>* heat_page = found == shown.end() ? nullptr : found->second;
+        // Row by row over the cores: a map's pages are millions of texels.
+        parallel_for(page.height, [&](std::size_t row) {
+            const std::uint8_t* texture_row = texture ? texture->rgba.data() + std::size_t(texture_y[row]) * texture->width * 4 : nullptr;
+            for (std::size_t column = 0; column < page.width; ++column) {
+                const std::size_t i = row * page.width + column;
+                const std::uint8_t* b = texture_row ? texture_row + std::size_t(texture_x[column]) * 4 : white;
+                std::uint8_t* o = out.rgba.data() + i * 4;
+                o[3] = base_byte[3][b[3]];
+                const Heat heat = heat_page ? heat_of((*heat_page)[i], scale, style) : Heat{{0, 0, 0}, 0.0};
+                if (heat.alpha == 0) {
+                    for (int c = 0; c < 3; ++c) o[c] = base_byte[static_cast<std::size_t>(c)][b[c]];
+                    continue;
+                }
+                for (int c = 0; c < 3; ++c) {
+                    const double base = base_srgb[static_cast<std::size_t>(c)][b[c]];
+                    o[c] = to_byte(base * (1 - heat.alpha) + heat.rgb[static_cast<std::size_t>(c)] / 255.0 * heat.alpha);
+                }
             }
-            out.rgba[i * 4 + 3] = to_byte(b[3] / 255.0 * factor[3]);
-        }
+        });
         baked.textures.push_back(std::move(out));
         Material m;
         m.name = material ? material->name : "untextured";
@@ -269,11 +317,12 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
         const Material* material = part.material >= 0 ? &model.materials[static_cast<std::size_t>(part.material)] : nullptr;
         const Eigen::Vector4f factor = material ? material->base_color_factor : Eigen::Vector4f::Ones();
         const auto found = shown.find(part.texel_page);
+        const std::vector<float>* heat_page = found == shown.end() ? nullptr : found->second;
         const std::uint32_t triangles = part.index_count / 3;
         const auto first_vertex = static_cast<std::uint32_t>(baked.vertices.size());
         const auto first_index = static_cast<std::uint32_t>(baked.indices.size());
         for (std::uint32_t t = 0; t < triangles; ++t) {
-            const Heat heat = found == shown.end() ? Heat{{0, 0, 0}, 0.0} : heat_of(found->second[t], scale, style);
+            const Heat heat = heat_page ? heat_of((*heat_page)[t], scale, style) : Heat{{0, 0, 0}, 0.0};
             for (int k = 0; k < 3; ++k) {
                 Vertex v = model.vertices[model.indices[part.first_index + t * 3 + k] + static_cast<std::uint32_t>(part.vertex_offset)];
                 std::uint32_t colour = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <cstdio>
 #include <optional>
 
@@ -70,14 +71,21 @@ std::size_t write_fixation_tables(const RunScene& scene, const GazeMapping& gaze
 
 // Attention: float pages, heatmaps and baked models, the map's and each object's; attention.glb
 // holds the map and every object baked, each object where it was at the last tracked frame (else
-// the first), people in their rest pose.
+// the first), people in their rest pose. Each baked texture is encoded once, for both files it
+// goes into.
 void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionAccumulator& attention, const ProcessOptions& o, RunState& run) {
     HeatmapStyle style;
     style.blur_texels = 2;
     const std::string folder = o.out + "/attention";
+    using Pngs = std::vector<std::vector<std::uint8_t>>;
+    std::optional<TraceScope> span(std::in_place, &run.trace, "attention images");
     write_attention_images(attention, 0, scene.map(), folder, "map", style);
+    span.emplace(&run.trace, "bake attention");
     const SceneData baked_map = bake_attention(scene.map(), attention, 0, style);
-    write_glb(baked_map, folder + "/map_attention.glb");
+    span.emplace(&run.trace, "write glb");
+    Pngs merged_pngs = encode_textures(baked_map.textures);
+    write_glb(baked_map, folder + "/map_attention.glb", &merged_pngs);
+    span.reset();
     const ObjectScene& objects = scene.objects();
     std::vector<SceneData> baked_objects;
     baked_objects.reserve(objects.objects().size());  // never reallocated: `placed` points into it
@@ -87,7 +95,8 @@ void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionA
     for (const auto& object : objects.objects()) {
         write_attention_images(attention, object.object_id, *object.data, folder, object.spec.name, style);
         baked_objects.push_back(bake_attention(*object.data, attention, object.object_id, style));
-        write_glb(baked_objects.back(), folder + "/" + object.spec.name + "_attention.glb");
+        Pngs pngs = encode_textures(baked_objects.back().textures);
+        write_glb(baked_objects.back(), folder + "/" + object.spec.name + "_attention.glb", &pngs);
         const auto where = [&](const DrawList& draws) -> const DrawInstance* {
             for (const DrawInstance& d : draws)
                 if (d.object_id == object.object_id) return &d;
@@ -100,8 +109,11 @@ void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionA
             continue;
         }
         placed.push_back({&baked_objects.back(), placement->world_from_model, object.spec.name});
+        // merge_scenes takes the textures in the order of `placed`.
+        std::move(pngs.begin(), pngs.end(), std::back_inserter(merged_pngs));
     }
-    write_glb(merge_scenes(placed), folder + "/attention.glb");
+    span.emplace(&run.trace, "write glb");
+    write_glb(merge_scenes(placed), folder + "/attention.glb", &merged_pngs);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The PNG encoder against an independent decoder (OpenCV's libpng): every pixel back as written,
-// whatever the size, including images one pixel wide or high and noise no filter predicts.
+// whatever the size, including images one pixel wide or high, noise no filter predicts, and
+// images large enough to be deflated in several stripes (over 4 MiB of rows).
 #include <random>
 
 #include <gtest/gtest.h>
@@ -25,7 +26,7 @@ std::vector<std::uint8_t> test_image(std::uint32_t width, std::uint32_t height, 
 
 TEST(PngEncoder, EveryPixelDecodesAsWrittenAtAnySize) {
     std::mt19937 rng(3);
-    for (const auto& [width, height] : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{1, 1}, {1, 37}, {53, 1}, {17, 9}, {640, 480}}) {
+    for (const auto& [width, height] : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{1, 1}, {1, 37}, {53, 1}, {17, 9}, {640, 480}, {1100, 1000}, {3, 400000}}) {
         const std::vector<std::uint8_t> rgba = test_image(width, height, rng);
         const std::vector<std::uint8_t> png = encode_png_rgba(rgba.data(), width, height);
         const cv::Mat decoded = cv::imdecode(png, cv::IMREAD_UNCHANGED);

@@ -4,13 +4,21 @@
 // with the Khronos glTF-Validator.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "attention4d/engine/scene_data.hpp"
 
 namespace a4d {
 
-// Throws a4d::Error naming the file when it cannot be written.
-void write_glb(const SceneData& scene, const std::string& path);
+// Each texture's PNG as write_glb embeds it, the textures spread over the cores (zlib is most of
+// the time a textured model takes to write).
+std::vector<std::vector<std::uint8_t>> encode_textures(const std::vector<TextureImage>& textures);
+
+// Throws a4d::Error naming the file when it cannot be written. `encoded`: the scene's textures
+// already encoded (encode_textures, one PNG a texture in order), for pictures that go into
+// several files.
+void write_glb(const SceneData& scene, const std::string& path, const std::vector<std::vector<std::uint8_t>>* encoded = nullptr);
 
 }  // namespace a4d

@@ -1,7 +1,8 @@
 // PNG encoding of 8-bit RGBA images on zlib: what attention outputs and baked GLBs store their
 // pictures in. stb's encoder (the previous one) runs its own deflate and tries every row filter;
 // on the demo map's pages it took ~1.7 s of a 3 s recording's processing. zlib at a fast level
-// with the "up" filter on every row writes the same pixels several times faster.
+// with the "up" filter on every row writes the same pixels several times faster, and a large
+// image (a map's floor page is 12 M texels) is deflated in stripes over the cores.
 #pragma once
 
 #include <cstdint>

@@ -2,17 +2,58 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
+#include <optional>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "attention4d/core/bounded_queue.hpp"
 #include "attention4d/core/error.hpp"
 #include "attention4d/engine/image_export.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
 
 namespace a4d {
+
+namespace {
+
+struct DecodedFrame {
+    std::size_t index = 0;
+    double time = 0;
+    cv::Mat image;
+};
+
+// Each video pixel's nearest pixel of the (undistorted) render, row-major; −1 outside it.
+std::vector<std::int32_t> render_pixel_of_video_pixels(const CalibratedCamera& camera, const PinholeIntrinsics& render) {
+    const PinholeIntrinsics& k = camera.intrinsics;
+    std::vector<std::int32_t> source(std::size_t(k.width) * k.height, -1);
+    for (std::uint32_t row = 0; row < k.height; ++row) {
+        for (std::uint32_t column = 0; column < k.width; ++column) {
+            const Eigen::Vector2d p = project(render, pixel_to_ray(camera, Eigen::Vector2d(column, row)));
+            const long x = std::lround(p.x()), y = std::lround(p.y());
+            if (!p.allFinite() || x < 0 || y < 0 || x >= long(render.width) || y >= long(render.height)) continue;
+            source[std::size_t(row) * k.width + column] = static_cast<std::int32_t>(y * long(render.width) + x);
+        }
+    }
+    return source;
+}
+
+// Joins a pipeline's threads however its owner leaves: closing both queues first lets a thread
+// blocked on either return.
+template <typename Queue>
+struct ClosesOnExit {
+    Queue& a;
+    Queue& b;
+    ~ClosesOnExit() {
+        a.close();
+        b.close();
+    }
+};
+
+}  // namespace
 
 void write_overlay_video(const std::string& video, const std::vector<double>& frame_times, const std::string& path,
                          const CalibratedCamera& camera, const PinholeIntrinsics& render_intrinsics, const Trajectory& tracked,
@@ -25,20 +66,43 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
                            cv::Size(static_cast<int>(k.width), static_cast<int>(k.height)));
     if (!output.isOpened()) throw Error(path + ": cannot create the overlay video (FFmpeg, MPEG-4)");
     // Where each pixel of the (distorted) video lies in the undistorted render: once.
-    cv::Mat map_x(static_cast<int>(k.height), static_cast<int>(k.width), CV_32F), map_y(map_x.size(), CV_32F);
-    for (std::uint32_t row = 0; row < k.height; ++row) {
-        for (std::uint32_t column = 0; column < k.width; ++column) {
-            const Eigen::Vector2d p = project(render_intrinsics, pixel_to_ray(camera, Eigen::Vector2d(column, row)));
-            map_x.at<float>(static_cast<int>(row), static_cast<int>(column)) = static_cast<float>(p.x());
-            map_y.at<float>(static_cast<int>(row), static_cast<int>(column)) = static_cast<float>(p.y());
-        }
-    }
+    const std::vector<std::int32_t> source = render_pixel_of_video_pixels(camera, render_intrinsics);
     std::map<double, Eigen::Isometry3d> pose_at_frame;
     for (const StampedPose& p : tracked) pose_at_frame[p.time] = p.pose;
-    cv::Mat frame;
+
+    // Three stages on their own threads, frames in order: FFmpeg decodes ahead, this thread
+    // renders and draws, FFmpeg encodes behind (decoding and encoding are most of the time).
+    BoundedQueue<DecodedFrame> decoded(4), drawn(4);
+    std::exception_ptr decoder_failure, encoder_failure;
+    std::jthread encoder, decoder;
+    const ClosesOnExit<BoundedQueue<DecodedFrame>> closes{decoded, drawn};  // before the threads' joins: declared after them
+    decoder = std::jthread([&] {
+        try {
+            for (std::size_t index = 0;; ++index) {
+                DecodedFrame frame;
+                if (!input.read(frame.image)) break;
+                frame.index = index;
+                frame.time = index < frame_times.size() ? frame_times[index] : input.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
+                if (!decoded.push(std::move(frame))) break;
+            }
+        } catch (...) {
+            decoder_failure = std::current_exception();
+        }
+        decoded.close();
+    });
+    encoder = std::jthread([&] {
+        try {
+            while (std::optional<DecodedFrame> frame = drawn.pop()) output.write(frame->image);
+        } catch (...) {
+            encoder_failure = std::current_exception();
+            drawn.close();
+        }
+    });
+
     std::size_t next_sample = 0;
-    for (std::size_t index = 0; input.read(frame); ++index) {
-        const double time = index < frame_times.size() ? frame_times[index] : input.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
+    while (std::optional<DecodedFrame> next = decoded.pop()) {
+        cv::Mat& frame = next->image;
+        const double time = next->time;
         if (frame.channels() == 4) cv::cvtColor(frame, frame, cv::COLOR_BGRA2BGR);
         const auto pose = pose_at_frame.find(time);
         if (pose != pose_at_frame.end()) {
@@ -46,17 +110,15 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
             view.intrinsics = render_intrinsics;
             view.world_from_camera = pose->second;
             const IdPatch ids = renderer.render_full(view, scene.draws_at(time));
-            cv::Mat category(static_cast<int>(ids.rect.height), static_cast<int>(ids.rect.width), CV_8UC1,
-                             const_cast<std::uint8_t*>(ids.category.data()));
-            cv::Mat warped;
-            cv::remap(category, warped, map_x, map_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
             // Tint: a third of the category's colour over the frame (BGR), nothing where nothing was drawn.
             for (int row = 0; row < frame.rows; ++row) {
                 cv::Vec3b* pixel = frame.ptr<cv::Vec3b>(row);
-                const std::uint8_t* c = warped.ptr<std::uint8_t>(row);
+                const std::int32_t* from = source.data() + std::size_t(row) * std::size_t(frame.cols);
                 for (int column = 0; column < frame.cols; ++column) {
-                    if (c[column] == 0) continue;
-                    const std::uint8_t* rgb = category_colour(c[column]);
+                    if (from[column] < 0) continue;
+                    const std::uint8_t c = ids.category[static_cast<std::size_t>(from[column])];
+                    if (c == 0) continue;
+                    const std::uint8_t* rgb = category_colour(c);
                     for (int ch = 0; ch < 3; ++ch) pixel[column][ch] = static_cast<std::uint8_t>((2 * pixel[column][ch] + rgb[2 - ch]) / 3);
                 }
             }
@@ -78,8 +140,14 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
         std::snprintf(header, sizeof header, "%.3f s  %s", time, pose != pose_at_frame.end() ? "tracked" : "lost");
         cv::putText(frame, header, cv::Point(12, 28), cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
         if (!label.empty()) cv::putText(frame, label, cv::Point(12, 58), cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(60, 220, 60), 2, cv::LINE_AA);
-        output.write(frame);
+        if (!drawn.push(std::move(*next))) break;  // the encoder failed
     }
+    drawn.close();
+    decoded.close();
+    encoder.join();
+    decoder.join();
+    if (decoder_failure) std::rethrow_exception(decoder_failure);
+    if (encoder_failure) std::rethrow_exception(encoder_failure);
     output.release();
 }
 

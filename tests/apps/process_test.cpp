@@ -467,10 +467,15 @@ TEST_F(ProcessCommand, UnreadableVideoAndMissingGazeAreNamed) {
 TEST_F(ProcessCommand, CtrlCEndsCleanlyWithConsistentOutputs) {
     const std::string recording = make_recording();
     const std::string out = test::temporary_folder("process_interrupted");
+    // The signal goes when the progress line of frame 26 (of 75) is in the log: mid-run however
+    // fast the machine (a fixed sleep let a faster run finish first).
+    const std::string log_path = out + ".log";
     const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' process --recording '" + recording + "' --map demo --initial-pose " +
-                                true_start_argument() + " --out '" + out + "' > '" + out + ".log' 2>&1 & child=$!; sleep 4; kill -INT $child; wait $child";
+                                true_start_argument() + " --out '" + out + "' > '" + log_path + "' 2>&1 & child=$!; " +
+                                "while kill -0 $child 2>/dev/null && ! grep -q '^frames: 26/' '" + log_path + "'; do sleep 0.02; done; " +
+                                "kill -INT $child; wait $child";
     const int status = std::system(command.c_str());  // sh runs it
-    std::ifstream log_file(out + ".log");
+    std::ifstream log_file(log_path);
     const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
     ASSERT_EQ(WEXITSTATUS(status), 3) << log;
     const nlohmann::json summary = read_summary(out);

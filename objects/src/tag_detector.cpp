@@ -5,6 +5,7 @@
 #include <apriltag.h>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/parallel_for.hpp"
 #include "attention4d/objects/tag_edge_refinement.hpp"
 
 namespace a4d {
@@ -51,7 +52,8 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey) const {
     // Families whose black border lies inside a white margin (not the reversed-border ones).
     if (options_.linear_edges && !out.empty() && !family_.get()->reversed_border) {
         const cv::Mat linear = linear_light(grey, options_.transfer);
-        for (TagDetection& t : out) t.linear_edges = refine_tag_edges(linear, family_.border_cells(), t).refined;
+        // Each tag's fit on its own core (a few milliseconds a tag; the frame loop waits on them).
+        parallel_for(out.size(), [&](std::size_t i) { out[i].linear_edges = refine_tag_edges(linear, family_.border_cells(), out[i]).refined; });
     }
     std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
         return a.id != b.id ? a.id < b.id : a.centre.x() < b.centre.x();

@@ -76,13 +76,27 @@ bool take_profiles(const cv::Mat& linear, const Eigen::Vector2d& a, const Eigen:
 // Parameters: dark, light, then e0, e1, log σ per edge.
 using StepParameters = Eigen::Matrix<double, 14, 1>;
 
+// The standard normal's CDF Φ(u) and density φ(u) from one exponential: erfc by Abramowitz &
+// Stegun 7.1.26 (absolute error below 1.5e-7, far under 8-bit noise), whose exp(−x²) at
+// x = |u|/√2 is the density's too. std::erfc and std::exp per sample were most of a tag's fit.
+void normal_cdf_and_pdf(double u, double& cdf, double& pdf) {
+    constexpr double kInvSqrt2 = 0.70710678118654752440, kInvSqrt2Pi = 0.39894228040143267794;
+    const double x = std::abs(u) * kInvSqrt2;
+    const double t = 1.0 / (1.0 + 0.3275911 * x);
+    const double gauss = std::exp(-x * x);
+    const double tail = 0.5 * t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429)))) * gauss;
+    cdf = u >= 0 ? 1.0 - tail : tail;
+    pdf = kInvSqrt2Pi * gauss;
+}
+
 double step_cost(const std::array<EdgeProfiles, 4>& edges, const StepParameters& q) {
     double sum = 0;
     for (std::size_t i = 0; i < 4; ++i) {
         const double e0 = q[2 + 3 * i], e1 = q[3 + 3 * i], sigma = std::exp(q[4 + 3 * i]);
         for (const EdgeProfiles::Sample& k : edges[i].samples) {
-            const double u = (k.s - e0 - e1 * k.t) / sigma;
-            const double r = q[0] + (q[1] - q[0]) * 0.5 * std::erfc(-u / std::sqrt(2.0)) - k.value;
+            double cdf, pdf;
+            normal_cdf_and_pdf((k.s - e0 - e1 * k.t) / sigma, cdf, pdf);
+            const double r = q[0] + (q[1] - q[0]) * cdf - k.value;
             sum += r * r;
         }
     }
@@ -117,8 +131,8 @@ bool fit_steps(const std::array<EdgeProfiles, 4>& edges, double reach, StepParam
             Eigen::Matrix<double, 5, 1> gi = Eigen::Matrix<double, 5, 1>::Zero();
             for (const EdgeProfiles::Sample& k : edges[i].samples) {
                 const double u = (k.s - e0 - e1 * k.t) / sigma;
-                const double cdf = 0.5 * std::erfc(-u / std::sqrt(2.0));
-                const double pdf = std::exp(-0.5 * u * u) / std::sqrt(2 * 3.14159265358979323846);
+                double cdf, pdf;
+                normal_cdf_and_pdf(u, cdf, pdf);
                 const double r = p[0] + step * cdf - k.value;
                 Eigen::Matrix<double, 5, 1> j;
                 j << 1 - cdf, cdf, -step * pdf / sigma, -step * pdf * k.t / sigma, -step * pdf * u;

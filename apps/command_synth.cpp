@@ -29,6 +29,7 @@ void add_synth_command(CLI::App& app) {
     command->add_option("--motion-blur", o->motion_blur_ms, "exposure time the video is blurred over, ms (0: sharp)")->capture_default_str();
     command->add_option("--codec", *codec, "scene video: h264 (libx264 through the ffmpeg tool, with B-frames, as users' videos are) or mpeg4 (OpenCV's, no B-frames)")->capture_default_str();
     command->add_option("--b-frames", o->b_frames, "H.264 B-frames between reference frames (default 3; 0: none)");
+    command->add_option("--photos", o->photos, "a folder of photographs (JPEG/PNG) for the walls, floor and poster instead of the procedural patterns; tags listed in a <photo>.txt beside one are painted out (e.g. ../shared/data/apriltag-real)");
     command->add_flag("--map-gap", o->map_gap, "write map.glb as a scan of the world: another exposure and white balance, blurred textures, mm of geometry noise, small objects missing (the world: truth/world.glb)");
     command->add_option("--person", o->person_model, "a skinned person who walks about: \"figure\" (the project's own) or a glTF with a skin and a walk clip, e.g. CesiumMan.glb");
     command->add_flag("--quiet", o->quiet, "print nothing but errors");

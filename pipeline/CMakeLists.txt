@@ -21,6 +21,7 @@ a4d_module(pipeline
     src/synth_evaluation.cpp
     src/synth_gaze_script.cpp
     src/synth_map_gap.cpp
+    src/synth_photographs.cpp
     src/synth_scenarios.cpp
     src/synth_video_writer.cpp
     src/synthetic_recording.cpp
@@ -31,4 +32,4 @@ a4d_module(pipeline
     src/write_outputs.cpp
   COMPONENTS engine localization gaze objects recordings
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio)
+  PRIVATE CLI11::CLI11 opencv_core opencv_imgcodecs opencv_imgproc opencv_photo opencv_videoio)

@@ -138,11 +138,25 @@ Eigen::Vector3d on_loop(double angle, double height) { return {2.0 - 1.2 * std::
 constexpr double kFollowRate = 0.32;  // rad/s of full motion: ~0.5 m/s along the loop
 constexpr double kBoardAhead = 1.0;   // rad
 
+Pose follow_head(double t) {
+    const MotionFade m(t);
+    const double angle = kFollowRate * m.travelled;
+    const Eigen::Vector3d eye = on_loop(angle, 1.6 + m.ramp * 0.015 * std::sin(2 * pi * 1.8 * m.moving_for));
+    return look_at(eye, on_loop(angle + kBoardAhead, 1.3), kDown);
+}
+
+Pose followed_board(double t) {
+    const MotionFade m(t);
+    const double angle = kFollowRate * m.travelled;
+    const Eigen::Vector3d centre = on_loop(angle + kBoardAhead, 1.3 + 0.05 * std::sin(2 * pi * t / 3.0));
+    return board_facing(centre, on_loop(angle, 1.6), 0.26 * std::sin(2 * pi * t / 5.0), 0.1 * std::sin(2 * pi * t / 7.0));
+}
+
 }  // namespace
 
 const std::vector<std::string>& synth_scenario_names() {
     static const std::vector<std::string> names{"static-walk", "dynamic-still-1.0", "dynamic-still-1.5", "dynamic-still-2.0",
-                                                "dynamic-still-2.5", "dynamic-follow", "walk", "demo", "tracking-loss"};
+                                                "dynamic-still-2.5", "dynamic-follow", "walk", "demo", "tracking-loss", "field"};
     return names;
 }
 
@@ -160,20 +174,20 @@ SynthScenario synth_scenario(const std::string& name) {
         s.board_pose = board_on_stand;
         s.gaze_on_board = true;
     } else if (name == "dynamic-follow") {
-        s.head = [](double t) {
-            const MotionFade m(t);
-            const double angle = kFollowRate * m.travelled;
-            const Eigen::Vector3d eye = on_loop(angle, 1.6 + m.ramp * 0.015 * std::sin(2 * pi * 1.8 * m.moving_for));
-            return look_at(eye, on_loop(angle + kBoardAhead, 1.3), kDown);
-        };
+        s.head = follow_head;
         s.board = SynthBoard::carried;
-        s.board_pose = [](double t) {
-            const MotionFade m(t);
-            const double angle = kFollowRate * m.travelled;
-            const Eigen::Vector3d centre = on_loop(angle + kBoardAhead, 1.3 + 0.05 * std::sin(2 * pi * t / 3.0));
-            return board_facing(centre, on_loop(angle, 1.6), 0.26 * std::sin(2 * pi * t / 5.0), 0.1 * std::sin(2 * pi * t / 7.0));
-        };
+        s.board_pose = followed_board;
         s.gaze_on_board = true;
+    } else if (name == "field") {
+        // The follow with two quick looks away — 60° out and back in 1 s from 4 s (peak 188°/s),
+        // 50° the other way in 0.8 s from 7 s (peak 196°/s) — and a person about: with --photos and
+        // --person, `a4d bench process`'s field case.
+        s.head = with_shoulder_check(with_shoulder_check(follow_head, 4.0, 1.0, 60.0 * pi / 180.0), 7.0, 0.8, -50.0 * pi / 180.0);
+        s.board = SynthBoard::carried;
+        s.board_pose = followed_board;
+        s.gaze_on_board = true;
+        s.person = true;
+        s.fast_turns = {{4.0, 5.0}, {7.0, 7.8}};
     } else if (name == "walk" || name == "demo") {
         s.head = walk_head;
         if (name == "demo") {

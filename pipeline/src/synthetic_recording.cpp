@@ -29,6 +29,7 @@
 #include "attention4d/pipeline/synth_camera.hpp"
 #include "attention4d/pipeline/synth_gaze_script.hpp"
 #include "attention4d/pipeline/synth_map_gap.hpp"
+#include "attention4d/pipeline/synth_photographs.hpp"
 #include "attention4d/pipeline/synth_scenarios.hpp"
 #include "attention4d/pipeline/synth_video_writer.hpp"
 
@@ -104,7 +105,7 @@ void write_person_joints(const SceneData& model, const Trajectory& root, const s
 double write_world(const SynthScenario& scenario, const SynthOptions& o, const SynthMapGap& gap) {
     const TagFamily family("tag36h11");
     const TagBoardModel board = make_tag_board_model(family, 0.24);
-    const SceneData room = make_demo_room();
+    const SceneData room = o.photos.empty() ? make_demo_room() : with_photographs(make_demo_room(), o.photos);
     const SceneData world = scenario.board == SynthBoard::in_map
                                 ? merge_scenes({{&room, Eigen::Isometry3d::Identity(), ""}, {board.model.get(), scenario.board_pose(0), "board"}})
                                 : room;
@@ -344,7 +345,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
                    {"colour", "rendered sRGB albedo decoded to linear light; blur, lens, exposure and noise in linear light; sRGB-encoded, 8-bit"},
                    {"lens_blur_px", lens.optics().lens_blur_px_1080p * o.width / 1920.0}, {"vignetting", lens.optics().vignetting},
                    {"sensor_full_well", lens.optics().noise.full_well}, {"sensor_read_noise", lens.optics().noise.read_noise}}},
-        {"map_gap", o.map_gap ? describe(gap) : json(nullptr)}};
+        {"map_gap", o.map_gap ? describe(gap) : json(nullptr)},
+        {"photos", o.photos.empty() ? json(nullptr) : json(fs::absolute(o.photos).string())}};
     write_text(o.out + "/truth/synth.json", description.dump(2) + "\n");
     return summary;
 }

@@ -9,6 +9,9 @@
 //   tracking-loss        the walk with the lens covered for a second (black frames, 2.5–3.5 s) and
 //                        a look over the shoulder (4.5–5.5 s: 100° and back, 200°/s on average) —
 //                        for the tracker's loss and recovery; 6.5 s or more
+//   field                the follow with two quick looks away (60° and back in 1 s from 4 s, 50°
+//                        in 0.8 s from 7 s: up to ~200°/s) and a person about; with --photos
+//                        and --person, what `a4d bench process` calls the field case; 8 s or more
 // Every head path starts still for a second (the IMU filter's start) and fades into motion with
 // a quintic ramp: it must be smooth to its second derivative, since the IMU is that derivative.
 #pragma once

@@ -34,6 +34,8 @@ void add_bench_command(CLI::App& app) {
     command->add_flag("--json", o->json, "print one JSON array of {stage, case, metric, value, unit}");
     command->add_option("--iterations", o->bench.iterations, "timed repetitions per case")->capture_default_str();
     command->add_flag("--quick", o->bench.quick, "small cases only");
+    command->add_option("--photos", o->bench.photos,
+                        "process's field case: a folder of photographs for its walls (default: A4D_DATA_DIR/apriltag-real, else ../shared/data/apriltag-real; none: the case is left out)");
     command->callback([o] {
         std::vector<std::string> stages = o->stages.empty() ? kStages : o->stages;
         for (const auto& stage : stages) {

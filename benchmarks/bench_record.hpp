@@ -17,6 +17,7 @@ struct BenchOptions {
     int iterations = 10;   // timed repetitions per case (medians are reported)
     int warmup = 2;
     bool quick = false;    // fewer, smaller cases (tests of the harness itself)
+    std::string photos;    // bench process's field case: its photographs (empty: the shared data's, if found)
 };
 
 std::string to_json(const std::vector<BenchRecord>& records);

@@ -1,13 +1,18 @@
 #include "process_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/core/camera.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/core/json_file.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/localization/nid_evaluator.hpp"
@@ -31,73 +36,133 @@ std::map<std::string, double> span_totals(const std::string& profile) {
     return totals;
 }
 
+// The sum of a CSV file's numeric column (header names it; empty fields count 0).
+double column_sum(const std::string& path, const std::string& name) {
+    std::ifstream rows(path);
+    const auto fields = [](const std::string& line) {
+        std::vector<std::string> out(1);
+        for (char ch : line) {
+            if (ch == ',') {
+                out.emplace_back();
+            } else {
+                out.back().push_back(ch);
+            }
+        }
+        return out;
+    };
+    std::string line;
+    std::getline(rows, line);
+    const std::vector<std::string> header = fields(line);
+    const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    if (column == header.size()) throw Error(path + ": no column " + name);
+    double sum = 0;
+    while (std::getline(rows, line)) {
+        const std::vector<std::string> row = fields(line);
+        if (column < row.size() && !row[column].empty()) sum += std::stod(row[column]);
+    }
+    return sum;
+}
+
+// The photographs of the field case: --photos, else the shared data's AprilTag photographs
+// (A4D_DATA_DIR, else ../shared/data from where the bench runs); empty where there are none.
+std::string field_photos(const BenchOptions& options) {
+    if (!options.photos.empty()) return options.photos;
+    const char* data = std::getenv("A4D_DATA_DIR");
+    const fs::path folder = fs::path(data ? data : "../shared/data") / "apriltag-real";
+    return fs::is_directory(folder) ? folder.string() : std::string();
+}
+
 }  // namespace
 
 std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
     const fs::path folder = fs::temp_directory_path() / ("a4d_bench_process_" + std::to_string(::getpid()));
     fs::remove_all(folder);
-    SynthOptions synth;
-    synth.out = (folder / "recording").string();
-    synth.duration_s = options.quick ? 2.0 : 10.0;
-    if (options.quick) synth.width = 640, synth.height = 360;
-    synth.quiet = true;
-    synth.codec = SynthCodec::mpeg4;  // what the baselines were measured on
-    const SynthSummary made = write_synthetic_recording(synth);
-    const Trajectory truth = read_tum(synth.out + "/truth/camera.tum");
-    const std::string name = std::to_string(synth.width) + "x" + std::to_string(synth.height) + "_" +
-                             std::to_string(static_cast<int>(synth.duration_s)) + "s";
-
     std::vector<BenchRecord> records;
-    // Each tracking width with the device's own NID kernel; at 320 also with its Vulkan shader
-    // where that is not the default (on a CPU device: the native kernel's gain, in the same run).
+    // One recording's cases: each tracking width with the device's own NID kernel, or the one named.
     struct Case {
         std::uint32_t width;
         std::string nid_kernel;
     };
+    const auto run_cases = [&](const SynthOptions& synth, const std::string& name, bool with_objects, const std::vector<Case>& cases) {
+        const SynthSummary made = write_synthetic_recording(synth);
+        const Trajectory truth = read_tum(synth.out + "/truth/camera.tum");
+        for (const auto& [width, nid_kernel] : cases) {
+            ProcessOptions process;
+            process.recording = synth.out;
+            process.map = with_objects ? synth.out + "/map.glb" : "demo";
+            if (with_objects) process.objects = synth.out + "/objects.json";
+            process.initial_pose = parse_pose(made.initial_pose);
+            process.out = (folder / (name + "_out_" + std::to_string(width) + "_" + nid_kernel)).string();
+            process.tracking_width = width;
+            process.nid_kernel = nid_kernel;
+            process.quiet = true;
+            run_process(process);
+            const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
+            const std::string c = name + "_track" + std::to_string(width) + (nid_kernel == "auto" ? "" : "_" + nid_kernel);
+            const double frames = summary["frames"].get<double>();
+            records.push_back({"process", c, "real_time_factor", summary["real_time_factor"].get<double>(), "x"});
+            records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});
+            records.push_back({"process", c, "tracked_share", summary["tracking_success_rate"].get<double>(), "fraction"});
+            const std::map<std::string, double> spans = span_totals(process.out + "/profile.json");
+            for (const char* stage : {"decode", "undistort", "track", "apriltags"}) {
+                const auto found = spans.find(stage);
+                if (found != spans.end()) records.push_back({"process", c, std::string(stage) + "_ms_per_frame", found->second / frames, "ms"});
+            }
+            for (const char* stage : {"gaze batch", "attention outputs", "overlay video", "device and pipelines"}) {
+                const auto found = spans.find(stage);
+                if (found != spans.end()) {
+                    std::string metric = stage;
+                    for (char& ch : metric) ch = ch == ' ' ? '_' : ch;
+                    records.push_back({"process", c, metric + "_s", found->second * 1e-3, "s"});
+                }
+            }
+            // NID evaluations a frame, from tracking.csv (lost frames' recovery searches included).
+            records.push_back({"process", c, "evaluations_per_frame", column_sum(process.out + "/tracking.csv", "evaluations") / frames, "evaluations"});
+            // The trajectory against the truth at the frames' times.
+            const Trajectory tracked = read_tum(process.out + "/trajectory.tum");
+            double sum = 0, worst = 0;
+            std::size_t matched = 0;
+            for (const StampedPose& p : tracked) {
+                Eigen::Isometry3d at;
+                if (!interpolate_pose(truth, p.time, at, 0.05)) continue;
+                const double e = (p.pose.translation() - at.translation()).norm();
+                sum += e, worst = std::max(worst, e), ++matched;
+            }
+            records.push_back({"process", c, "trajectory_mean_error_mm", matched ? 1e3 * sum / matched : std::nan(""), "mm"});
+            records.push_back({"process", c, "trajectory_max_error_mm", 1e3 * worst, "mm"});
+        }
+    };
+
+    // The walk round the demo room: the bundled map, no objects.
+    SynthOptions walk;
+    walk.out = (folder / "walk").string();
+    walk.duration_s = options.quick ? 2.0 : 10.0;
+    if (options.quick) walk.width = 640, walk.height = 360;
+    walk.quiet = true;
+    walk.codec = SynthCodec::mpeg4;  // what the baselines were measured on
     std::vector<Case> cases = {{320, "auto"}};
     if (default_nid_kernel(*Context::create()) == NidKernel::native_cpu) cases.push_back({320, "private-chunks"});
     if (!options.quick) cases.push_back({640, "auto"});
-    for (const auto& [width, nid_kernel] : cases) {
-        ProcessOptions process;
-        process.recording = synth.out;
-        process.map = "demo";
-        process.initial_pose = parse_pose(made.initial_pose);
-        process.out = (folder / ("out_" + std::to_string(width) + "_" + nid_kernel)).string();
-        process.tracking_width = width;
-        process.nid_kernel = nid_kernel;
-        process.quiet = true;
-        run_process(process);
-        const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
-        const std::string c = name + "_track" + std::to_string(width) + (nid_kernel == "auto" ? "" : "_" + nid_kernel);
-        const double frames = summary["frames"].get<double>();
-        records.push_back({"process", c, "real_time_factor", summary["real_time_factor"].get<double>(), "x"});
-        records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});
-        records.push_back({"process", c, "tracked_share", summary["tracking_success_rate"].get<double>(), "fraction"});
-        const std::map<std::string, double> spans = span_totals(process.out + "/profile.json");
-        for (const char* stage : {"decode", "undistort", "track", "apriltags"}) {
-            const auto found = spans.find(stage);
-            if (found != spans.end()) records.push_back({"process", c, std::string(stage) + "_ms_per_frame", found->second / frames, "ms"});
-        }
-        for (const char* stage : {"gaze batch", "attention outputs", "overlay video", "device and pipelines"}) {
-            const auto found = spans.find(stage);
-            if (found != spans.end()) {
-                std::string metric = stage;
-                for (char& ch : metric) ch = ch == ' ' ? '_' : ch;
-                records.push_back({"process", c, metric + "_s", found->second * 1e-3, "s"});
-            }
-        }
-        // The trajectory against the truth at the frames' times.
-        const Trajectory tracked = read_tum(process.out + "/trajectory.tum");
-        double sum = 0, worst = 0;
-        std::size_t matched = 0;
-        for (const StampedPose& p : tracked) {
-            Eigen::Isometry3d at;
-            if (!interpolate_pose(truth, p.time, at, 0.05)) continue;
-            const double e = (p.pose.translation() - at.translation()).norm();
-            sum += e, worst = std::max(worst, e), ++matched;
-        }
-        records.push_back({"process", c, "trajectory_mean_error_mm", matched ? 1e3 * sum / matched : std::nan(""), "mm"});
-        records.push_back({"process", c, "trajectory_max_error_mm", 1e3 * worst, "mm"});
+    run_cases(walk, std::to_string(walk.width) + "x" + std::to_string(walk.height) + "_" + std::to_string(static_cast<int>(walk.duration_s)) + "s", false,
+              cases);
+
+    // The field case: photographs on walls, floor and poster, a scanned map, the board carried,
+    // a person walking, looks away at up to ~200°/s.
+    const std::string photos = options.quick ? std::string() : field_photos(options);
+    if (!options.quick && photos.empty()) {
+        std::fprintf(stderr, "bench process: the field case is left out: no photographs (--photos DIR, or A4D_DATA_DIR/apriltag-real)\n");
+    } else if (!photos.empty()) {
+        SynthOptions field;
+        field.scenario = "field";
+        field.out = (folder / "field").string();
+        field.duration_s = 10.0;
+        field.width = 1280, field.height = 720;
+        field.photos = photos;
+        field.person_model = kBuiltInFigure;
+        field.map_gap = true;
+        field.quiet = true;
+        field.codec = SynthCodec::mpeg4;
+        run_cases(field, "1280x720_10s_field", true, {{320, "auto"}});
     }
     fs::remove_all(folder);
     return records;

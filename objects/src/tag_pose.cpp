@@ -1,6 +1,8 @@
 #include "attention4d/objects/tag_pose.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -85,14 +87,17 @@ TagPose estimate_tag_pose(const TagDetection& detection, const CalibratedCamera&
     return *pose;
 }
 
-std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& detections, const TagBoard& board,
-                                           const CalibratedCamera& camera) {
-    if (!(board.tag_size > 0)) throw Error("tag pose: the tag size must be a positive length in metres");
+namespace {
+
+// The board's pose from these detections of its tags (each id at most once).
+std::optional<TagPose> fit_board_pose(const std::vector<const TagDetection*>& detections, const TagBoard& board,
+                                      const CalibratedCamera& camera) {
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
     const TagDetection* seed = nullptr;
     int used = 0;
-    for (const TagDetection& detection : detections) {
+    for (const TagDetection* found : detections) {
+        const TagDetection& detection = *found;
         const auto placed = board.board_from_tag.find(detection.id);
         if (placed == board.board_from_tag.end()) continue;
         for (std::size_t c = 0; c < 4; ++c) {
@@ -126,6 +131,60 @@ std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& dete
         if (pose.camera_from_tag.translation().z() > 0 && (!best || pose.reprojection_rms_px < best->reprojection_rms_px)) best = pose;
     }
     return best;
+}
+
+// How far a detection's corners lie from where the board's pose puts its tag's, rms in pixels.
+double tag_misfit(const TagDetection& detection, const TagPose& pose, const TagBoard& board, const CalibratedCamera& camera) {
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> image;
+    for (std::size_t c = 0; c < 4; ++c) {
+        const Eigen::Vector3d p = board.board_from_tag.at(detection.id) * tag_corners(board.tag_size)[c];
+        object.emplace_back(p.x(), p.y(), p.z());
+        image.emplace_back(detection.corners[c].x(), detection.corners[c].y());
+    }
+    cv::Mat rvec, tvec;
+    to_vectors(pose.camera_from_tag, rvec, tvec);
+    return rms(object, image, rvec, tvec, camera);
+}
+
+}  // namespace
+
+std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& detections, const TagBoard& board,
+                                           const CalibratedCamera& camera) {
+    if (!(board.tag_size > 0)) throw Error("tag pose: the tag size must be a positive length in metres");
+    // The board's ids among the detections. A tag elsewhere in view may share an id with the
+    // board (tag 0 of the same family is everywhere in labs): an id seen twice is taken where
+    // the board's other tags put it, and only if it lies there.
+    std::map<int, std::vector<const TagDetection*>> by_id;
+    for (const TagDetection& detection : detections)
+        if (board.board_from_tag.count(detection.id)) by_id[detection.id].push_back(&detection);
+    std::vector<const TagDetection*> unique;
+    bool duplicates = false;
+    for (const auto& [id, seen] : by_id) {
+        if (seen.size() == 1) unique.push_back(seen.front());
+        duplicates |= seen.size() > 1;
+    }
+    if (!duplicates) return fit_board_pose(unique, board, camera);
+    const std::optional<TagPose> from_unique = fit_board_pose(unique, board, camera);
+    std::vector<const TagDetection*> chosen = unique;
+    for (const auto& [id, seen] : by_id) {
+        if (seen.size() == 1) continue;
+        if (!from_unique) {
+            // Nothing to check against: the most decisive of each id's detections.
+            chosen.push_back(*std::max_element(seen.begin(), seen.end(), [](const TagDetection* a, const TagDetection* b) {
+                return a->decision_margin < b->decision_margin;
+            }));
+            continue;
+        }
+        const TagDetection* best = nullptr;
+        double best_misfit = 0;
+        for (const TagDetection* d : seen) {
+            const double misfit = tag_misfit(*d, *from_unique, board, camera);
+            if (!best || misfit < best_misfit) best = d, best_misfit = misfit;
+        }
+        if (best_misfit < std::max(2.0, 4.0 * from_unique->reprojection_rms_px)) chosen.push_back(best);
+    }
+    return chosen.size() == unique.size() ? from_unique : fit_board_pose(chosen, board, camera);
 }
 
 }  // namespace a4d

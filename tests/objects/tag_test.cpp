@@ -1,5 +1,6 @@
 // AprilTags: real photos against hand-checked corners, real multi-tag images with their camera
 // matrix, and a tag board rendered by the engine at a known pose, recovered within 2 mm / 0.5°.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -191,6 +192,46 @@ TEST_F(RenderedBoard, IsRecoveredWithin2MillimetresAndHalfADegreeAt1p5Metres) {
     EXPECT_LT(worst_mm, 2.0);
     EXPECT_LT(worst_deg, 0.5);
     EXPECT_LT(worst_corner, 0.5);
+}
+
+// A tag elsewhere in view with one of the board's ids (the field case's photographed walls put
+// a second tag 0 into frames 9.2–9.5 s, and the board's track went 0.95 m off): counted once,
+// where the board's other tags put it, and the board's pose is the same as without it.
+TEST_F(RenderedBoard, ASecondTagWithOneOfItsIdsDoesNotMoveIt) {
+    const TagFamily family("tag36h11");
+    const TagBoardModel board = make_tag_board_model(family);
+    DrawInstance instance;
+    instance.model = renderer_->add_model(board.model);
+    instance.world_from_model.translation() = Eigen::Vector3d(-0.1, 0.05, 1.5);
+    const CalibratedCamera camera{{900, 900, 639.5, 359.5, 0, 1280, 720}, {}};
+    RenderView view;
+    view.intrinsics = camera.intrinsics;
+    view.colour = true;
+    const std::vector<TagDetection> detections = TagDetector().detect(test::grey_image(renderer_->render_full(view, {instance})));
+    ASSERT_EQ(detections.size(), 4u);
+    const auto alone = estimate_board_pose(detections, board.layout, camera);
+    ASSERT_TRUE(alone.has_value());
+    // The same tag 0 400 px to the right, a weaker detection, before and after the board's.
+    TagDetection elsewhere = *std::find_if(detections.begin(), detections.end(), [](const TagDetection& d) { return d.id == 0; });
+    for (Eigen::Vector2d& c : elsewhere.corners) c.x() += 400;
+    elsewhere.centre.x() += 400;
+    elsewhere.decision_margin *= 0.5;
+    for (bool first : {true, false}) {
+        std::vector<TagDetection> with = detections;
+        with.insert(first ? with.begin() : with.end(), elsewhere);
+        const auto pose = estimate_board_pose(with, board.layout, camera);
+        ASSERT_TRUE(pose.has_value());
+        EXPECT_EQ(pose->tags_used, 4);
+        EXPECT_LT((pose->camera_from_tag.translation() - alone->camera_from_tag.translation()).norm(), 1e-9) << (first ? "first" : "last");
+        EXPECT_NEAR(pose->reprojection_rms_px, alone->reprojection_rms_px, 1e-9);
+    }
+    // Only tag 0 seen, twice: the more decisive detection (nothing else to check against).
+    const auto only_zero = [&](const TagDetection& d) { return d.id == 0; };
+    std::vector<TagDetection> twice{elsewhere, *std::find_if(detections.begin(), detections.end(), only_zero)};
+    const auto pose = estimate_board_pose(twice, board.layout, camera);
+    const auto real = estimate_board_pose({twice[1]}, board.layout, camera);
+    ASSERT_TRUE(pose && real);
+    EXPECT_LT((pose->camera_from_tag.translation() - real->camera_from_tag.translation()).norm(), 1e-9);
 }
 
 TEST(TagFamilies, UnknownFamiliesAndIdsAreRefusedWithTheChoices) {

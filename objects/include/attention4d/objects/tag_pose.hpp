@@ -34,7 +34,9 @@ struct TagBoard {
     std::map<int, Pose> board_from_tag;
 };
 
-// The board's pose from whichever of its tags were detected; nullopt when none was.
+// The board's pose from whichever of its tags were detected; nullopt when none was. An id
+// detected twice (another tag in view with one of the board's ids) counts once, where the
+// board's other tags put it, and not at all when it lies nowhere near there.
 std::optional<TagPose> estimate_board_pose(const std::vector<TagDetection>& detections, const TagBoard& board,
                                            const CalibratedCamera& camera);
 

@@ -76,23 +76,31 @@ struct Weights {
     float weight[4], derivative[4];
 };
 
+// The cubic B-spline's four weights at the fraction f of the bin coordinate, and their
+// derivatives with respect to the value (`scale` bins to the unit): for one value (float) or four
+// (Quad).
+template <typename T>
+inline void spline_polynomials(T f, float scale, T weight[4], T derivative[4]) {
+    const T g = 1.0f - f;
+    weight[0] = g * g * g * (1.0f / 6.0f);
+    weight[1] = (3.0f * f * f * f - 6.0f * f * f + 4.0f) * (1.0f / 6.0f);
+    weight[2] = (-3.0f * f * f * f + 3.0f * f * f + 3.0f * f + 1.0f) * (1.0f / 6.0f);
+    weight[3] = f * f * f * (1.0f / 6.0f);
+    derivative[0] = -0.5f * g * g * scale;
+    derivative[1] = (1.5f * f * f - 2.0f * f) * scale;
+    derivative[2] = (-1.5f * f * f + f + 0.5f) * scale;
+    derivative[3] = 0.5f * f * f * scale;
+}
+
 // spline_weights() in single precision. The bin coordinate is at least 1, so truncation is its
 // floor: std::floor is a library call on x86-64 without SSE4.1 (measured: 40 % of the kernel).
 inline Weights weights_of(float value, int bins) {
     const float scale = float(bins - 3);
     const float c = std::clamp(value, 0.0f, 1.0f) * scale + 1.0f;
     const int whole = std::min(static_cast<int>(c), bins - 3);
-    const float f = c - float(whole), g = 1.0f - f;
     Weights w;
     w.first_bin = whole - 1;
-    w.weight[0] = g * g * g * (1.0f / 6.0f);
-    w.weight[1] = (3.0f * f * f * f - 6.0f * f * f + 4.0f) * (1.0f / 6.0f);
-    w.weight[2] = (-3.0f * f * f * f + 3.0f * f * f + 3.0f * f + 1.0f) * (1.0f / 6.0f);
-    w.weight[3] = f * f * f * (1.0f / 6.0f);
-    w.derivative[0] = -0.5f * g * g * scale;
-    w.derivative[1] = (1.5f * f * f - 2.0f * f) * scale;
-    w.derivative[2] = (-1.5f * f * f + f + 0.5f) * scale;
-    w.derivative[3] = 0.5f * f * f * scale;
+    spline_polynomials(c - float(whole), scale, w.weight, w.derivative);
     return w;
 }
 
@@ -224,17 +232,9 @@ struct WeightQuads {
     const Quad c = value * scale + 1.0f;
     Ints whole = __builtin_convertvector(c, Ints);
     whole = whole < bins - 3 ? whole : Ints{} + (bins - 3);
-    const Quad f = c - __builtin_convertvector(whole, Quad), g = 1.0f - f;
     WeightQuads w;
     w.first_bin = whole - 1;
-    w.weight[0] = g * g * g * (1.0f / 6.0f);
-    w.weight[1] = (3.0f * f * f * f - 6.0f * f * f + 4.0f) * (1.0f / 6.0f);
-    w.weight[2] = (-3.0f * f * f * f + 3.0f * f * f + 3.0f * f + 1.0f) * (1.0f / 6.0f);
-    w.weight[3] = f * f * f * (1.0f / 6.0f);
-    w.derivative[0] = -0.5f * g * g * scale;
-    w.derivative[1] = (1.5f * f * f - 2.0f * f) * scale;
-    w.derivative[2] = (-1.5f * f * f + f + 0.5f) * scale;
-    w.derivative[3] = 0.5f * f * f * scale;
+    spline_polynomials(c - __builtin_convertvector(whole, Quad), scale, w.weight, w.derivative);
     return w;
 }
 

@@ -46,7 +46,7 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         for (int i = 0; i < options.warmup + options.iterations; ++i) {
             NidGpuTiming timing;
             const auto start = std::chrono::steady_clock::now();
-            const NidValue value = nid_from_histograms(gpu.evaluate(view.intrinsics, live_from_key, &timing));
+            const NidValue value = nid_from_histograms(gpu.histograms(view.intrinsics, live_from_key, &timing));
             const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
             const auto cpu_start = std::chrono::steady_clock::now();
             const NidValue reference = nid_from_histograms(nid_histograms_cpu(key.points, live, view.intrinsics, live_from_key, 16, 2));

@@ -124,8 +124,8 @@ void NidGpu::set_live_image(const GreyImage& image) {
     live_height_ = image.height;
 }
 
-NidHistograms NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, NidGpuTiming* timing) {
-    if (!key_.valid() || !live_.valid()) throw Error("NidGpu::evaluate needs a key frame and a live image first");
+NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, NidGpuTiming* timing) {
+    if (!key_.valid() || !live_.valid()) throw Error("NidGpu::histograms needs a key frame and a live image first");
     const auto start = std::chrono::steady_clock::now();
     const Eigen::Matrix3d r = t.linear();
     const Eigen::Vector3d p = t.translation();

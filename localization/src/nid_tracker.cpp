@@ -94,7 +94,7 @@ PinholeIntrinsics half_size(const PinholeIntrinsics& k) {
 
 NidTracker::NidTracker(Context& context, OffscreenRenderer& renderer, DrawList map, PinholeIntrinsics intrinsics,
                        NidTrackerConfig config)
-    : context_(context), renderer_(renderer), map_(std::move(map)), intrinsics_(intrinsics), config_(config) {
+    : renderer_(renderer), map_(std::move(map)), intrinsics_(intrinsics), config_(config) {
     PinholeIntrinsics k = intrinsics;
     for (int level = 0; level < std::max(1, config.pyramid_levels); ++level) {
         auto l = std::make_unique<Level>();

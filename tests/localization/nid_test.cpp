@@ -118,7 +118,7 @@ TEST_F(Nid, GpuHistogramsEqualTheCpuReference) {
         gpu.set_live_image(live);
         const Eigen::Isometry3d at = exp_left((Vector6d() << 0.01, 0, 0.005, 0, 0.004, 0).finished(), truth);
         expect_same_histograms(kernel == NidKernel::shared_atomics ? "shared atomics" : "private chunks", bins,
-                               gpu.evaluate(key_.intrinsics, at), nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins));
+                               gpu.histograms(key_.intrinsics, at), nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins));
     }
 }
 

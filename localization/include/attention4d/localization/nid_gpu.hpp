@@ -42,14 +42,14 @@ public:
     void set_key_frame(const KeyFramePoints& key) override;
     // The live image stays in host-visible memory; call again for every new frame.
     void set_live_image(const GreyImage& image) override;
-    NidHistograms evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key,
-                           NidGpuTiming* timing = nullptr);
+    // The histograms, with the kernel's GPU time and the wall time when `timing` is given.
+    NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, NidGpuTiming* timing);
 
     int bins() const { return bins_; }
     NidKernel kernel() const { return kernel_; }
     std::size_t key_points() const override { return key_count_; }
     NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key) override {
-        return evaluate(intrinsics, live_from_key);
+        return histograms(intrinsics, live_from_key, nullptr);
     }
 
 private:

@@ -109,7 +109,6 @@ private:
     TrackingResult search(const std::vector<GreyImage>& pyramid, const Pose& guess);
 
 
-    Context& context_;
     OffscreenRenderer& renderer_;
     DrawList map_;
     PinholeIntrinsics intrinsics_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <thread>
 
@@ -111,7 +112,36 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
 int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera,
                                const CalibratedCamera& camera) {
     std::map<std::string, std::vector<TagDetection>> found;  // by detector
-    for (const auto& [key, detector] : detectors_) found[key] = detector->detect(grey);
+    for (const auto& [key, detector] : detectors_) {
+        // The tags of this detector's objects among its detections: how many, the shortest edge.
+        const auto sighting = [&](const std::vector<TagDetection>& detections) {
+            LastSighting seen;
+            seen.shortest_edge_px = std::numeric_limits<double>::infinity();
+            for (const TagDetection& d : detections) {
+                const bool ours = std::any_of(objects_.begin(), objects_.end(), [&](const Object& o) {
+                    return o.spec.pose.source == ObjectPoseSource::apriltag && detector_key(o.spec.pose) == key &&
+                           std::any_of(o.spec.pose.tags.begin(), o.spec.pose.tags.end(), [&](const TagMount& m) { return m.id == d.id; });
+                });
+                if (!ours) continue;
+                ++seen.tags;
+                for (std::size_t c = 0; c < 4; ++c) seen.shortest_edge_px = std::min(seen.shortest_edge_px, (d.corners[c] - d.corners[(c + 1) % 4]).norm());
+            }
+            return seen;
+        };
+        const LastSighting before = last_sighting_[key];
+        std::vector<TagDetection> detections;
+        LastSighting now;
+        if (before.tags > 0 && before.shortest_edge_px >= kDecimatingEdgePx) {
+            detections = detector->detect(grey, 2.0f);
+            now = sighting(detections);
+        }
+        if (now.tags < before.tags || detections.empty()) {
+            detections = detector->detect(grey);
+            now = sighting(detections);
+        }
+        last_sighting_[key] = now;
+        found[key] = std::move(detections);
+    }
     int seen = 0;
     for (Object& object : objects_) {
         if (object.spec.pose.source != ObjectPoseSource::apriltag) continue;

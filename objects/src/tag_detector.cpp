@@ -28,6 +28,20 @@ TagDetector::~TagDetector() {
     if (detector_) apriltag_detector_destroy(detector_);
 }
 
+std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey, float decimate) const {
+    if (!(decimate >= 1.0f)) throw Error("AprilTag detector: decimate must be at least 1");
+    detector_->quad_decimate = decimate;
+    std::vector<TagDetection> out;
+    try {
+        out = detect(grey);
+    } catch (...) {
+        detector_->quad_decimate = options_.decimate;
+        throw;
+    }
+    detector_->quad_decimate = options_.decimate;
+    return out;
+}
+
 std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey) const {
     if (grey.empty() || grey.type() != CV_8UC1) {
         throw Error("AprilTag detector: needs an 8-bit single-channel image");

@@ -15,6 +15,7 @@
 #include "attention4d/gaze/gaze_hit.hpp"
 #include "attention4d/objects/object_scene.hpp"
 #include "attention4d/objects/tag_board_model.hpp"
+#include "attention4d/objects/tag_detector.hpp"
 #include "rendered_grey.hpp"
 #include "test_support.hpp"
 
@@ -215,8 +216,9 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
 
 using ObjectsInTheScene = test::RenderingTest;
 
-// A board on a moving object, seen by a moving camera in rendered frames at 10 Hz (the engine's
-// images are linear in light): the track of its poses follows the truth within 2 mm.
+// A board on a moving object, seen by a moving camera in rendered frames at 10 Hz: the track of
+// its poses follows the truth within 2 mm; its tags, large in the frame, are searched for at half
+// size after the first frame and found with the whole image's corners.
 TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
     const std::string folder = test::temporary_folder("tag_tracked");
     const TagFamily family("tag36h11");
@@ -253,6 +255,21 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
         view.colour = true;
         const cv::Mat grey = test::grey_image(renderer_->render_full(view, draws));
         EXPECT_EQ(scene.observe_frame(t, grey, world_from_camera, camera), 1) << "frame " << frame;
+        // From the second frame on the tags are large enough for quads on a half-size image: the
+        // corners (refined on the whole image) are the whole image's detection's all the same.
+        const std::vector<TagDetection> full = TagDetector().detect(grey);
+        ASSERT_EQ(full.size(), 4u);
+        double shortest = 1e9, worst_px = 0;
+        for (std::size_t k = 0; k < 4; ++k) {
+            const TagDetection& seen = scene.tag_observations()[scene.tag_observations().size() - 4 + k].detection;
+            EXPECT_EQ(seen.id, full[k].id);
+            for (std::size_t c = 0; c < 4; ++c) {
+                worst_px = std::max(worst_px, (seen.corners[c] - full[k].corners[c]).norm());
+                shortest = std::min(shortest, (full[k].corners[c] - full[k].corners[(c + 1) % 4]).norm());
+            }
+        }
+        EXPECT_GE(shortest, ObjectScene::kDecimatingEdgePx) << "frame " << frame << ": the half-size search is not exercised";
+        EXPECT_LT(worst_px, 0.01) << "frame " << frame;
     }
     double worst_mm = 0, worst_deg = 0;
     for (double t = 0.0; t <= 1.9; t += 0.05) {

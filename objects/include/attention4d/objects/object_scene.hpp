@@ -44,6 +44,10 @@ struct TagObservation {
 
 class ObjectScene {
 public:
+    // A tag's shortest edge, in pixels, above which the next frame's quads are searched at half
+    // size: 16 px there, two pixels a cell of tag36h11, within what libapriltag finds.
+    static constexpr double kDecimatingEdgePx = 32;
+
     struct Object {
         ObjectSpec spec;
         ModelHandle model = 0;
@@ -67,6 +71,10 @@ public:
     // AprilTag sources: detects the tags in a scene-camera frame taken at `time` from
     // `world_from_camera`, and adds each tag-tracked object's pose seen there to its track.
     // Every tag of such an object is kept in tag_observations(). Returns how many objects were seen.
+    // Frame to frame: where the objects' tags were all large in the frame before (every edge
+    // kDecimatingEdgePx or more), quads are searched on an image half the size (a quarter of
+    // the pixels; corners are still refined on the whole one), and again on the whole image when
+    // that finds fewer of them than the frame before did.
     int observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera, const CalibratedCamera& camera);
 
     // The camera's pose from the tags of fixed objects (anchors: tags whose place in the map is
@@ -100,6 +108,12 @@ private:
     DrawInstance map_;
     std::vector<Object> objects_;
     std::map<std::string, std::unique_ptr<TagDetector>> detectors_;  // by family and transfer curve
+    // By detector, what its objects' tags were in the frame before: how many, the shortest edge.
+    struct LastSighting {
+        std::size_t tags = 0;
+        double shortest_edge_px = 0;
+    };
+    std::map<std::string, LastSighting> last_sighting_;
     std::vector<TagObservation> tag_observations_;
 };
 

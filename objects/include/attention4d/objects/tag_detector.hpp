@@ -54,6 +54,9 @@ public:
 
     // Every tag of the family found in an 8-bit greyscale image, sorted by id (then x).
     std::vector<TagDetection> detect(const cv::Mat& grey) const;
+    // The same with quads found on an image `decimate` times smaller this once (corners are
+    // refined on the full image either way). Not for two threads at once on one detector.
+    std::vector<TagDetection> detect(const cv::Mat& grey, float decimate) const;
     const TagFamily& family() const { return family_; }
 
 private:

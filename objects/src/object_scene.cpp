@@ -112,7 +112,9 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
 int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera,
                                const CalibratedCamera& camera) {
     std::map<std::string, std::vector<TagDetection>> found;  // by detector
-    for (const auto& [key, detector] : detectors_) {
+    for (const auto& entry : detectors_) {
+        const std::string& key = entry.first;  // a named reference, not a binding: lambdas capture it (clang 14)
+        const TagDetector& detector = *entry.second;
         // The tags of this detector's objects among its detections: how many, the shortest edge.
         const auto sighting = [&](const std::vector<TagDetection>& detections) {
             LastSighting seen;
@@ -132,11 +134,11 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
         std::vector<TagDetection> detections;
         LastSighting now;
         if (before.tags > 0 && before.shortest_edge_px >= kDecimatingEdgePx) {
-            detections = detector->detect(grey, 2.0f);
+            detections = detector.detect(grey, 2.0f);
             now = sighting(detections);
         }
         if (now.tags < before.tags || detections.empty()) {
-            detections = detector->detect(grey);
+            detections = detector.detect(grey);
             now = sighting(detections);
         }
         last_sighting_[key] = now;

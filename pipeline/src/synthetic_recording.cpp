@@ -185,7 +185,10 @@ ImuSample imu_on_path(const std::function<Eigen::Isometry3d(double)>& world_from
 }
 
 SynthSummary write_synthetic_recording(const SynthOptions& o) {
-    const SynthScenario scenario = synth_scenario(o.scenario);
+    SynthScenario scenario = synth_scenario(o.scenario);
+    // synth.json lists the stretches the recording has: not those its duration cuts off.
+    for (auto* stretches : {&scenario.dark, &scenario.fast_turns})
+        std::erase_if(*stretches, [&](const std::pair<double, double>& s) { return s.first >= o.duration_s; });
     if (o.out.empty()) throw Error("a4d synth: --out is required");
     if (o.duration_s <= 0 || o.fps <= 0 || o.gaze_hz <= 0 || o.imu_hz <= 0) throw Error("a4d synth: duration and rates must be positive");
     if (o.width < 64 || o.height < 48) throw Error("a4d synth: the scene camera must be at least 64x48");

@@ -151,8 +151,8 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
         const std::vector<TagDetection>& detections = found[detector_key(object.spec.pose)];
         const auto pose = estimate_board_pose(detections, board, camera);
         if (!pose) continue;
-        for (const TagDetection& detection : detections) {
-            if (!board.board_from_tag.count(detection.id)) continue;
+        // The tags the board's pose was fitted to (not another tag in view with one of its ids).
+        for (const TagDetection& detection : pose->fitted) {
             const TagPose own = estimate_tag_pose(detection, camera, board.tag_size);
             tag_observations_.push_back({time, object.object_id, detection, own.camera_from_tag, own.reprojection_rms_px});
         }

@@ -128,6 +128,8 @@ std::optional<TagPose> fit_board_pose(const std::vector<const TagDetection*>& de
         pose.camera_from_tag = to_pose(rvec, tvec);
         pose.reprojection_rms_px = rms(object, image, rvec, tvec, camera);
         pose.tags_used = used;
+        for (const TagDetection* d : detections)
+            if (board.board_from_tag.count(d->id)) pose.fitted.push_back(*d);
         if (pose.camera_from_tag.translation().z() > 0 && (!best || pose.reprojection_rms_px < best->reprojection_rms_px)) best = pose;
     }
     return best;

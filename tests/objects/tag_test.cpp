@@ -224,6 +224,9 @@ TEST_F(RenderedBoard, ASecondTagWithOneOfItsIdsDoesNotMoveIt) {
         EXPECT_EQ(pose->tags_used, 4);
         EXPECT_LT((pose->camera_from_tag.translation() - alone->camera_from_tag.translation()).norm(), 1e-9) << (first ? "first" : "last");
         EXPECT_NEAR(pose->reprojection_rms_px, alone->reprojection_rms_px, 1e-9);
+        // What it was fitted to: the board's four, not the tag elsewhere (tag_detections.csv lists these).
+        ASSERT_EQ(pose->fitted.size(), 4u);
+        for (const TagDetection& d : pose->fitted) EXPECT_LT(d.centre.x(), elsewhere.centre.x() - 100) << "tag " << d.id;
     }
     // Only tag 0 seen, twice: the more decisive detection (nothing else to check against).
     const auto only_zero = [&](const TagDetection& d) { return d.id == 0; };

@@ -23,6 +23,7 @@ struct TagPose {
     Pose camera_from_tag = Pose::Identity();  // of the tag, or of the board's frame
     double reprojection_rms_px = 0;           // over the corners used
     int tags_used = 0;
+    std::vector<TagDetection> fitted;         // estimate_board_pose: the detections it was fitted to
 };
 
 // One tag of `tag_size` metres (the black square's edge).

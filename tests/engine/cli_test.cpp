@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -344,6 +345,32 @@ TEST(Cli, BenchImuReportsItsRecords) {
     for (const char* metric : {"propagations_per_s", "updates_per_s", "dense_propagations_per_s", "speedup_vs_dense"}) {
         EXPECT_TRUE(metrics.count(metric)) << metric;
     }
+}
+
+// The whole job's bench on its quick case (2 s at 640×360): every record of every case, the
+// frames tracked, the trajectory near the truth (the field case needs full size: not here).
+TEST(Cli, BenchProcessQuickReportsEveryCase) {
+    const CliRun r = run_a4d("bench process --json --quick");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    // Each run's device reports its validation count on a line of its own before the records.
+    std::string records_text;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("[validation]", 0) != 0) records_text += line + "\n";
+    const nlohmann::json records = json_of(records_text, '[', ']');
+    std::map<std::string, std::map<std::string, double>> by_case;
+    for (const auto& record : records) {
+        EXPECT_EQ(record["stage"], "process");
+        by_case[record["case"].get<std::string>()][record["metric"].get<std::string>()] = record["value"].get<double>();
+    }
+    ASSERT_TRUE(by_case.count("640x360_2s_track320")) << r.output;
+    for (const auto& [name, metrics] : by_case) {
+        for (const char* metric : {"real_time_factor", "wall_s", "track_ms_per_frame", "evaluations_per_frame", "attention_outputs_s", "overlay_video_s"})
+            EXPECT_GT(metrics.count(metric) ? metrics.at(metric) : 0.0, 0.0) << name << " " << metric;
+        EXPECT_EQ(metrics.at("tracked_share"), 1.0) << name;
+        EXPECT_LT(metrics.at("trajectory_max_error_mm"), 20.0) << name;
+    }
+    expect_validation_clean(r);
 }
 
 }  // namespace

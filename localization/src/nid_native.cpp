@@ -112,83 +112,45 @@ struct Partial {
     double count = 0;
 };
 
-// One key point seen in the live image: where its intensity falls and how it moves with the pose.
-struct LivePoint {
-    float intensity;
-    Quad gradient_low, gradient_high;  // [0, ∂l/∂ρ], [∂l/∂φ, 0]: the count lane first, as in Lanes
-};
-
-// Projects a key point into the live image and samples it there; false where it falls outside.
-class Projector {
-public:
-    Projector(const GreyImage& live, const PinholeIntrinsics& k, const Eigen::Isometry3d& t)
-        : r_(t.linear().cast<float>()), p_(t.translation().cast<float>()), fx_(float(k.fx)), fy_(float(k.fy)), skew_(float(k.skew)),
-          cx_(float(k.cx)), cy_(float(k.cy)), u_limit_(float(live.width) - 1.0f), v_limit_(float(live.height) - 1.0f),
-          image_(live.pixels.data()), stride_(live.width) {}
-
-    // With the exact derivative of the bilinear interpolant, carried to the pose.
-    bool operator()(const Eigen::Vector3f& point, LivePoint& out) const {
-        Footprint f;
-        if (!footprint(point, f)) return false;
-        out.intensity = (1 - f.fy) * ((1 - f.fx) * f.i00 + f.fx * f.i10) + f.fy * ((1 - f.fx) * f.i01 + f.fx * f.i11);
-        const float du = (1 - f.fy) * (f.i10 - f.i00) + f.fy * (f.i11 - f.i01);
-        const float dv = (1 - f.fx) * (f.i01 - f.i00) + f.fx * (f.i11 - f.i10);
-        const Eigen::Vector3f& q = f.q;
-        const float inv_z = f.inv_z;
-        const float du_dx = fx_ * inv_z, du_dy = skew_ * inv_z, du_dz = -(fx_ * q.x() + skew_ * q.y()) * inv_z * inv_z;
-        const float dv_dy = fy_ * inv_z, dv_dz = -fy_ * q.y() * inv_z * inv_z;
-        const Eigen::Vector3f dl_dq(du * du_dx, du * du_dy + dv * dv_dy, du * du_dz + dv * dv_dz);
-        const Eigen::Vector3f dl_dphi = q.cross(dl_dq);
-        out.gradient_low = Quad{0, dl_dq.x(), dl_dq.y(), dl_dq.z()};
-        out.gradient_high = Quad{dl_dphi.x(), dl_dphi.y(), dl_dphi.z(), 0};
-        return true;
-    }
-
-private:
-    // Where a point lands: its camera-frame position, the pixel's fractions and its four neighbours.
-    struct Footprint {
-        Eigen::Vector3f q;
-        float inv_z, fx, fy, i00, i10, i01, i11;
-    };
-    bool footprint(const Eigen::Vector3f& point, Footprint& f) const {
-        f.q = r_ * point + p_;
-        if (f.q.z() <= 1e-6f) return false;
-        f.inv_z = 1.0f / f.q.z();
-        const float u = fx_ * f.q.x() * f.inv_z + skew_ * f.q.y() * f.inv_z + cx_;
-        const float v = fy_ * f.q.y() * f.inv_z + cy_;
-        // Bilinear needs the pixel and its right/lower neighbours.
-        if (!(u >= 0.0f && v >= 0.0f && u < u_limit_ && v < v_limit_)) return false;
-        const auto x0 = std::size_t(u), y0 = std::size_t(v);
-        f.fx = u - float(x0);
-        f.fy = v - float(y0);
-        const float* row = image_ + y0 * stride_ + x0;
-        f.i00 = row[0], f.i10 = row[1], f.i01 = row[stride_], f.i11 = row[stride_ + 1];
-        return true;
-    }
-
-    Eigen::Matrix3f r_;
-    Eigen::Vector3f p_;
-    float fx_, fy_, skew_, cx_, cy_, u_limit_, v_limit_;
-    const float* image_;
-    std::size_t stride_;
-};
-
 void accumulate(const KeyFramePoints& key, const GreyImage& live, const PinholeIntrinsics& k, const Eigen::Isometry3d& t,
                 int bins, std::size_t begin, std::size_t end, Partial& out) {
     out.bins.assign(std::size_t(bins) * bins, Lanes{});
-    const Projector project(live, k, t);
+    const Eigen::Matrix3f r = t.linear().cast<float>();
+    const Eigen::Vector3f p = t.translation().cast<float>();
+    const float fx_ = float(k.fx), fy_ = float(k.fy), skew = float(k.skew), cx = float(k.cx), cy = float(k.cy);
+    const float u_limit = float(live.width) - 1.0f, v_limit = float(live.height) - 1.0f;
+    const float* image = live.pixels.data();
+    const std::size_t stride = live.width;
     std::size_t count = 0;
-    LivePoint seen;
     for (std::size_t i = begin; i < end; ++i) {
-        if (!project(key.points[i], seen)) continue;
+        const Eigen::Vector3f q = r * key.points[i] + p;
+        if (q.z() <= 1e-6f) continue;
+        const float inv_z = 1.0f / q.z();
+        const float u = fx_ * q.x() * inv_z + skew * q.y() * inv_z + cx;
+        const float v = fy_ * q.y() * inv_z + cy;
+        if (!(u >= 0.0f && v >= 0.0f && u < u_limit && v < v_limit)) continue;
+        const auto x0 = std::size_t(u), y0 = std::size_t(v);
+        const float fx = u - float(x0), fy = v - float(y0);
+        const float* row = image + y0 * stride + x0;
+        const float i00 = row[0], i10 = row[1], i01 = row[stride], i11 = row[stride + 1];
+        const float intensity = (1 - fy) * ((1 - fx) * i00 + fx * i10) + fy * ((1 - fx) * i01 + fx * i11);
+        const float du = (1 - fy) * (i10 - i00) + fy * (i11 - i01);
+        const float dv = (1 - fx) * (i01 - i00) + fx * (i11 - i10);
+        const float du_dx = fx_ * inv_z, du_dy = skew * inv_z, du_dz = -(fx_ * q.x() + skew * q.y()) * inv_z * inv_z;
+        const float dv_dy = fy_ * inv_z, dv_dz = -fy_ * q.y() * inv_z * inv_z;
+        const Eigen::Vector3f dl_dq(du * du_dx, du * du_dy + dv * dv_dy, du * du_dz + dv * dv_dz);
+        const Eigen::Vector3f dl_dphi = q.cross(dl_dq);
+        const Quad gradient_low = {0, dl_dq.x(), dl_dq.y(), dl_dq.z()};
+        const Quad gradient_high = {dl_dphi.x(), dl_dphi.y(), dl_dphi.z(), 0};
+
         const Weights wr = weights_of(key.intensities[i], bins);
-        const Weights wl = weights_of(seen.intensity, bins);
+        const Weights wl = weights_of(intensity, bins);
         // Whole-vector arithmetic only: writing one lane goes through memory.
         constexpr Quad count_lane = {1, 0, 0, 0};
         Quad live_low[4], live_high[4];
         for (int c = 0; c < 4; ++c) {
-            live_low[c] = wl.weight[c] * count_lane + wl.derivative[c] * seen.gradient_low;
-            live_high[c] = wl.derivative[c] * seen.gradient_high;
+            live_low[c] = wl.weight[c] * count_lane + wl.derivative[c] * gradient_low;
+            live_high[c] = wl.derivative[c] * gradient_high;
         }
         Lanes* first = out.bins.data() + std::size_t(wr.first_bin) * bins + wl.first_bin;
         for (int a = 0; a < 4; ++a) {

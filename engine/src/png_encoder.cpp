@@ -58,20 +58,16 @@ std::vector<std::uint8_t> zlib_stream(const std::vector<std::uint8_t>& filtered,
     constexpr std::size_t kStripeBytes = std::size_t(1) << 22;
     const std::size_t rows_per_stripe = std::max<std::size_t>(1, kStripeBytes / row_bytes);
     const std::size_t stripes = (height + rows_per_stripe - 1) / rows_per_stripe;
+    const auto size_of = [&](std::size_t i) { return std::min(filtered.size() - i * rows_per_stripe * row_bytes, rows_per_stripe * row_bytes); };
     std::vector<std::vector<std::uint8_t>> deflated(stripes);
     std::vector<uLong> adler(stripes);
     parallel_for(stripes, [&](std::size_t i) {
-        const std::size_t begin = i * rows_per_stripe * row_bytes;
-        const std::size_t size = std::min(filtered.size(), begin + rows_per_stripe * row_bytes) - begin;
-        deflated[i] = deflate_stripe(filtered.data() + begin, size, i + 1 == stripes, width, height);
-        adler[i] = adler32(adler32(0, nullptr, 0), filtered.data() + begin, static_cast<uInt>(size));
+        const std::uint8_t* begin = filtered.data() + i * rows_per_stripe * row_bytes;
+        deflated[i] = deflate_stripe(begin, size_of(i), i + 1 == stripes, width, height);
+        adler[i] = adler32(adler32(0, nullptr, 0), begin, static_cast<uInt>(size_of(i)));
     });
     uLong checksum = adler32(0, nullptr, 0);
-    for (std::size_t i = 0; i < stripes; ++i) {
-        const std::size_t begin = i * rows_per_stripe * row_bytes;
-        const std::size_t size = std::min(filtered.size(), begin + rows_per_stripe * row_bytes) - begin;
-        checksum = adler32_combine(checksum, adler[i], static_cast<z_off_t>(size));
-    }
+    for (std::size_t i = 0; i < stripes; ++i) checksum = adler32_combine(checksum, adler[i], static_cast<z_off_t>(size_of(i)));
     std::vector<std::uint8_t> out = {0x78, 0x5E};  // deflate, 32 KiB window, "default" level class; (0x785E % 31 == 0)
     for (const std::vector<std::uint8_t>& d : deflated) out.insert(out.end(), d.begin(), d.end());
     for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<std::uint8_t>(checksum >> shift));

@@ -19,7 +19,8 @@ struct PlacedScene {
 
 // One model holding every part of the placed ones (their transforms folded into each part's
 // model_from_part), materials and textures carried along (textures in the order of `placed`,
-// each scene's in its own order). Skins are dropped: a skinned model comes in its rest pose. Texel pages and clusters are rebuilt for the merged model.
+// each scene's in its own order). Skins are dropped: a skinned model comes in its rest pose.
+// Texel pages and clusters are rebuilt for the merged model.
 SceneData merge_scenes(const std::vector<PlacedScene>& placed);
 
 }  // namespace a4d

@@ -58,11 +58,12 @@ std::vector<std::uint8_t> zlib_stream(const std::vector<std::uint8_t>& filtered,
     constexpr std::size_t kStripeBytes = std::size_t(1) << 22;
     const std::size_t rows_per_stripe = std::max<std::size_t>(1, kStripeBytes / row_bytes);
     const std::size_t stripes = (height + rows_per_stripe - 1) / rows_per_stripe;
-    const auto size_of = [&](std::size_t i) { return std::min(filtered.size() - i * rows_per_stripe * row_bytes, rows_per_stripe * row_bytes); };
+    const std::size_t stripe_bytes = rows_per_stripe * row_bytes;
+    const auto size_of = [&](std::size_t i) { return std::min(filtered.size() - i * stripe_bytes, stripe_bytes); };
     std::vector<std::vector<std::uint8_t>> deflated(stripes);
     std::vector<uLong> adler(stripes);
     parallel_for(stripes, [&](std::size_t i) {
-        const std::uint8_t* begin = filtered.data() + i * rows_per_stripe * row_bytes;
+        const std::uint8_t* begin = filtered.data() + i * stripe_bytes;
         deflated[i] = deflate_stripe(begin, size_of(i), i + 1 == stripes, width, height);
         adler[i] = adler32(adler32(0, nullptr, 0), begin, static_cast<uInt>(size_of(i)));
     });

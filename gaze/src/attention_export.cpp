@@ -176,10 +176,19 @@ void write_attention_tiff(const AttentionPage& page, const std::string& path) {
     if (!ok) throw Error(path + ": could not write the attention image (disk full?)");
 }
 
-void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapStyle& style, const std::string& path) {
+namespace {
+
+void write_heatmap_of_shown(const AttentionPage& page, const std::vector<float>& shown, double scale, const HeatmapStyle& style,
+                            const std::string& path) {
     ensure_parent(path);
-    const std::vector<std::uint8_t> rgba = heatmap_rgba(page, scale, style);
+    const std::vector<std::uint8_t> rgba = heatmap_of_shown(shown, scale, style);
     write_png_rgba(path, rgba.data(), page.width, page.height);
+}
+
+}  // namespace
+
+void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapStyle& style, const std::string& path) {
+    write_heatmap_of_shown(page, displayed(page, style), scale, style, path);
 }
 
 std::vector<std::string> write_attention_images(const AttentionAccumulator& attention, std::uint32_t object_id,
@@ -199,9 +208,7 @@ std::vector<std::string> write_attention_images(const AttentionAccumulator& atte
         if (f % 2 == 0) {
             write_attention_tiff(page, files[f]);
         } else {
-            ensure_parent(files[f]);
-            const std::vector<std::uint8_t> rgba = heatmap_of_shown(pages.shown[f / 2], pages.scale, style);
-            write_png_rgba(files[f], rgba.data(), page.width, page.height);
+            write_heatmap_of_shown(page, pages.shown[f / 2], pages.scale, style, files[f]);
         }
     });
     return files;
@@ -252,8 +259,11 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
             }
             return index;
         };
-        const std::vector<std::uint32_t> texture_x = texture ? texel_of(page.uv_origin.x(), page.uv_extent.x(), page.width, texture->width) : std::vector<std::uint32_t>{};
-        const std::vector<std::uint32_t> texture_y = texture ? texel_of(page.uv_origin.y(), page.uv_extent.y(), page.height, texture->height) : std::vector<std::uint32_t>{};
+        std::vector<std::uint32_t> texture_x, texture_y;
+        if (texture) {
+            texture_x = texel_of(page.uv_origin.x(), page.uv_extent.x(), page.width, texture->width);
+            texture_y = texel_of(page.uv_origin.y(), page.uv_extent.y(), page.height, texture->height);
+        }
         static const std::uint8_t white[4] = {255, 255, 255, 255};
         TextureImage out;
         out.name = (material ? material->name : std::string("untextured")) + " attention";

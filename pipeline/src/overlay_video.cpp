@@ -21,7 +21,6 @@ namespace a4d {
 namespace {
 
 struct DecodedFrame {
-    std::size_t index = 0;
     double time = 0;
     cv::Mat image;
 };
@@ -81,7 +80,6 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
             for (std::size_t index = 0;; ++index) {
                 DecodedFrame frame;
                 if (!input.read(frame.image)) break;
-                frame.index = index;
                 frame.time = index < frame_times.size() ? frame_times[index] : input.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
                 if (!decoded.push(std::move(frame))) break;
             }

@@ -89,29 +89,29 @@ TagPose estimate_tag_pose(const TagDetection& detection, const CalibratedCamera&
 
 namespace {
 
-// The board's pose from these detections of its tags (each id at most once).
+// A detected tag's four corners: where the board puts them, and where the image has them.
+void add_corners(const TagDetection& detection, const TagBoard& board, std::vector<cv::Point3d>& object, std::vector<cv::Point2d>& image) {
+    for (std::size_t c = 0; c < 4; ++c) {
+        const Eigen::Vector3d p = board.board_from_tag.at(detection.id) * tag_corners(board.tag_size)[c];
+        object.emplace_back(p.x(), p.y(), p.z());
+        image.emplace_back(detection.corners[c].x(), detection.corners[c].y());
+    }
+}
+
+// The board's pose from these detections of its tags (each id at most once, every one the board's).
 std::optional<TagPose> fit_board_pose(const std::vector<const TagDetection*>& detections, const TagBoard& board,
                                       const CalibratedCamera& camera) {
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
     const TagDetection* seed = nullptr;
-    int used = 0;
-    for (const TagDetection* found : detections) {
-        const TagDetection& detection = *found;
-        const auto placed = board.board_from_tag.find(detection.id);
-        if (placed == board.board_from_tag.end()) continue;
-        for (std::size_t c = 0; c < 4; ++c) {
-            const Eigen::Vector3d p = placed->second * tag_corners(board.tag_size)[c];
-            object.emplace_back(p.x(), p.y(), p.z());
-            image.emplace_back(detection.corners[c].x(), detection.corners[c].y());
-        }
+    for (const TagDetection* detection : detections) {
+        add_corners(*detection, board, object, image);
         // The seed: the tag that looks largest in the image (best conditioned).
         auto area = [](const TagDetection& d) {
             const Eigen::Vector2d a = d.corners[2] - d.corners[0], b = d.corners[3] - d.corners[1];
             return std::abs(a.x() * b.y() - a.y() * b.x());
         };
-        if (!seed || area(detection) > area(*seed)) seed = &detection;
-        ++used;
+        if (!seed || area(*detection) > area(*seed)) seed = detection;
     }
     if (!seed) return std::nullopt;
     std::optional<TagPose> best;
@@ -127,10 +127,11 @@ std::optional<TagPose> fit_board_pose(const std::vector<const TagDetection*>& de
         TagPose pose;
         pose.camera_from_tag = to_pose(rvec, tvec);
         pose.reprojection_rms_px = rms(object, image, rvec, tvec, camera);
-        pose.tags_used = used;
-        for (const TagDetection* d : detections)
-            if (board.board_from_tag.count(d->id)) pose.fitted.push_back(*d);
         if (pose.camera_from_tag.translation().z() > 0 && (!best || pose.reprojection_rms_px < best->reprojection_rms_px)) best = pose;
+    }
+    if (best) {
+        best->tags_used = static_cast<int>(detections.size());
+        for (const TagDetection* d : detections) best->fitted.push_back(*d);
     }
     return best;
 }
@@ -139,11 +140,7 @@ std::optional<TagPose> fit_board_pose(const std::vector<const TagDetection*>& de
 double tag_misfit(const TagDetection& detection, const TagPose& pose, const TagBoard& board, const CalibratedCamera& camera) {
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
-    for (std::size_t c = 0; c < 4; ++c) {
-        const Eigen::Vector3d p = board.board_from_tag.at(detection.id) * tag_corners(board.tag_size)[c];
-        object.emplace_back(p.x(), p.y(), p.z());
-        image.emplace_back(detection.corners[c].x(), detection.corners[c].y());
-    }
+    add_corners(detection, board, object, image);
     cv::Mat rvec, tvec;
     to_vectors(pose.camera_from_tag, rvec, tvec);
     return rms(object, image, rvec, tvec, camera);

@@ -1,21 +1,19 @@
 #include "process_stage.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/core/camera.hpp"
-#include "attention4d/core/error.hpp"
 #include "attention4d/core/json_file.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/localization/nid_evaluator.hpp"
+#include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/pipeline/process.hpp"
 #include "attention4d/pipeline/synthetic_recording.hpp"
@@ -36,30 +34,13 @@ std::map<std::string, double> span_totals(const std::string& profile) {
     return totals;
 }
 
-// The sum of a CSV file's numeric column (header names it; empty fields count 0).
+// The sum of a CSV file's numeric column (empty fields, as lost frames have, count 0).
 double column_sum(const std::string& path, const std::string& name) {
-    std::ifstream rows(path);
-    const auto fields = [](const std::string& line) {
-        std::vector<std::string> out(1);
-        for (char ch : line) {
-            if (ch == ',') {
-                out.emplace_back();
-            } else {
-                out.back().push_back(ch);
-            }
-        }
-        return out;
-    };
-    std::string line;
-    std::getline(rows, line);
-    const std::vector<std::string> header = fields(line);
-    const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-    if (column == header.size()) throw Error(path + ": no column " + name);
+    CsvRows rows(path);
+    const std::size_t column = rows.column(name);
     double sum = 0;
-    while (std::getline(rows, line)) {
-        const std::vector<std::string> row = fields(line);
-        if (column < row.size() && !row[column].empty()) sum += std::stod(row[column]);
-    }
+    for (std::vector<std::string> fields; rows.next(fields);)
+        if (!fields[column].empty()) sum += rows.number(fields, column);
     return sum;
 }
 

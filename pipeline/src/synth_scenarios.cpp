@@ -182,12 +182,18 @@ SynthScenario synth_scenario(const std::string& name) {
         // The follow with two quick looks away — 60° out and back in 1 s from 4 s (peak 188°/s),
         // 50° the other way in 0.8 s from 7 s (peak 196°/s) — and a person about: with --photos and
         // --person, `a4d bench process`'s field case.
-        s.head = with_shoulder_check(with_shoulder_check(follow_head, 4.0, 1.0, 60.0 * pi / 180.0), 7.0, 0.8, -50.0 * pi / 180.0);
+        s.head = follow_head;
+        struct Look {
+            double start, duration, degrees;
+        };
+        for (const Look look : {Look{4.0, 1.0, 60.0}, Look{7.0, 0.8, -50.0}}) {
+            s.head = with_shoulder_check(s.head, look.start, look.duration, look.degrees * pi / 180.0);
+            s.fast_turns.emplace_back(look.start, look.start + look.duration);
+        }
         s.board = SynthBoard::carried;
         s.board_pose = followed_board;
         s.gaze_on_board = true;
         s.person = true;
-        s.fast_turns = {{4.0, 5.0}, {7.0, 7.8}};
     } else if (name == "walk" || name == "demo") {
         s.head = walk_head;
         if (name == "demo") {

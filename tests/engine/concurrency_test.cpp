@@ -4,7 +4,6 @@
 // failures rethrown, the team usable after one).
 #include <atomic>
 #include <chrono>
-#include <numeric>
 #include <stdexcept>
 #include <thread>
 #include <vector>

@@ -10,14 +10,14 @@
 #include "attention4d/core/error.hpp"
 #include "attention4d/recordings/csv_rows.hpp"
 #include "attention4d/recordings/gzip_lines.hpp"
+#include "json_line_fields.hpp"
 
 namespace a4d {
 
 namespace {
 
-[[noreturn]] void fail(const GzipLines& lines, const std::string& problem) {
-    throw Error(lines.path() + ":" + std::to_string(lines.line_number()) + ": " + problem);
-}
+using json_lines::fail;
+using json_lines::line_type;
 
 // A line that failed: rethrown without a handler; with one, reported and delivered as a
 // malformed sample at the previous sample's time.
@@ -84,7 +84,7 @@ GazeReadStatistics read_tobii_gaze(const std::string& path, std::uint32_t width,
                 !std::isfinite(entry["timestamp"].get<double>())) {
                 fail(lines, "no numeric \"timestamp\"");
             }
-            if (entry.value("type", std::string()) != "gaze") {
+            if (line_type(entry, lines) != "gaze") {
                 ++stats.other_lines;
                 continue;
             }

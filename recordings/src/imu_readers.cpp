@@ -16,6 +16,7 @@ namespace a4d {
 namespace {
 
 using json_lines::fail;
+using json_lines::line_type;
 using json_lines::vector3;
 
 }  // namespace
@@ -39,7 +40,7 @@ ImuReadStatistics read_tobii_imu(const std::string& path, const ImuCallback& cal
         if (!entry.is_object() || !entry.contains("timestamp") || !entry["timestamp"].is_number()) {
             fail(lines, "no numeric \"timestamp\"");
         }
-        if (entry.value("type", std::string()) != "imu") {
+        if (line_type(entry, lines) != "imu") {
             ++stats.other_lines;
             continue;
         }

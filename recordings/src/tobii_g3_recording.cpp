@@ -2,6 +2,8 @@
 // scene camera's calibration and its place in the glasses frame), gazedata.gz, imudata.gz,
 // eventdata.gz and scenevideo.mp4 (the names recording.g3 gives win). The video's presentation
 // timestamps are the frame times; gaze and IMU share its clock.
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "attention4d/core/error.hpp"
@@ -72,7 +74,11 @@ TobiiG3Recording::TobiiG3Recording(const fs::path& folder, const RecordingOption
             if (!(focal[0] > 0 && focal[1] > 0 && resolution[0] >= 1 && resolution[1] >= 1)) {
                 throw Error(where + ": focal lengths and resolution must be positive");
             }
-            camera_.intrinsics = {focal[0], focal[1], principal[0], principal[1], c.value("skew", 0.0),
+            if (c.contains("skew") && !(c["skew"].is_number() && std::isfinite(c["skew"].get<double>()))) {
+                throw Error(where + ".skew is not a number");
+            }
+            const double skew = c.value("skew", 0.0);
+            camera_.intrinsics = {focal[0], focal[1], principal[0], principal[1], skew,
                                   static_cast<std::uint32_t>(resolution[0]), static_cast<std::uint32_t>(resolution[1])};
             camera_.distortion = {radial[0], radial[1], tangential[0], tangential[1], radial[2]};
             if (c.contains("rotation") && c.contains("position")) {

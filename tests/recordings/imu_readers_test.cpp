@@ -70,6 +70,8 @@ TEST(TobiiImu, MalformedLinesNameTheFileAndLine) {
     expect_error_naming([&] { read_all_imu(path, read_tobii_imu); }, path + ":2", "not a JSON object");
     test::write_gzip_file(path, R"({"type":"imu","data":{}})" "\n");
     expect_error_naming([&] { read_all_imu(path, read_tobii_imu); }, path + ":1", "timestamp");
+    test::write_gzip_file(path, good + "\n" + R"({"type":["imu"],"timestamp":0.02,"data":{}})" "\n");
+    expect_error_naming([&] { read_all_imu(path, read_tobii_imu); }, path + ":2", "\"type\" is not a string");
     expect_error_naming([&] { read_all_imu(folder + "/missing.gz", read_tobii_imu); }, folder + "/missing.gz", "cannot be opened");
     // A recording cut short mid-line: everything before the cut is kept.
     test::write_gzip_file(path, good + "\n" + good.substr(0, 30));

@@ -54,6 +54,20 @@ TEST(TobiiGaze, DamagedFilesAreRefusedWithFileAndLineOrSkippedWhenCutShort) {
     EXPECT_NE(test::error_message([&] { read_tobii_gaze(folder + "/gaze2d.gz", 1920, 1080, [](const GazeSample&) {}); })
                   .find("gaze2d.gz:2: \"gaze2d\" is not [x, y]"),
               std::string::npos);
+    // A "type" that is not a string is a damaged line, not another kind of line.
+    test::write_gzip_file(folder + "/type.gz", good + R"({"type":5,"timestamp":0.02,"data":{"gaze2d":[0.5,0.5]}})" "\n" + good);
+    EXPECT_NE(test::error_message([&] { read_tobii_gaze(folder + "/type.gz", 1920, 1080, [](const GazeSample&) {}); })
+                  .find("type.gz:2: \"type\" is not a string"),
+              std::string::npos);
+    std::vector<std::string> reported;
+    std::vector<GazeSample> kept;
+    const auto lenient = read_tobii_gaze(folder + "/type.gz", 1920, 1080, [&](const GazeSample& s) { kept.push_back(s); },
+                                         [&](const std::string& problem) { reported.push_back(problem); });
+    ASSERT_EQ(kept.size(), 3u) << "every line comes out";
+    EXPECT_TRUE(kept[1].malformed);
+    EXPECT_EQ(lenient.malformed, 1u);
+    ASSERT_EQ(reported.size(), 1u);
+    EXPECT_NE(reported[0].find("type.gz:2"), std::string::npos) << reported[0];
     EXPECT_NE(test::error_message([&] { read_tobii_gaze(folder + "/none.gz", 1920, 1080, [](const GazeSample&) {}); }).find("none.gz"),
               std::string::npos);
 }
@@ -114,6 +128,11 @@ TEST(RecordingFolders, CalibrationsAreReadFromBothFormatsAndBadOnesRefused) {
 
     test::write_text_file(tobii + "/recording.g3", R"({"scenecamera": {"camera-calibration": {"focal-length": [1, 1]}}})");
     EXPECT_NE(test::error_message([&] { open_recording(tobii); }).find("recording.g3: scenecamera.camera-calibration: \"principal-point\" is missing"),
+              std::string::npos);
+    test::write_text_file(tobii + "/recording.g3", R"({"scenecamera": {"camera-calibration": {"focal-length": [911, 911],
+        "principal-point": [960, 540], "skew": "0", "radial-distortion": [0, 0, 0], "tangential-distortion": [0, 0],
+        "resolution": [1920, 1080]}}})");
+    EXPECT_NE(test::error_message([&] { open_recording(tobii); }).find("recording.g3: scenecamera.camera-calibration.skew is not a number"),
               std::string::npos);
 
     // Pupil with the other distortion key, flat.

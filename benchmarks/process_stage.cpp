@@ -85,9 +85,13 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
             records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});
             records.push_back({"process", c, "tracked_share", summary["tracking_success_rate"].get<double>(), "fraction"});
             const std::map<std::string, double> spans = span_totals(process.out + "/profile.json");
-            for (const char* stage : {"decode", "undistort", "track", "apriltags"}) {
+            // AprilTags run beside the tracking; what the frame loop waits for them is its own span.
+            for (const char* stage : {"decode", "undistort", "track", "apriltags", "wait for apriltags"}) {
                 const auto found = spans.find(stage);
-                if (found != spans.end()) records.push_back({"process", c, std::string(stage) + "_ms_per_frame", found->second / frames, "ms"});
+                if (found == spans.end()) continue;
+                std::string metric = stage;
+                for (char& ch : metric) ch = ch == ' ' ? '_' : ch;
+                records.push_back({"process", c, metric + "_ms_per_frame", found->second / frames, "ms"});
             }
             for (const char* stage : {"gaze batch", "attention outputs", "overlay video", "device and pipelines"}) {
                 const auto found = spans.find(stage);

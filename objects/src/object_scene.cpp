@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "attention4d/core/error.hpp"
@@ -32,6 +33,18 @@ TagBoard board_of(const PoseSourceSpec& pose) {
     board.tag_size = pose.tag_size;
     for (const TagMount& mount : pose.tags) board.board_from_tag[mount.id] = mount.object_from_tag;
     return board;
+}
+
+// The window a frame's tags are searched in first: the box of the frame before's, widened on
+// each side by its size and at least margin_share of the image's larger side, inside the image;
+// none where that would cover most of the image.
+std::optional<cv::Rect> window_around(const cv::Rect2d& box, const cv::Size& image, double margin_share) {
+    const double margin = std::max({box.width, box.height, margin_share * std::max(image.width, image.height)});
+    const cv::Rect widened(cv::Point(static_cast<int>(std::floor(box.x - margin)), static_cast<int>(std::floor(box.y - margin))),
+                           cv::Point(static_cast<int>(std::ceil(box.x + box.width + margin)), static_cast<int>(std::ceil(box.y + box.height + margin))));
+    const cv::Rect window = widened & cv::Rect(0, 0, image.width, image.height);
+    if (window.area() <= 0 || window.area() > 0.6 * image.area()) return std::nullopt;
+    return window;
 }
 
 // Objects of one family and encoding share a detector.
@@ -111,14 +124,20 @@ std::uint32_t ObjectScene::add(const ObjectSpec& spec, const CameraPoseAt& camer
 
 int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera,
                                const CalibratedCamera& camera) {
+    return add_tags(time, detect_tags(grey, camera), world_from_camera);
+}
+
+ObjectScene::FrameTags ObjectScene::detect_tags(const cv::Mat& grey, const CalibratedCamera& camera) {
     std::map<std::string, std::vector<TagDetection>> found;  // by detector
     for (const auto& entry : detectors_) {
         const std::string& key = entry.first;  // a named reference, not a binding: lambdas capture it (clang 14)
         const TagDetector& detector = *entry.second;
-        // The tags of this detector's objects among its detections: how many, the shortest edge.
+        // The tags of this detector's objects among its detections: how many, the shortest edge,
+        // their box.
         const auto sighting = [&](const std::vector<TagDetection>& detections) {
             LastSighting seen;
             seen.shortest_edge_px = std::numeric_limits<double>::infinity();
+            double left = std::numeric_limits<double>::infinity(), top = left, right = -left, bottom = -left;
             for (const TagDetection& d : detections) {
                 const bool ours = std::any_of(objects_.begin(), objects_.end(), [&](const Object& o) {
                     return o.spec.pose.source == ObjectPoseSource::apriltag && detector_key(o.spec.pose) == key &&
@@ -126,41 +145,78 @@ int ObjectScene::observe_frame(double time, const cv::Mat& grey, const Eigen::Is
                 });
                 if (!ours) continue;
                 ++seen.tags;
-                for (std::size_t c = 0; c < 4; ++c) seen.shortest_edge_px = std::min(seen.shortest_edge_px, (d.corners[c] - d.corners[(c + 1) % 4]).norm());
+                for (std::size_t c = 0; c < 4; ++c) {
+                    seen.shortest_edge_px = std::min(seen.shortest_edge_px, (d.corners[c] - d.corners[(c + 1) % 4]).norm());
+                    left = std::min(left, d.corners[c].x()), right = std::max(right, d.corners[c].x());
+                    top = std::min(top, d.corners[c].y()), bottom = std::max(bottom, d.corners[c].y());
+                }
             }
+            if (seen.tags > 0) seen.box = cv::Rect2d(left, top, right - left, bottom - top);
             return seen;
         };
         const LastSighting before = last_sighting_[key];
+        const bool large = before.tags > 0 && before.shortest_edge_px >= kDecimatingEdgePx;
+        const bool whole_due = before.frames_since_whole + 1 >= kWholeImageEvery;
         std::vector<TagDetection> detections;
         LastSighting now;
-        if (before.tags > 0 && before.shortest_edge_px >= kDecimatingEdgePx) {
-            detections = detector.detect(grey, 2.0f);
+        bool done = false;  // without the whole image's search
+        if (!whole_due && before.tags > 0) {
+            if (const std::optional<cv::Rect> window = window_around(before.box, grey.size(), kWindowMarginShare)) {
+                detections = detector.detect(grey(*window), large ? 2.0f : 1.0f);
+                const Eigen::Vector2d origin(window->x, window->y);
+                for (TagDetection& d : detections) {
+                    for (Eigen::Vector2d& corner : d.corners) corner += origin;
+                    d.centre += origin;
+                }
+                now = sighting(detections);
+                done = now.tags >= before.tags;
+            }
+        } else if (!whole_due) {
+            detections = detector.detect(grey, 2.0f);  // nothing seen the frame before: large tags only
             now = sighting(detections);
+            done = true;
         }
-        if (now.tags < before.tags || detections.empty()) {
-            detections = detector.detect(grey);
-            now = sighting(detections);
+        if (!done) {
+            detections.clear();
+            if (large) {
+                detections = detector.detect(grey, 2.0f);
+                now = sighting(detections);
+            }
+            if (now.tags < before.tags || detections.empty()) {
+                detections = detector.detect(grey);
+                now = sighting(detections);
+            }
         }
+        now.frames_since_whole = done ? before.frames_since_whole + 1 : 0;
         last_sighting_[key] = now;
         found[key] = std::move(detections);
     }
-    int seen = 0;
-    for (Object& object : objects_) {
+    FrameTags tags;
+    for (std::size_t index = 0; index < objects_.size(); ++index) {
+        const Object& object = objects_[index];
         if (object.spec.pose.source != ObjectPoseSource::apriltag) continue;
         const TagBoard board = board_of(object.spec.pose);
-        const std::vector<TagDetection>& detections = found[detector_key(object.spec.pose)];
-        const auto pose = estimate_board_pose(detections, board, camera);
+        auto pose = estimate_board_pose(found[detector_key(object.spec.pose)], board, camera);
         if (!pose) continue;
+        FrameTags::Board seen{index, std::move(*pose), {}};
         // The tags the board's pose was fitted to (not another tag in view with one of its ids).
-        for (const TagDetection& detection : pose->fitted) {
-            const TagPose own = estimate_tag_pose(detection, camera, board.tag_size);
-            tag_observations_.push_back({time, object.object_id, detection, own.camera_from_tag, own.reprojection_rms_px});
+        for (const TagDetection& detection : seen.pose.fitted) seen.tags.push_back(estimate_tag_pose(detection, camera, board.tag_size));
+        tags.boards.push_back(std::move(seen));
+    }
+    return tags;
+}
+
+int ObjectScene::add_tags(double time, const FrameTags& tags, const Eigen::Isometry3d& world_from_camera) {
+    for (const FrameTags::Board& board : tags.boards) {
+        Object& object = objects_.at(board.object);
+        for (std::size_t t = 0; t < board.tags.size(); ++t) {
+            tag_observations_.push_back(
+                {time, object.object_id, board.pose.fitted[t], board.tags[t].camera_from_tag, board.tags[t].reprojection_rms_px});
         }
         // Confidence falls with the corners' misfit (a pixel of rms halves it).
-        object.track.add(time, world_from_camera * pose->camera_from_tag, 1.0 / (1.0 + pose->reprojection_rms_px));
-        ++seen;
+        object.track.add(time, world_from_camera * board.pose.camera_from_tag, 1.0 / (1.0 + board.pose.reprojection_rms_px));
     }
-    return seen;
+    return static_cast<int>(tags.boards.size());
 }
 
 bool ObjectScene::has_anchors() const {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -266,6 +267,16 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
         forget_velocity();
         return;
     }
+    // The tags while the frame tracks: they need its pose only to be carried to the world. Their
+    // detection is waited for when this returns (the future's destructor), tracked or not.
+    std::future<ObjectScene::FrameTags> tags;
+    if (tag_tracked_) {
+        const cv::Mat& distorted = grey8();
+        tags = std::async(std::launch::async, [this, &trace, &distorted] {
+            TraceScope span(&trace, "apriltags", "tags");
+            return scene_.objects().detect_tags(distorted, recording_.camera());
+        });
+    }
     // The guess: the filter's prediction when there is an IMU, else constant velocity from the
     // last two tracked frames, else the given pose.
     const Pose visual_guess = have_two_ ? Pose(previous_ * (before_.inverse() * previous_)) : previous_;
@@ -297,9 +308,9 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
     log_row(row);
     if (good) {
         // Tag-tracked objects: their tags in this frame, carried to the world by its pose.
-        if (tag_tracked_) {
-            TraceScope tags(&trace, "apriltags");
-            scene_.objects().observe_frame(time, grey8(), result.world_from_camera, recording_.camera());
+        if (tags.valid()) {
+            TraceScope wait(&trace, "wait for apriltags");
+            scene_.objects().add_tags(time, tags.get(), result.world_from_camera);
         }
         accept(time, result.world_from_camera, result.quality);
     } else {

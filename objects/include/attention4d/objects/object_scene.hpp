@@ -22,6 +22,7 @@
 #include "attention4d/objects/pose_stream.hpp"
 #include "attention4d/objects/pose_track.hpp"
 #include "attention4d/objects/tag_detector.hpp"
+#include "attention4d/objects/tag_pose.hpp"
 
 namespace a4d {
 
@@ -47,6 +48,16 @@ public:
     // A tag's shortest edge, in pixels, above which the next frame's quads are searched at half
     // size: 16 px there, two pixels a cell of tag36h11, within what libapriltag finds.
     static constexpr double kDecimatingEdgePx = 32;
+    // Frames between searches of the whole image. Between them, where the frame before saw the
+    // objects' tags, the next is searched in a window around them (their box, widened on each
+    // side by its own size and at least kWindowMarginShare of the image's larger side: a head
+    // turn of ~90°/s at 25 frames/s moves the view that far), and in the whole image when the
+    // window finds fewer of them or would cover most of the image; where it saw none, the whole
+    // image at half size (tags of kDecimatingEdgePx or more). So a tag that comes into view away
+    // from the others is found within kWholeImageEvery frames, a large one at once where no tag
+    // was in view.
+    static constexpr double kWindowMarginShare = 0.15;
+    static constexpr int kWholeImageEvery = 5;
 
     struct Object {
         ObjectSpec spec;
@@ -72,10 +83,29 @@ public:
     // `world_from_camera`, and adds each tag-tracked object's pose seen there to its track.
     // Every tag of such an object is kept in tag_observations(). Returns how many objects were seen.
     // Frame to frame: where the objects' tags were all large in the frame before (every edge
-    // kDecimatingEdgePx or more), quads are searched on an image half the size (a quarter of
-    // the pixels; corners are still refined on the whole one), and again on the whole image when
-    // that finds fewer of them than the frame before did.
+    // kDecimatingEdgePx or more), quads are searched on an image half the size (a quarter of the
+    // pixels; corners are still refined on the whole one), and again at full size when that
+    // finds fewer of them than the frame before did; between whole-image searches, in a window
+    // around them (kWholeImageEvery).
     int observe_frame(double time, const cv::Mat& grey, const Eigen::Isometry3d& world_from_camera, const CalibratedCamera& camera);
+
+    // observe_frame in its two halves, so that the detection can run while the frame tracks.
+    // What a frame's tags say before the camera's pose is known: each tag-tracked object's
+    // board in the camera, and each of its tags' own pose.
+    struct FrameTags {
+        struct Board {
+            std::size_t object = 0;  // index into objects()
+            TagPose pose;
+            std::vector<TagPose> tags;  // of pose.fitted, each by its own corners
+        };
+        std::vector<Board> boards;
+    };
+    // Touches the detectors and their frame-to-frame state only: may run on another thread
+    // while this scene is drawn or its poses are read, though never two at once.
+    FrameTags detect_tags(const cv::Mat& grey, const CalibratedCamera& camera);
+    // Adds the boards of a frame taken at `time` from `world_from_camera` to their tracks.
+    // Returns how many objects were seen.
+    int add_tags(double time, const FrameTags& tags, const Eigen::Isometry3d& world_from_camera);
 
     // The camera's pose from the tags of fixed objects (anchors: tags whose place in the map is
     // known) seen in a frame; nullopt when none is seen. The anchor seen with the most tags wins.
@@ -108,10 +138,14 @@ private:
     DrawInstance map_;
     std::vector<Object> objects_;
     std::map<std::string, std::unique_ptr<TagDetector>> detectors_;  // by family and transfer curve
-    // By detector, what its objects' tags were in the frame before: how many, the shortest edge.
+    // By detector, what its objects' tags were in the frame before: how many, the shortest edge,
+    // the box around their corners; and the frames since the whole image was last searched (the
+    // first frame's search is whole).
     struct LastSighting {
         std::size_t tags = 0;
         double shortest_edge_px = 0;
+        cv::Rect2d box;
+        int frames_since_whole = kWholeImageEvery;
     };
     std::map<std::string, LastSighting> last_sighting_;
     std::vector<TagObservation> tag_observations_;

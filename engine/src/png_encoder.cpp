@@ -26,8 +26,9 @@ void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::ui
     put_u32(out, static_cast<std::uint32_t>(crc32(0, out.data() + start, static_cast<uInt>(size + 4))));
 }
 
-// Level 3: within a few percent of level 9's size on these images at a fraction of the time.
-constexpr int kLevel = 3;
+// Level 1. On a 4096² baked floor page (opaque, "up"-filtered rows; one thread): RGBA at level 3
+// 16.9 MB in 1.21 s, RGB at level 3 14.3 MB in 0.98 s, RGB at level 1 16.3 MB in 0.53 s.
+constexpr int kLevel = 1;
 
 // Raw deflate of one stripe of rows; all but the last end on a byte boundary with BFINAL clear
 // (Z_SYNC_FLUSH), so the stripes' streams joined end to end are one deflate stream.
@@ -79,21 +80,23 @@ std::vector<std::uint8_t> zlib_stream(const std::vector<std::uint8_t>& filtered,
 
 std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height) {
     if (!rgba || width == 0 || height == 0) throw Error("PNG encoding: the image is empty");
-    const std::size_t row = std::size_t(width) * 4;
+    const std::size_t texels = std::size_t(width) * height;
+    // Opaque images (baked textures, most heatmap pages) as RGB: a quarter fewer bytes to deflate.
+    bool opaque = true;
+    for (std::size_t i = 0; i < texels && opaque; ++i) opaque = rgba[4 * i + 3] == 255;
+    const std::size_t channels = opaque ? 3 : 4, row = std::size_t(width) * channels;
     // Filtered rows, each led by its filter byte: "up" (2), the difference to the row above —
     // textures and heatmaps are smooth down their columns; the first row is unfiltered.
     std::vector<std::uint8_t> filtered((row + 1) * height);
-    for (std::uint32_t y = 0; y < height; ++y) {
+    parallel_for(height, [&](std::size_t y) {
         std::uint8_t* out = filtered.data() + (row + 1) * y;
-        const std::uint8_t* line = rgba + row * y;
+        const std::uint8_t* line = rgba + std::size_t(width) * 4 * y;
+        const std::uint8_t* above = y == 0 ? nullptr : line - std::size_t(width) * 4;
         out[0] = y == 0 ? 0 : 2;
-        if (y == 0) {
-            std::copy(line, line + row, out + 1);
-        } else {
-            const std::uint8_t* above = line - row;
-            for (std::size_t i = 0; i < row; ++i) out[1 + i] = static_cast<std::uint8_t>(line[i] - above[i]);
-        }
-    }
+        for (std::size_t x = 0; x < width; ++x)
+            for (std::size_t c = 0; c < channels; ++c)
+                out[1 + x * channels + c] = static_cast<std::uint8_t>(line[4 * x + c] - (above ? above[4 * x + c] : 0));
+    });
     const std::vector<std::uint8_t> packed = zlib_stream(filtered, row + 1, width, height);
     std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
     png.reserve(packed.size() + 64);
@@ -103,7 +106,7 @@ std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_
         header[static_cast<std::size_t>(4 + i)] = static_cast<std::uint8_t>(height >> (24 - 8 * i));
     }
     header[8] = 8;   // bits per channel
-    header[9] = 6;   // colour type: RGBA
+    header[9] = opaque ? 2 : 6;  // colour type: RGB or RGBA
     put_chunk(png, "IHDR", header.data(), header.size());  // compression, filter method, interlace: 0
     put_chunk(png, "IDAT", packed.data(), packed.size());
     put_chunk(png, "IEND", nullptr, 0);

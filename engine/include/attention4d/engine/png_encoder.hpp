@@ -11,8 +11,8 @@
 
 namespace a4d {
 
-// PNG bytes of a width × height RGBA image (rows top to bottom, `rgba` width·height·4 bytes).
-// Throws a4d::Error when the image is empty or the sizes disagree.
+// PNG bytes of a width × height RGBA image (rows top to bottom, `rgba` width·height·4 bytes),
+// stored as RGB when every texel is opaque. Throws a4d::Error when the image is empty.
 std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height);
 
 // encode_png_rgba() written to `path`; throws a4d::Error naming the file when it cannot be written.

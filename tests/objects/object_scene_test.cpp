@@ -1,5 +1,5 @@
 // Objects in the world over time: pose tracks (interpolation, gaps, smoothing), pose streams and
-// objects files (and their errors), a tag board tracked through rendered frames, and gaze on a
+// objects files (and their errors), tag boards tracked through rendered frames, and gaze on a
 // moving object answered with the object where it was at the gaze sample's own time.
 #include <cmath>
 #include <fstream>
@@ -216,6 +216,19 @@ TEST(ObjectsFiles, AreReadWithCategoriesAndRefusedWithTheReason) {
 
 using ObjectsInTheScene = test::RenderingTest;
 
+// An objects-file entry for a tag-tracked board: its frame is the board's own, its tags where the
+// board's layout puts them.
+std::string board_entry(const std::string& name, const TagBoardModel& board) {
+    std::string tags;
+    for (const auto& [id, pose] : board.layout.board_from_tag) {
+        const Eigen::Vector3d t = pose.translation();
+        tags += std::string(tags.empty() ? "" : ", ") + "{\"id\": " + std::to_string(id) + ", \"object_from_tag\": [" +
+                std::to_string(t.x()) + ", " + std::to_string(t.y()) + ", " + std::to_string(t.z()) + ", 0, 0, 0, 1]}";
+    }
+    return R"({"name": ")" + name + R"(", "model": ")" + name + R"(.glb", "pose": {"source": "apriltag", "tag_size": )" +
+           std::to_string(board.layout.tag_size) + ", \"tags\": [" + tags + "]}}";
+}
+
 // A board on a moving object, seen by a moving camera in rendered frames at 10 Hz: the track of
 // its poses follows the truth within 2 mm; its tags, large in the frame, are searched for at half
 // size after the first frame and found with the whole image's corners.
@@ -224,15 +237,7 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
     const TagFamily family("tag36h11");
     const TagBoardModel board = make_tag_board_model(family);
     write_glb(*board.model, folder + "/board.glb");
-    // The object's frame is the board's own; its tags are where the board's layout puts them.
-    std::string tags;
-    for (const auto& [id, pose] : board.layout.board_from_tag) {
-        const Eigen::Vector3d t = pose.translation();
-        tags += std::string(tags.empty() ? "" : ", ") + "{\"id\": " + std::to_string(id) + ", \"object_from_tag\": [" +
-                std::to_string(t.x()) + ", " + std::to_string(t.y()) + ", " + std::to_string(t.z()) + ", 0, 0, 0, 1]}";
-    }
-    test::write_text_file(folder + "/objects.json", R"({"objects": [{"name": "board", "model": "board.glb", "pose": {"source": "apriltag", "tag_size": )" +
-                                             std::to_string(board.layout.tag_size) + ", \"tags\": [" + tags + "]}}]}");
+    test::write_text_file(folder + "/objects.json", R"({"objects": [)" + board_entry("board", board) + "]}");
     const auto specs = read_objects_file(folder + "/objects.json");
     const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));  // a speck of map far away
     ObjectScene scene(*renderer_, map);
@@ -301,6 +306,57 @@ TEST_F(ObjectsInTheScene, ATagTrackedObjectFollowsItsBoardThroughFrames) {
         const Eigen::Isometry3d truth_tag = world_from_camera.inverse() * truth_at(seen.time) * board.layout.board_from_tag.at(seen.detection.id);
         EXPECT_LT((seen.camera_from_tag.translation() - truth_tag.translation()).norm(), 0.01) << seen.time << " tag " << seen.detection.id;
     }
+}
+
+// Two boards: the first in view throughout, searched in a window around its tags between
+// whole-image searches; the second comes into view at frame 3 on the image's other side, outside
+// that window, and is found within kWholeImageEvery frames, with every frame after.
+TEST_F(ObjectsInTheScene, ABoardComingIntoViewAwayFromTheOthersIsFoundWithinTheWholeImageInterval) {
+    const std::string folder = test::temporary_folder("second_board");
+    const TagFamily family("tag36h11");
+    const TagBoardModel left = make_tag_board_model(family), right = make_tag_board_model(family, 0.24, 4);
+    write_glb(*left.model, folder + "/left.glb");
+    write_glb(*right.model, folder + "/right.glb");
+    test::write_text_file(folder + "/objects.json", R"({"objects": [)" + board_entry("left", left) + ", " + board_entry("right", right) + "]}");
+    const auto specs = read_objects_file(folder + "/objects.json");
+    const ModelHandle map = renderer_->add_model(std::make_shared<SceneData>(make_textured_quad(0.01, 4)));
+    ObjectScene scene(*renderer_, map);
+    const std::uint32_t left_id = scene.add(specs[0]), right_id = scene.add(specs[1]);
+    const CalibratedCamera camera{{900, 900, 639.5, 359.5, 0, 1280, 720}, {}};
+    // 1.6 m ahead: the left board spans x ≈ 375…510 px, the window around it ends near 700 px;
+    // the right one spans ≈ 770…905 px.
+    const Eigen::Isometry3d left_pose = translation(-0.35, 0, 1.6), right_pose = translation(0.35, 0, 1.6);
+    constexpr int kAppears = 3;
+    int first_seen = -1;
+    for (int frame = 0; frame < kAppears + ObjectScene::kWholeImageEvery + 2; ++frame) {
+        const double t = 0.04 * frame;
+        DrawList draws(1);
+        draws[0].model = scene.objects()[0].model;
+        draws[0].world_from_model = left_pose;
+        if (frame >= kAppears) {
+            draws.push_back(draws[0]);
+            draws[1].model = scene.objects()[1].model;
+            draws[1].world_from_model = right_pose;
+        }
+        RenderView view;
+        view.intrinsics = camera.intrinsics;
+        view.colour = true;
+        const cv::Mat grey = test::grey_image(renderer_->render_full(view, draws));
+        const std::size_t before = scene.tag_observations().size();
+        const int seen = scene.observe_frame(t, grey, Eigen::Isometry3d::Identity(), camera);
+        bool right_seen = false;
+        for (std::size_t k = before; k < scene.tag_observations().size(); ++k) right_seen |= scene.tag_observations()[k].object_id == right_id;
+        EXPECT_TRUE(scene.located_at(*scene.find(left_id), t).has_value()) << "frame " << frame;
+        if (right_seen && first_seen < 0) first_seen = frame;
+        if (first_seen >= 0) EXPECT_TRUE(right_seen) << "frame " << frame << ": seen since frame " << first_seen;
+        EXPECT_EQ(seen, right_seen ? 2 : 1) << "frame " << frame;
+    }
+    std::printf("the second board, in view from frame %d, was first found in frame %d\n", kAppears, first_seen);
+    EXPECT_GT(first_seen, kAppears) << "the frames after the first are searched in the window around the left board";
+    EXPECT_LT(first_seen, kAppears + ObjectScene::kWholeImageEvery);
+    const auto right_at = scene.pose_at(*scene.find(right_id), 0.04 * (kAppears + ObjectScene::kWholeImageEvery + 1));
+    ASSERT_TRUE(right_at.has_value());
+    EXPECT_LT((right_at->translation() - right_pose.translation()).norm(), 0.01);
 }
 
 // A cube crossing the view at 1 m/s, its pose streamed at 10 Hz (the frame rate); gaze at 100 Hz

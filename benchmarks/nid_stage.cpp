@@ -42,12 +42,15 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         NidNative native_evaluator(16, 2);
         native_evaluator.set_key_frame(key.points);
         native_evaluator.set_live_image(live);
-        std::vector<double> gpu_ms, wall_ms, cpu_ms, native_ms, native_histograms_ms;
+        std::vector<double> gpu_ms, wall_ms, gpu_histograms_ms, cpu_ms, native_ms, native_histograms_ms;
         for (int i = 0; i < options.warmup + options.iterations; ++i) {
-            NidGpuTiming timing;
+            // The shader's evaluation as the tracker calls it (the chunk kernel: the joint
+            // histogram, then the gradient pass), and its seven histograms.
             const auto start = std::chrono::steady_clock::now();
-            const NidValue value = nid_from_histograms(gpu.histograms(view.intrinsics, live_from_key, &timing));
+            const NidValue value = gpu.evaluate(view.intrinsics, live_from_key);
             const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+            NidGpuTiming timing;
+            const NidValue gpu_histograms = nid_from_histograms(gpu.histograms(view.intrinsics, live_from_key, &timing));
             const auto cpu_start = std::chrono::steady_clock::now();
             const NidValue reference = nid_from_histograms(nid_histograms_cpu(key.points, live, view.intrinsics, live_from_key, 16, 2));
             const double cpu = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cpu_start).count();
@@ -57,14 +60,14 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
             const auto native_start = std::chrono::steady_clock::now();
             const NidValue native = native_evaluator.evaluate(view.intrinsics, live_from_key);
             const double native_wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - native_start).count();
-            if (std::abs(value.nid - reference.nid) > 1e-4) throw std::runtime_error("nid benchmark: GPU and CPU disagree");
-            for (const NidValue* v : {&native_histograms, &native}) {
+            for (const NidValue* v : {&value, &gpu_histograms, &native_histograms, &native}) {
                 if (std::abs(v->nid - reference.nid) > 1e-4 || (v->gradient - reference.gradient).norm() > 1e-3 * reference.gradient.norm())
-                    throw std::runtime_error("nid benchmark: the native kernel and the reference disagree");
+                    throw std::runtime_error("nid benchmark: a kernel and the reference disagree");
             }
             if (i < options.warmup) continue;
             if (timing.gpu_ms >= 0) gpu_ms.push_back(timing.gpu_ms);
             wall_ms.push_back(wall);
+            gpu_histograms_ms.push_back(timing.wall_ms);
             cpu_ms.push_back(cpu);
             native_ms.push_back(native_wall);
             native_histograms_ms.push_back(histograms_wall);
@@ -72,6 +75,7 @@ std::vector<BenchRecord> run_nid_stage(Context& context, const BenchOptions& opt
         const std::string name = std::to_string(w) + "x" + std::to_string(h);
         if (!gpu_ms.empty()) records.push_back({"nid", name, "gpu_ms", median(gpu_ms), "ms"});
         records.push_back({"nid", name, "wall_ms", median(wall_ms), "ms"});
+        records.push_back({"nid", name, "histograms_wall_ms", median(gpu_histograms_ms), "ms"});
         records.push_back({"nid", name, "cpu_ref_ms", median(cpu_ms), "ms"});
         records.push_back({"nid", name, "ratio_gpu_to_cpu", median(wall_ms) / median(cpu_ms), "x"});
         records.push_back({"nid", name, "native_cpu_ms", median(native_ms), "ms"});

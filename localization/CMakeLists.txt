@@ -21,4 +21,5 @@ a4d_module(localization
 a4d_embed_shaders(attention4d_localization
   ${PROJECT_SOURCE_DIR}/shaders/nid_histogram.comp
   ${PROJECT_SOURCE_DIR}/shaders/nid_chunks.comp
-  ${PROJECT_SOURCE_DIR}/shaders/nid_reduce.comp)
+  ${PROJECT_SOURCE_DIR}/shaders/nid_reduce.comp
+  ${PROJECT_SOURCE_DIR}/shaders/nid_gradient_chunks.comp)

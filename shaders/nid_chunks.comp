@@ -8,13 +8,16 @@
 // not change while the pose does). The invocation accumulates its points privately into a band
 // of 4 reference bins × all live bins × 7 values and writes the band out; nid_reduce.comp sums
 // the bands. On a CPU driver an atomic costs ~3.6 ns and was ~97% of the atomic kernel's time.
+// kValues 7: the joint and the six derivative histograms; 1: the joint alone, the first pass of
+// an evaluation whose gradient nid_gradient_chunks.comp sums after it.
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint kBins = 16;
+layout(constant_id = 2) const uint kValues = 7;
 
 layout(std430, set = 0, binding = 0) readonly buffer Key { NidKeyPoint key[]; };
 layout(std430, set = 0, binding = 1) readonly buffer Live { float live[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Chunks { NidChunk chunks[]; };
-// Per chunk: 7 values × 4 band rows × bins, then (separately) the chunk's point count.
+// Per chunk: kValues values × 4 band rows × bins, then (separately) the chunk's point count.
 layout(std430, set = 0, binding = 3) writeonly buffer Bands { float bands[]; };
 layout(std430, set = 0, binding = 4) writeonly buffer Counts { float counts[]; };
 layout(push_constant) uniform Push { NidPush pc; };
@@ -27,8 +30,8 @@ void main() {
     uint chunk_index = gl_GlobalInvocationID.x;
     if (chunk_index >= pc.point_count) return;  // point_count carries the chunk count here
     NidChunk chunk = chunks[chunk_index];
-    float acc[7u * kBand];
-    for (uint i = 0u; i < 7u * kBand; ++i) acc[i] = 0.0;
+    float acc[kValues * kBand];
+    for (uint i = 0u; i < kValues * kBand; ++i) acc[i] = 0.0;
     uint valid = 0u;
     for (uint n = 0u; n < chunk.point_count; ++n) {
         vec4 entry = key[chunk.first_point + n].point_and_intensity;
@@ -44,12 +47,13 @@ void main() {
             for (uint c = 0u; c < 4u; ++c) {
                 uint slot = a * kBins + uint(live_first) + c;
                 acc[slot] += ref_weight[a] * live_weight[c];
+                if (kValues == 1u) continue;
                 float d = ref_weight[a] * live_derivative[c];
                 for (uint k = 0u; k < 6u; ++k) acc[(1u + k) * kBand + slot] += d * dl[k];
             }
         }
     }
-    uint base = chunk_index * 7u * kBand;
-    for (uint i = 0u; i < 7u * kBand; ++i) bands[base + i] = acc[i];
+    uint base = chunk_index * kValues * kBand;
+    for (uint i = 0u; i < kValues * kBand; ++i) bands[base + i] = acc[i];
     counts[chunk_index] = float(valid);
 }

@@ -11,6 +11,7 @@
 #include "nid.h"
 #include "nid_chunks.h"
 #include "nid_chunks_comp_spv.h"
+#include "nid_gradient_chunks_comp_spv.h"
 #include "nid_histogram_comp_spv.h"
 #include "nid_reduce_comp_spv.h"
 
@@ -33,6 +34,22 @@ void check_atomic_kernel(const Context& context, int bins) {
 
 void check_bins(int bins) {
     if (bins < 8 || bins > 32) throw Error("NID bins must be in 8..32, got " + std::to_string(bins));
+}
+
+// The pose and camera of one evaluation, as the kernels take them.
+gpu::NidPush push_of(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, std::uint32_t width, std::uint32_t height, std::uint32_t count) {
+    const Eigen::Matrix3d r = t.linear();
+    const Eigen::Vector3d p = t.translation();
+    gpu::NidPush push{};
+    push.rotation_row0 = {float(r(0, 0)), float(r(0, 1)), float(r(0, 2)), float(p.x())};
+    push.rotation_row1 = {float(r(1, 0)), float(r(1, 1)), float(r(1, 2)), float(p.y())};
+    push.rotation_row2 = {float(r(2, 0)), float(r(2, 1)), float(r(2, 2)), float(p.z())};
+    push.intrinsics = {float(k.fx), float(k.fy), float(k.cx), float(k.cy)};
+    push.skew = float(k.skew);
+    push.width = width;
+    push.height = height;
+    push.point_count = count;
+    return push;
 }
 
 }  // namespace
@@ -67,6 +84,18 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
         reduce_ = std::make_unique<ComputePipeline>(
             context, ComputePipelineDesc{nid_reduce_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}},
                                          sizeof(gpu::NidReducePush), constants});
+        std::vector<SpecializationConstant> joint_only = constants;
+        joint_only.push_back({2, 1u});
+        joint_ = std::make_unique<ComputePipeline>(
+            context, ComputePipelineDesc{nid_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
+                                         sizeof(gpu::NidPush), joint_only});
+        joint_reduce_ = std::make_unique<ComputePipeline>(
+            context, ComputePipelineDesc{nid_reduce_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}},
+                                         sizeof(gpu::NidReducePush), joint_only});
+        gradient_ = std::make_unique<ComputePipeline>(
+            context, ComputePipelineDesc{nid_gradient_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
+                                         sizeof(gpu::NidPush), constants});
+        coefficients_ = Buffer(context, std::size_t(bins) * bins * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
     }
 }
 
@@ -112,6 +141,10 @@ void NidGpu::set_key_frame(const KeyFramePoints& key) {
                     MemoryUsage::device_local);
     counts_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                      MemoryUsage::device_local);
+    joint_bands_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * 4 * std::size_t(bins_) * sizeof(float),
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::device_local);
+    gradients_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * 6 * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                        MemoryUsage::readback);
 }
 
 void NidGpu::set_live_image(const GreyImage& image) {
@@ -127,17 +160,7 @@ void NidGpu::set_live_image(const GreyImage& image) {
 NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, NidGpuTiming* timing) {
     if (!key_.valid() || !live_.valid()) throw Error("NidGpu::histograms needs a key frame and a live image first");
     const auto start = std::chrono::steady_clock::now();
-    const Eigen::Matrix3d r = t.linear();
-    const Eigen::Vector3d p = t.translation();
-    gpu::NidPush push{};
-    push.rotation_row0 = {float(r(0, 0)), float(r(0, 1)), float(r(0, 2)), float(p.x())};
-    push.rotation_row1 = {float(r(1, 0)), float(r(1, 1)), float(r(1, 2)), float(p.y())};
-    push.rotation_row2 = {float(r(2, 0)), float(r(2, 1)), float(r(2, 2)), float(p.z())};
-    push.intrinsics = {float(k.fx), float(k.fy), float(k.cx), float(k.cy)};
-    push.skew = float(k.skew);
-    push.width = live_width_;
-    push.height = live_height_;
-    push.point_count = static_cast<std::uint32_t>(key_count_);
+    const gpu::NidPush push = push_of(k, t, live_width_, live_height_, static_cast<std::uint32_t>(key_count_));
 
     arena_.reset();
     VkCommandBuffer cmd = runner_.begin();
@@ -196,6 +219,58 @@ void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data) {
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
     reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(7 * std::uint32_t(bins_) * bins_ + 1, workgroup_size_));
+}
+
+NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, bool with_gradient) {
+    if (kernel_ != NidKernel::private_chunks) return NidEvaluator::evaluate(k, t, with_gradient);
+    if (!key_.valid() || !live_.valid()) throw Error("NidGpu::evaluate needs a key frame and a live image first");
+    const gpu::NidPush push = push_of(k, t, live_width_, live_height_, chunk_count_);  // an invocation a chunk
+    const auto storage = [&](const ComputePipeline& pipeline, std::initializer_list<VkBuffer> buffers) {
+        const VkDescriptorSet set = arena_.allocate(pipeline.set_layout());
+        DescriptorWriter writer(set);
+        std::uint32_t binding = 0;
+        for (VkBuffer buffer : buffers) writer.buffer(binding++, buffer);
+        writer.update(context_);
+        return set;
+    };
+    arena_.reset();
+    const VkDescriptorSet joint_set = storage(*joint_, {key_.handle(), live_.handle(), chunks_.handle(), joint_bands_.handle(), counts_.handle()});
+    const VkDescriptorSet reduce_set = storage(*joint_reduce_, {joint_bands_.handle(), counts_.handle(), row_chunks_.handle(), histograms_.handle()});
+    const VkDescriptorSet gradient_set =
+        storage(*gradient_, {key_.handle(), live_.handle(), chunks_.handle(), coefficients_.handle(), gradients_.handle()});
+
+    VkCommandBuffer cmd = runner_.begin();
+    joint_->dispatch(cmd, joint_set, &push, group_count(chunk_count_, workgroup_size_));
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
+    const std::size_t b2 = std::size_t(bins_) * bins_;
+    joint_reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(static_cast<std::uint32_t>(b2) + 1, workgroup_size_));
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    runner_.submit_and_wait();
+    histograms_.invalidate();
+    const auto* sums = static_cast<const float*>(histograms_.mapped());
+    NidHistograms joint(bins_);
+    for (std::size_t i = 0; i < b2; ++i) joint.joint[i] = sums[i];
+    joint.count = sums[b2];
+    NidValue value = nid_from_histograms(joint);  // its derivative histograms are zero: so is its gradient
+    if (!with_gradient || value.joint_entropy <= 0) return value;
+
+    const std::vector<double> coefficients = nid_gradient_coefficients(joint, value);
+    auto* table = static_cast<float*>(coefficients_.mapped());
+    for (std::size_t i = 0; i < b2; ++i) table[i] = static_cast<float>(coefficients[i]);
+    coefficients_.flush();  // a submission makes host writes before it visible to the device
+    cmd = runner_.begin();
+    gradient_->dispatch(cmd, gradient_set, &push, group_count(chunk_count_, workgroup_size_));
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    runner_.submit_and_wait();
+    gradients_.invalidate();
+    const auto* parts = static_cast<const float*>(gradients_.mapped());
+    for (std::uint32_t c = 0; c < chunk_count_; ++c)
+        for (int i = 0; i < 6; ++i) value.gradient[i] += parts[std::size_t(c) * 6 + std::size_t(i)];
+    return value;
 }
 
 }  // namespace a4d

@@ -170,49 +170,59 @@ TEST_F(Nid, GradientCoefficientsGiveTheGradientFromTheDerivativeHistograms) {
     for (double c : nid_gradient_coefficients(empty, nid_from_histograms(empty))) EXPECT_EQ(c, 0.0);
 }
 
-TEST_F(Nid, NativeEvaluationWithoutDerivativeHistogramsEqualsTheCpuReference) {
+// The two-pass evaluations (the joint histogram, then the coefficient-weighted gradient): the
+// native kernel with one thread or several, and the Vulkan chunk kernels; the atomic kernel
+// through its histograms.
+TEST_F(Nid, EvaluationWithoutDerivativeHistogramsEqualsTheCpuReference) {
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
     truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
     truth.linear() = so3::exp(Eigen::Vector3d(-0.02, 0.02, 0.01)).toRotationMatrix();
     const GreyImage live = live_at(truth);
+    const auto evaluator = [&](const std::string& name, int bins) -> std::unique_ptr<NidEvaluator> {
+        std::unique_ptr<NidEvaluator> made;
+        if (name == "native, 1 thread") made = std::make_unique<NidNative>(bins, 1);
+        if (name == "native, 3 threads") made = std::make_unique<NidNative>(bins, 3);
+        if (name == "private chunks") made = std::make_unique<NidGpu>(context(), bins, NidKernel::private_chunks);
+        if (name == "shared atomics") made = std::make_unique<NidGpu>(context(), bins, NidKernel::shared_atomics);
+        made->set_key_frame(key_.points);
+        made->set_live_image(live);
+        return made;
+    };
     // Two poses: 2 mm and 0.06° from the truth, and 3 cm and 1° from it.
     for (const Vector6d& offset : {(Vector6d() << 0.002, 0, 0, 0, 0.001, 0).finished(),
                                    (Vector6d() << 0.02, -0.01, 0.015, 0.01, -0.008, 0.012).finished()}) {
         const Eigen::Isometry3d at = exp_left(offset, truth);
-        for (int threads : {1, 3}) {
+        for (const std::string name : {"native, 1 thread", "native, 3 threads", "private chunks", "shared atomics"}) {
             for (int bins : {8, 16, 32}) {
-                NidNative native(bins, threads);
-                native.set_key_frame(key_.points);
-                native.set_live_image(live);
+                const std::unique_ptr<NidEvaluator> nid = evaluator(name, bins);
                 const NidValue reference = nid_from_histograms(nid_histograms_cpu(key_.points, live, key_.intrinsics, at, bins));
                 // Twice: what one evaluation leaves in the evaluator must not leak into the next.
                 for (int round = 0; round < 2; ++round) {
-                    const NidValue value = native.evaluate(key_.intrinsics, at);
-                    std::printf("%d threads, %d bins: NID %.8f vs %.8f, gradient error %.2e of %.3e\n", threads, bins, value.nid,
+                    const NidValue value = nid->evaluate(key_.intrinsics, at);
+                    std::printf("%s, %d bins: NID %.8f vs %.8f, gradient error %.2e of %.3e\n", name.c_str(), bins, value.nid,
                                 reference.nid, (value.gradient - reference.gradient).norm() / reference.gradient.norm(),
                                 reference.gradient.norm());
-                    EXPECT_EQ(value.count, reference.count);
-                    EXPECT_NEAR(value.nid, reference.nid, 1e-5 * reference.nid);
-                    EXPECT_NEAR(value.joint_entropy, reference.joint_entropy, 1e-5 * reference.joint_entropy);
-                    EXPECT_NEAR(value.mutual_information, reference.mutual_information, 1e-4 * reference.mutual_information);
-                    EXPECT_LT((value.gradient - reference.gradient).norm(), 1e-4 * reference.gradient.norm());
+                    EXPECT_EQ(value.count, reference.count) << name;
+                    EXPECT_NEAR(value.nid, reference.nid, 1e-5 * reference.nid) << name;
+                    EXPECT_NEAR(value.joint_entropy, reference.joint_entropy, 1e-5 * reference.joint_entropy) << name;
+                    EXPECT_NEAR(value.mutual_information, reference.mutual_information, 1e-4 * reference.mutual_information) << name;
+                    EXPECT_LT((value.gradient - reference.gradient).norm(), 1e-4 * reference.gradient.norm()) << name;
                 }
-                const NidValue value_only = native.evaluate(key_.intrinsics, at, false);
-                EXPECT_NEAR(value_only.nid, reference.nid, 1e-5 * reference.nid);
-                EXPECT_EQ(value_only.gradient, Vector6d::Zero());
+                const NidValue value_only = nid->evaluate(key_.intrinsics, at, false);
+                EXPECT_NEAR(value_only.nid, reference.nid, 1e-5 * reference.nid) << name;
+                EXPECT_EQ(value_only.gradient, Vector6d::Zero()) << name;
             }
         }
     }
     // Every point out of view: nothing counted, NID at its maximum, no gradient.
-    NidNative native(16, 2);
-    native.set_key_frame(key_.points);
-    native.set_live_image(live);
     Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
     behind.translation() = Eigen::Vector3d(0, 0, -100);
-    const NidValue nothing = native.evaluate(key_.intrinsics, behind);
-    EXPECT_EQ(nothing.count, 0);
-    EXPECT_EQ(nothing.nid, 1.0);
-    EXPECT_EQ(nothing.gradient, Vector6d::Zero());
+    for (const std::string name : {"native, 3 threads", "private chunks"}) {
+        const NidValue nothing = evaluator(name, 16)->evaluate(key_.intrinsics, behind);
+        EXPECT_EQ(nothing.count, 0) << name;
+        EXPECT_EQ(nothing.nid, 1.0) << name;
+        EXPECT_EQ(nothing.gradient, Vector6d::Zero()) << name;
+    }
 }
 
 TEST_F(Nid, IdenticalImagesAreTheMinimumOverNearbyPoses) {

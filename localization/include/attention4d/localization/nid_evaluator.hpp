@@ -27,11 +27,12 @@ public:
     virtual void set_key_frame(const KeyFramePoints& key) = 0;
     virtual void set_live_image(const GreyImage& image) = 0;
     virtual NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key) = 0;
-    // NID (and its gradient unless with_gradient is false) at a pose: from the histograms, or
+    // NID and its gradient (zero when with_gradient is false) at a pose: from the histograms, or
     // however else an implementation gets the same numbers faster.
     virtual NidValue evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient = true) {
-        (void)with_gradient;
-        return nid_from_histograms(histograms(intrinsics, live_from_key));
+        NidValue value = nid_from_histograms(histograms(intrinsics, live_from_key));
+        if (!with_gradient) value.gradient.setZero();
+        return value;
     }
     virtual std::size_t key_points() const = 0;
 };

@@ -7,6 +7,10 @@
 //    once; each invocation accumulates a chunk of points that share their reference bins into a
 //    private band, and a second pass sums the bands. No atomics: on a CPU driver (lavapipe) an
 //    atomic costs ~3.6 ns and dominated the first kernel's time.
+// evaluate() with private_chunks needs no derivative histograms: the chunks sum the joint
+// histogram alone, the host turns it into NID and the gradient's coefficients
+// (nid_gradient_coefficients), and a third kernel (nid_gradient_chunks.comp) sums each point's
+// coefficient-weighted derivative into six numbers a chunk.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +55,9 @@ public:
     NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key) override {
         return histograms(intrinsics, live_from_key, nullptr);
     }
+    // private_chunks: the joint histogram, then (with_gradient) the coefficient-weighted gradient
+    // pass, two submissions; shared_atomics: from the histograms.
+    NidValue evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient = true) override;
 
 private:
     void record_chunks(VkCommandBuffer cmd, const void* push);
@@ -63,12 +70,15 @@ private:
     CommandRunner runner_;
     std::unique_ptr<ComputePipeline> pipeline_;  // shared_atomics, or the chunk pass
     std::unique_ptr<ComputePipeline> reduce_;    // private_chunks' second pass
+    // evaluate()'s passes (private_chunks): the joint histogram's chunks and their sum, the gradient.
+    std::unique_ptr<ComputePipeline> joint_, joint_reduce_, gradient_;
     DescriptorArena arena_;
     GpuProfiler profiler_;
     Buffer key_;
     Buffer live_;
     Buffer histograms_;
     Buffer chunks_, bands_, counts_, row_chunks_;
+    Buffer joint_bands_, coefficients_, gradients_;
     std::size_t key_count_ = 0;
     std::uint32_t chunk_count_ = 0;
     std::uint32_t live_width_ = 0, live_height_ = 0;

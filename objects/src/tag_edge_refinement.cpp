@@ -89,15 +89,40 @@ void normal_cdf_and_pdf(double u, double& cdf, double& pdf) {
     pdf = kInvSqrt2Pi * gauss;
 }
 
-double step_cost(const std::array<EdgeProfiles, 4>& edges, const StepParameters& q) {
+using StepHessian = Eigen::Matrix<double, 14, 14>;
+
+// The cost Σ r² at q, with the Gauss–Newton normal equations there (h = JᵀJ, g = Jᵀr): what
+// the next step needs is what deciding on this one computed, so a step taken costs one pass.
+double linearize(const std::array<EdgeProfiles, 4>& edges, const StepParameters& q, StepHessian& h, StepParameters& g) {
+    h.setZero();
+    g.setZero();
     double sum = 0;
+    const double step = q[1] - q[0];
     for (std::size_t i = 0; i < 4; ++i) {
-        const double e0 = q[2 + 3 * i], e1 = q[3 + 3 * i], sigma = std::exp(q[4 + 3 * i]);
+        const std::size_t o = 2 + 3 * i;
+        const double e0 = q[o], e1 = q[o + 1], sigma = std::exp(q[o + 2]);
+        // JᵀJ's upper triangle, row by row (15 of its 25 entries), and Jᵀr, of this edge.
+        double hi[15] = {}, gi[5] = {};
         for (const EdgeProfiles::Sample& k : edges[i].samples) {
+            const double u = (k.s - e0 - e1 * k.t) / sigma;
             double cdf, pdf;
-            normal_cdf_and_pdf((k.s - e0 - e1 * k.t) / sigma, cdf, pdf);
-            const double r = q[0] + (q[1] - q[0]) * cdf - k.value;
+            normal_cdf_and_pdf(u, cdf, pdf);
+            const double r = q[0] + step * cdf - k.value;
             sum += r * r;
+            const double j[5] = {1 - cdf, cdf, -step * pdf / sigma, -step * pdf * k.t / sigma, -step * pdf * u};
+            for (int a = 0, at = 0; a < 5; ++a) {
+                gi[a] += j[a] * r;
+                for (int b = a; b < 5; ++b) hi[at++] += j[a] * j[b];
+            }
+        }
+        // Levels are shared (rows 0–1), the rest is this edge's (rows o…o+2).
+        const std::array<Eigen::Index, 5> rows = {0, 1, Eigen::Index(o), Eigen::Index(o + 1), Eigen::Index(o + 2)};
+        for (int a = 0, at = 0; a < 5; ++a) {
+            g[rows[a]] += gi[a];
+            for (int b = a; b < 5; ++b, ++at) {
+                h(rows[a], rows[b]) += hi[at];
+                if (b != a) h(rows[b], rows[a]) += hi[at];
+            }
         }
     }
     return sum;
@@ -118,45 +143,22 @@ bool fit_steps(const std::array<EdgeProfiles, 4>& edges, double reach, StepParam
     p.setZero();
     p[0] = dark, p[1] = light;
     for (std::size_t i = 0; i < 4; ++i) p[4 + 3 * i] = std::log(0.8);
-    double current = step_cost(edges, p);
+    StepHessian h, next_h;
+    StepParameters g, next_g;
+    double current = linearize(edges, p, h, g);
     double lambda = 1e-3;
     for (int iteration = 0; iteration < 40; ++iteration) {
-        Eigen::Matrix<double, 14, 14> h = Eigen::Matrix<double, 14, 14>::Zero();
-        StepParameters g = StepParameters::Zero();
-        const double step = p[1] - p[0];
-        for (std::size_t i = 0; i < 4; ++i) {
-            const std::size_t o = 2 + 3 * i;
-            const double e0 = p[o], e1 = p[o + 1], sigma = std::exp(p[o + 2]);
-            Eigen::Matrix<double, 5, 5> hi = Eigen::Matrix<double, 5, 5>::Zero();
-            Eigen::Matrix<double, 5, 1> gi = Eigen::Matrix<double, 5, 1>::Zero();
-            for (const EdgeProfiles::Sample& k : edges[i].samples) {
-                const double u = (k.s - e0 - e1 * k.t) / sigma;
-                double cdf, pdf;
-                normal_cdf_and_pdf(u, cdf, pdf);
-                const double r = p[0] + step * cdf - k.value;
-                Eigen::Matrix<double, 5, 1> j;
-                j << 1 - cdf, cdf, -step * pdf / sigma, -step * pdf * k.t / sigma, -step * pdf * u;
-                hi += j * j.transpose();
-                gi += j * r;
-            }
-            // Levels are shared (rows 0–1), the rest is this edge's (rows o…o+2).
-            const std::array<std::size_t, 5> at = {0, 1, o, o + 1, o + 2};
-            for (std::size_t r = 0; r < 5; ++r) {
-                g[static_cast<Eigen::Index>(at[r])] += gi[static_cast<Eigen::Index>(r)];
-                for (std::size_t c = 0; c < 5; ++c)
-                    h(static_cast<Eigen::Index>(at[r]), static_cast<Eigen::Index>(at[c])) += hi(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
-            }
-        }
         bool improved = false;
         for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-            Eigen::Matrix<double, 14, 14> damped = h;
+            StepHessian damped = h;
             damped.diagonal() *= 1 + lambda;
             damped.diagonal().array() += 1e-12;
             const StepParameters next = p - damped.ldlt().solve(g);
-            const double next_cost = next.allFinite() ? step_cost(edges, next) : current + 1;
+            const double next_cost = next.allFinite() ? linearize(edges, next, next_h, next_g) : current + 1;
             if (next_cost < current) {
                 const double gain = current - next_cost;
                 p = next;
+                h = next_h, g = next_g;
                 current = next_cost;
                 lambda = std::max(lambda / 4, 1e-9);
                 improved = true;

@@ -1,6 +1,7 @@
 #include "attention4d/pipeline/write_outputs.hpp"
 
 #include <algorithm>
+#include <future>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -135,18 +136,22 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
         write_object_tables(scene.objects(), frames.tracked, o.out + "/objects");
     }
 
-    run.at.stage = "attention outputs";
+    // The overlay video beside the attention outputs: its decoder and encoder are one core's
+    // work each and its renders are lavapipe's; the attention outputs are the CPU's alone.
+    if (o.overlay && summary.interrupted) run.notes.push_back("interrupted: overlay.mp4 was not written");
+    std::future<void> overlay;
+    if (o.overlay && !summary.interrupted) {
+        overlay = std::async(std::launch::async, [&] {
+            TraceScope span(&run.trace, "overlay video", "overlay");
+            write_overlay_video(recording.files().video, frames.frame_times, o.out + "/overlay.mp4", recording.camera(), frames.tracking,
+                                frames.tracked, scene.objects(), scene.renderer(), gaze.overlay);
+        });
+    }
+    run.at.stage = overlay.valid() ? "attention outputs and overlay video" : "attention outputs";
     stage_span.emplace(&run.trace, "attention outputs");
     write_attention(scene, frames, gaze.attention, o, run);
     stage_span.reset();
-
-    if (o.overlay && summary.interrupted) run.notes.push_back("interrupted: overlay.mp4 was not written");
-    if (o.overlay && !summary.interrupted) {
-        TraceScope span(&run.trace, "overlay video");
-        run.at.stage = "overlay video";
-        write_overlay_video(recording.files().video, frames.frame_times, o.out + "/overlay.mp4", recording.camera(), frames.tracking, frames.tracked,
-                            scene.objects(), scene.renderer(), gaze.overlay);
-    }
+    if (overlay.valid()) overlay.get();
 
     // The books: every sample that went in came out with a status.
     std::uint64_t accounted = 0;

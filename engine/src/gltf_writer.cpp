@@ -142,7 +142,10 @@ void write_animations(const SceneData& scene, const std::vector<int>& file_node,
 
 std::vector<std::vector<std::uint8_t>> encode_textures(const std::vector<TextureImage>& textures) {
     std::vector<std::vector<std::uint8_t>> pngs(textures.size());
-    parallel_for(textures.size(), [&](std::size_t i) { pngs[i] = encode_png_rgba(textures[i].rgba.data(), textures[i].width, textures[i].height); });
+    // Opaque textures as RGB: a baked floor page is 16.7 M texels.
+    parallel_for(textures.size(), [&](std::size_t i) {
+        pngs[i] = encode_png_rgba(textures[i].rgba.data(), textures[i].width, textures[i].height, OpaqueAlpha::drop);
+    });
     return pngs;
 }
 

@@ -78,11 +78,10 @@ std::vector<std::uint8_t> zlib_stream(const std::vector<std::uint8_t>& filtered,
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height) {
+std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height, OpaqueAlpha opaque_alpha) {
     if (!rgba || width == 0 || height == 0) throw Error("PNG encoding: the image is empty");
     const std::size_t texels = std::size_t(width) * height;
-    // Opaque images (baked textures, most heatmap pages) as RGB: a quarter fewer bytes to deflate.
-    bool opaque = true;
+    bool opaque = opaque_alpha == OpaqueAlpha::drop;
     for (std::size_t i = 0; i < texels && opaque; ++i) opaque = rgba[4 * i + 3] == 255;
     const std::size_t channels = opaque ? 3 : 4, row = std::size_t(width) * channels;
     // Filtered rows, each led by its filter byte: "up" (2), the difference to the row above —

@@ -24,24 +24,26 @@ std::vector<std::uint8_t> test_image(std::uint32_t width, std::uint32_t height, 
     return rgba;
 }
 
-// Opaque images are written as RGB (colour type 2), the others as RGBA.
+// Opaque images are written as RGB (colour type 2) where asked, else (and the others) as RGBA.
 TEST(PngEncoder, EveryPixelDecodesAsWrittenAtAnySize) {
     std::mt19937 rng(3);
+    for (const OpaqueAlpha alpha : {OpaqueAlpha::keep, OpaqueAlpha::drop})
     for (const bool opaque : {false, true})
     for (const auto& [width, height] : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{1, 1}, {1, 37}, {53, 1}, {17, 9}, {640, 480}, {1100, 1000}, {3, 400000}}) {
         std::vector<std::uint8_t> rgba = test_image(width, height, rng);
         if (opaque)
             for (std::size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
-        const std::vector<std::uint8_t> png = encode_png_rgba(rgba.data(), width, height);
+        const std::vector<std::uint8_t> png = encode_png_rgba(rgba.data(), width, height, alpha);
         const cv::Mat decoded = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+        const bool rgb = opaque && alpha == OpaqueAlpha::drop;
         ASSERT_EQ(decoded.cols, int(width));
         ASSERT_EQ(decoded.rows, int(height));
-        ASSERT_EQ(decoded.type(), opaque ? CV_8UC3 : CV_8UC4);
+        ASSERT_EQ(decoded.type(), rgb ? CV_8UC3 : CV_8UC4);
         cv::Mat as_rgba;
-        cv::cvtColor(decoded, as_rgba, opaque ? cv::COLOR_BGR2RGBA : cv::COLOR_BGRA2RGBA);
+        cv::cvtColor(decoded, as_rgba, rgb ? cv::COLOR_BGR2RGBA : cv::COLOR_BGRA2RGBA);
         std::size_t differing = 0;
         for (std::size_t i = 0; i < rgba.size(); ++i) differing += as_rgba.data[i] != rgba[i];
-        EXPECT_EQ(differing, 0u) << width << "x" << height << (opaque ? ", opaque" : "");
+        EXPECT_EQ(differing, 0u) << width << "x" << height << (opaque ? ", opaque" : "") << (rgb ? ", as RGB" : "");
     }
 }
 

@@ -11,9 +11,14 @@
 
 namespace a4d {
 
-// PNG bytes of a width × height RGBA image (rows top to bottom, `rgba` width·height·4 bytes),
-// stored as RGB when every texel is opaque. Throws a4d::Error when the image is empty.
-std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height);
+// What becomes of an image whose every texel is opaque: kept RGBA (what a reader of packed ids
+// expects), or stored as RGB — a quarter fewer bytes to deflate, for textures.
+enum class OpaqueAlpha { keep, drop };
+
+// PNG bytes of a width × height RGBA image (rows top to bottom, `rgba` width·height·4 bytes).
+// Throws a4d::Error when the image is empty.
+std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height,
+                                          OpaqueAlpha opaque_alpha = OpaqueAlpha::keep);
 
 // encode_png_rgba() written to `path`; throws a4d::Error naming the file when it cannot be written.
 void write_png_rgba(const std::string& path, const std::uint8_t* rgba, std::uint32_t width, std::uint32_t height);

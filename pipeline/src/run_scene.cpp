@@ -1,20 +1,22 @@
 #include "attention4d/pipeline/run_scene.hpp"
 
-#include <optional>
+#include <future>
 
 #include "attention4d/pipeline/scene_loading.hpp"
 
 namespace a4d {
 
 RunScene::RunScene(const std::string& map, const std::string& objects, ChromeTrace* trace) {
-    {
-        TraceScope span(trace, "load map");
-        map_ = load_map(map);
-    }
+    // The map is read and its images decoded while the device starts and its pipelines compile.
+    std::future<std::shared_ptr<const SceneData>> loading = std::async(std::launch::async, [&] {
+        TraceScope span(trace, "load map", "load");
+        return load_map(map);
+    });
     TraceScope span(trace, "device and pipelines");
     context_ = Context::create();
     renderer_ = std::make_unique<OffscreenRenderer>(*context_);
     renderer_->set_trace(trace);
+    map_ = loading.get();
     map_model_ = renderer_->add_model(map_);
     objects_ = std::make_unique<ObjectScene>(*renderer_, map_model_);
     if (!objects.empty()) {

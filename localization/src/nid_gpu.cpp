@@ -72,29 +72,24 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
     if (kernel != NidKernel::shared_atomics && kernel != NidKernel::private_chunks)
         throw Error("NidGpu runs the Vulkan kernels only; " + nid_kernel_name(kernel) + " is not one of them");
     const std::vector<SpecializationConstant> constants = {{0, workgroup_size_}, {1, static_cast<std::uint32_t>(bins)}};
-    const auto storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    // A kernel whose set 0 is `buffers` storage buffers, bound in order.
+    const auto kernel_of = [&](std::span<const std::uint32_t> spirv, std::uint32_t buffers, std::uint32_t push_bytes,
+                               const std::vector<SpecializationConstant>& specialization) {
+        std::vector<DescriptorBinding> bindings;
+        for (std::uint32_t b = 0; b < buffers; ++b) bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+        return std::make_unique<ComputePipeline>(context, ComputePipelineDesc{spirv, bindings, push_bytes, specialization});
+    };
     if (kernel == NidKernel::shared_atomics) {
         check_atomic_kernel(context, bins);
-        pipeline_ = std::make_unique<ComputePipeline>(
-            context, ComputePipelineDesc{nid_histogram_comp_spv, {{0, storage}, {1, storage}, {2, storage}}, sizeof(gpu::NidPush), constants});
+        pipeline_ = kernel_of(nid_histogram_comp_spv, 3, sizeof(gpu::NidPush), constants);
     } else {
-        pipeline_ = std::make_unique<ComputePipeline>(
-            context, ComputePipelineDesc{nid_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
-                                         sizeof(gpu::NidPush), constants});
-        reduce_ = std::make_unique<ComputePipeline>(
-            context, ComputePipelineDesc{nid_reduce_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}},
-                                         sizeof(gpu::NidReducePush), constants});
+        pipeline_ = kernel_of(nid_chunks_comp_spv, 5, sizeof(gpu::NidPush), constants);
+        reduce_ = kernel_of(nid_reduce_comp_spv, 4, sizeof(gpu::NidReducePush), constants);
         std::vector<SpecializationConstant> joint_only = constants;
         joint_only.push_back({2, 1u});
-        joint_ = std::make_unique<ComputePipeline>(
-            context, ComputePipelineDesc{nid_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
-                                         sizeof(gpu::NidPush), joint_only});
-        joint_reduce_ = std::make_unique<ComputePipeline>(
-            context, ComputePipelineDesc{nid_reduce_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}},
-                                         sizeof(gpu::NidReducePush), joint_only});
-        gradient_ = std::make_unique<ComputePipeline>(
-            context, ComputePipelineDesc{nid_gradient_chunks_comp_spv, {{0, storage}, {1, storage}, {2, storage}, {3, storage}, {4, storage}},
-                                         sizeof(gpu::NidPush), constants});
+        joint_ = kernel_of(nid_chunks_comp_spv, 5, sizeof(gpu::NidPush), joint_only);
+        joint_reduce_ = kernel_of(nid_reduce_comp_spv, 4, sizeof(gpu::NidReducePush), joint_only);
+        gradient_ = kernel_of(nid_gradient_chunks_comp_spv, 5, sizeof(gpu::NidPush), constants);
         coefficients_ = Buffer(context, std::size_t(bins) * bins * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
     }
 }
@@ -176,12 +171,7 @@ NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isomet
         GpuStage stage(&profiler_, cmd, "nid_histograms");
         pipeline_->dispatch(cmd, set, &push, group_count(static_cast<std::uint32_t>(key_count_), workgroup_size_));
     }
-    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    runner_.submit_and_wait();
-
-    histograms_.invalidate();
-    const auto* values = static_cast<const float*>(histograms_.mapped());
+    const float* values = submit_and_read(cmd, histograms_);
     NidHistograms h(bins_);
     const std::size_t b2 = std::size_t(bins_) * bins_;
     for (std::size_t i = 0; i < b2; ++i) h.joint[i] = values[i];
@@ -193,6 +183,14 @@ NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isomet
         timing->wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     }
     return h;
+}
+
+const float* NidGpu::submit_and_read(VkCommandBuffer cmd, Buffer& buffer) {
+    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    runner_.submit_and_wait();
+    buffer.invalidate();
+    return static_cast<const float*>(buffer.mapped());
 }
 
 void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data) {
@@ -246,11 +244,7 @@ NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t
     const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
     const std::size_t b2 = std::size_t(bins_) * bins_;
     joint_reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(static_cast<std::uint32_t>(b2) + 1, workgroup_size_));
-    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    runner_.submit_and_wait();
-    histograms_.invalidate();
-    const auto* sums = static_cast<const float*>(histograms_.mapped());
+    const float* sums = submit_and_read(cmd, histograms_);
     NidHistograms joint(bins_);
     for (std::size_t i = 0; i < b2; ++i) joint.joint[i] = sums[i];
     joint.count = sums[b2];
@@ -263,11 +257,7 @@ NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t
     coefficients_.flush();  // a submission makes host writes before it visible to the device
     cmd = runner_.begin();
     gradient_->dispatch(cmd, gradient_set, &push, group_count(chunk_count_, workgroup_size_));
-    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    runner_.submit_and_wait();
-    gradients_.invalidate();
-    const auto* parts = static_cast<const float*>(gradients_.mapped());
+    const float* parts = submit_and_read(cmd, gradients_);
     for (std::uint32_t c = 0; c < chunk_count_; ++c)
         for (int i = 0; i < 6; ++i) value.gradient[i] += parts[std::size_t(c) * 6 + std::size_t(i)];
     return value;

@@ -61,6 +61,9 @@ public:
 
 private:
     void record_chunks(VkCommandBuffer cmd, const void* push);
+    // Ends the recording with the kernels' writes made visible to the host, submits it, waits,
+    // and returns `buffer`'s floats.
+    const float* submit_and_read(VkCommandBuffer cmd, Buffer& buffer);
 
     Context& context_;
     int bins_;

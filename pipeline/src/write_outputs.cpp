@@ -1,9 +1,9 @@
 #include "attention4d/pipeline/write_outputs.hpp"
 
 #include <algorithm>
-#include <future>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <iterator>
 #include <optional>
 

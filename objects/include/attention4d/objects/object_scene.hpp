@@ -50,12 +50,12 @@ public:
     static constexpr double kDecimatingEdgePx = 32;
     // Frames between searches of the whole image. Between them, where the frame before saw the
     // objects' tags, the next is searched in a window around them (their box, widened on each
-    // side by its own size and at least kWindowMarginShare of the image's larger side: a head
-    // turn of ~90°/s at 25 frames/s moves the view that far), and in the whole image when the
-    // window finds fewer of them or would cover most of the image; where it saw none, the whole
-    // image at half size (tags of kDecimatingEdgePx or more). So a tag that comes into view away
-    // from the others is found within kWholeImageEvery frames, a large one at once where no tag
-    // was in view.
+    // side by its own size and at least kWindowMarginShare of the image's larger side: with a
+    // 90° field of view 13.5°, what a head turn of ~340°/s moves in a frame at 25 frames/s), and
+    // in the whole image when the window finds fewer of them or would cover most of the image;
+    // where it saw none, the whole image at half size (tags of kDecimatingEdgePx or more). So a
+    // tag that comes into view away from the others is found within kWholeImageEvery frames, a
+    // large one at once where no tag was in view.
     static constexpr double kWindowMarginShare = 0.15;
     static constexpr int kWholeImageEvery = 5;
 

@@ -161,10 +161,10 @@ NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isomet
     VkCommandBuffer cmd = runner_.begin();
     profiler_.reset(cmd);
     if (kernel_ == NidKernel::private_chunks) {
-        record_chunks(cmd, &push);
+        GpuStage stage(&profiler_, cmd, "nid_histograms");
+        record_chunks(cmd, &push, *pipeline_, *reduce_, bands_, 7);
     } else {
-        const VkDescriptorSet set = arena_.allocate(pipeline_->set_layout());
-        DescriptorWriter(set).buffer(0, key_.handle()).buffer(1, live_.handle()).buffer(2, histograms_.handle()).update(context_);
+        const VkDescriptorSet set = storage_set(*pipeline_, {key_.handle(), live_.handle(), histograms_.handle()});
         context_.vk().vkCmdFillBuffer(cmd, histograms_.handle(), 0, VK_WHOLE_SIZE, 0);
         memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -193,57 +193,36 @@ const float* NidGpu::submit_and_read(VkCommandBuffer cmd, Buffer& buffer) {
     return static_cast<const float*>(buffer.mapped());
 }
 
-void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data) {
+VkDescriptorSet NidGpu::storage_set(const ComputePipeline& pipeline, std::initializer_list<VkBuffer> buffers) {
+    const VkDescriptorSet set = arena_.allocate(pipeline.set_layout());
+    DescriptorWriter writer(set);
+    std::uint32_t binding = 0;
+    for (VkBuffer buffer : buffers) writer.buffer(binding++, buffer);
+    writer.update(context_);
+    return set;
+}
+
+void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const ComputePipeline& reduce,
+                           const Buffer& bands, std::uint32_t values) {
     gpu::NidPush push = *static_cast<const gpu::NidPush*>(push_data);
     push.point_count = chunk_count_;  // the chunk pass runs one invocation per chunk
-    const VkDescriptorSet chunk_set = arena_.allocate(pipeline_->set_layout());
-    DescriptorWriter(chunk_set)
-        .buffer(0, key_.handle())
-        .buffer(1, live_.handle())
-        .buffer(2, chunks_.handle())
-        .buffer(3, bands_.handle())
-        .buffer(4, counts_.handle())
-        .update(context_);
-    const VkDescriptorSet reduce_set = arena_.allocate(reduce_->set_layout());
-    DescriptorWriter(reduce_set)
-        .buffer(0, bands_.handle())
-        .buffer(1, counts_.handle())
-        .buffer(2, row_chunks_.handle())
-        .buffer(3, histograms_.handle())
-        .update(context_);
-    GpuStage stage(&profiler_, cmd, "nid_histograms");
-    pipeline_->dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
+    const VkDescriptorSet chunk_set = storage_set(chunks, {key_.handle(), live_.handle(), chunks_.handle(), bands.handle(), counts_.handle()});
+    const VkDescriptorSet reduce_set = storage_set(reduce, {bands.handle(), counts_.handle(), row_chunks_.handle(), histograms_.handle()});
+    chunks.dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
     memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
-    reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(7 * std::uint32_t(bins_) * bins_ + 1, workgroup_size_));
+    reduce.dispatch(cmd, reduce_set, &reduce_push, group_count(values * std::uint32_t(bins_) * bins_ + 1, workgroup_size_));
 }
 
 NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, bool with_gradient) {
     if (kernel_ != NidKernel::private_chunks) return NidEvaluator::evaluate(k, t, with_gradient);
     if (!key_.valid() || !live_.valid()) throw Error("NidGpu::evaluate needs a key frame and a live image first");
     const gpu::NidPush push = push_of(k, t, live_width_, live_height_, chunk_count_);  // an invocation a chunk
-    const auto storage = [&](const ComputePipeline& pipeline, std::initializer_list<VkBuffer> buffers) {
-        const VkDescriptorSet set = arena_.allocate(pipeline.set_layout());
-        DescriptorWriter writer(set);
-        std::uint32_t binding = 0;
-        for (VkBuffer buffer : buffers) writer.buffer(binding++, buffer);
-        writer.update(context_);
-        return set;
-    };
     arena_.reset();
-    const VkDescriptorSet joint_set = storage(*joint_, {key_.handle(), live_.handle(), chunks_.handle(), joint_bands_.handle(), counts_.handle()});
-    const VkDescriptorSet reduce_set = storage(*joint_reduce_, {joint_bands_.handle(), counts_.handle(), row_chunks_.handle(), histograms_.handle()});
-    const VkDescriptorSet gradient_set =
-        storage(*gradient_, {key_.handle(), live_.handle(), chunks_.handle(), coefficients_.handle(), gradients_.handle()});
-
     VkCommandBuffer cmd = runner_.begin();
-    joint_->dispatch(cmd, joint_set, &push, group_count(chunk_count_, workgroup_size_));
-    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
+    record_chunks(cmd, &push, *joint_, *joint_reduce_, joint_bands_, 1);
     const std::size_t b2 = std::size_t(bins_) * bins_;
-    joint_reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(static_cast<std::uint32_t>(b2) + 1, workgroup_size_));
     const float* sums = submit_and_read(cmd, histograms_);
     NidHistograms joint(bins_);
     for (std::size_t i = 0; i < b2; ++i) joint.joint[i] = sums[i];
@@ -255,6 +234,8 @@ NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t
     auto* table = static_cast<float*>(coefficients_.mapped());
     for (std::size_t i = 0; i < b2; ++i) table[i] = static_cast<float>(coefficients[i]);
     coefficients_.flush();  // a submission makes host writes before it visible to the device
+    const VkDescriptorSet gradient_set =
+        storage_set(*gradient_, {key_.handle(), live_.handle(), chunks_.handle(), coefficients_.handle(), gradients_.handle()});
     cmd = runner_.begin();
     gradient_->dispatch(cmd, gradient_set, &push, group_count(chunk_count_, workgroup_size_));
     const float* parts = submit_and_read(cmd, gradients_);

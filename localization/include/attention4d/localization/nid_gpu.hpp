@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 
 #include "attention4d/engine/buffer.hpp"
@@ -60,7 +61,12 @@ public:
     NidValue evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient = true) override;
 
 private:
-    void record_chunks(VkCommandBuffer cmd, const void* push);
+    // A descriptor set of `buffers`, bound in order, for one of the kernels.
+    VkDescriptorSet storage_set(const ComputePipeline& pipeline, std::initializer_list<VkBuffer> buffers);
+    // The chunk pass into `bands` and its reduction into histograms_: `values` 7 for the
+    // histograms, 1 for the joint histogram alone (`chunks` and `reduce` specialized so).
+    void record_chunks(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const ComputePipeline& reduce, const Buffer& bands,
+                       std::uint32_t values);
     // Ends the recording with the kernels' writes made visible to the host, submits it, waits,
     // and returns `buffer`'s floats.
     const float* submit_and_read(VkCommandBuffer cmd, Buffer& buffer);

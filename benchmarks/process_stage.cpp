@@ -1,5 +1,6 @@
 #include "process_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -85,22 +86,19 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
             records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});
             records.push_back({"process", c, "tracked_share", summary["tracking_success_rate"].get<double>(), "fraction"});
             const std::map<std::string, double> spans = span_totals(process.out + "/profile.json");
-            // AprilTags run beside the tracking; what the frame loop waits for them is its own span.
-            for (const char* stage : {"decode", "undistort", "track", "apriltags", "wait for apriltags"}) {
+            // A span's total as a record: its name with underscores, per frame (ms) or whole (s).
+            const auto span_record = [&](const std::string& stage, double scale, const std::string& suffix, const std::string& unit) {
                 const auto found = spans.find(stage);
-                if (found == spans.end()) continue;
+                if (found == spans.end()) return;
                 std::string metric = stage;
-                for (char& ch : metric) ch = ch == ' ' ? '_' : ch;
-                records.push_back({"process", c, metric + "_ms_per_frame", found->second / frames, "ms"});
-            }
-            for (const char* stage : {"gaze batch", "attention outputs", "overlay video", "device and pipelines"}) {
-                const auto found = spans.find(stage);
-                if (found != spans.end()) {
-                    std::string metric = stage;
-                    for (char& ch : metric) ch = ch == ' ' ? '_' : ch;
-                    records.push_back({"process", c, metric + "_s", found->second * 1e-3, "s"});
-                }
-            }
+                std::replace(metric.begin(), metric.end(), ' ', '_');
+                records.push_back({"process", c, metric + suffix, found->second * scale, unit});
+            };
+            // AprilTags run beside the tracking; what the frame loop waits for them is its own span.
+            for (const char* stage : {"decode", "undistort", "track", "apriltags", "wait for apriltags"})
+                span_record(stage, 1.0 / frames, "_ms_per_frame", "ms");
+            for (const char* stage : {"gaze batch", "attention outputs", "overlay video", "device and pipelines"})
+                span_record(stage, 1e-3, "_s", "s");
             // NID evaluations a frame, from tracking.csv (lost frames' recovery searches included).
             records.push_back({"process", c, "evaluations_per_frame", column_sum(process.out + "/tracking.csv", "evaluations") / frames, "evaluations"});
             // The trajectory against the truth at the frames' times.

@@ -87,7 +87,7 @@ std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_
     // Filtered rows, each led by its filter byte: "up" (2), the difference to the row above —
     // textures and heatmaps are smooth down their columns; the first row is unfiltered.
     std::vector<std::uint8_t> filtered((row + 1) * height);
-    parallel_for(height, [&](std::size_t y) {
+    for (std::size_t y = 0; y < height; ++y) {
         std::uint8_t* out = filtered.data() + (row + 1) * y;
         const std::uint8_t* line = rgba + std::size_t(width) * 4 * y;
         const std::uint8_t* above = y == 0 ? nullptr : line - std::size_t(width) * 4;
@@ -95,7 +95,7 @@ std::vector<std::uint8_t> encode_png_rgba(const std::uint8_t* rgba, std::uint32_
         for (std::size_t x = 0; x < width; ++x)
             for (std::size_t c = 0; c < channels; ++c)
                 out[1 + x * channels + c] = static_cast<std::uint8_t>(line[4 * x + c] - (above ? above[4 * x + c] : 0));
-    });
+    }
     const std::vector<std::uint8_t> packed = zlib_stream(filtered, row + 1, width, height);
     std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
     png.reserve(packed.size() + 64);

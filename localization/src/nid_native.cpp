@@ -117,7 +117,7 @@ void accumulate(const KeyFramePoints& key, const GreyImage& live, const PinholeI
     out.bins.assign(std::size_t(bins) * bins, Lanes{});
     const Eigen::Matrix3f r = t.linear().cast<float>();
     const Eigen::Vector3f p = t.translation().cast<float>();
-    const float fx_ = float(k.fx), fy_ = float(k.fy), skew = float(k.skew), cx = float(k.cx), cy = float(k.cy);
+    const float focal_x = float(k.fx), focal_y = float(k.fy), skew = float(k.skew), cx = float(k.cx), cy = float(k.cy);
     const float u_limit = float(live.width) - 1.0f, v_limit = float(live.height) - 1.0f;
     const float* image = live.pixels.data();
     const std::size_t stride = live.width;
@@ -126,8 +126,8 @@ void accumulate(const KeyFramePoints& key, const GreyImage& live, const PinholeI
         const Eigen::Vector3f q = r * key.points[i] + p;
         if (q.z() <= 1e-6f) continue;
         const float inv_z = 1.0f / q.z();
-        const float u = fx_ * q.x() * inv_z + skew * q.y() * inv_z + cx;
-        const float v = fy_ * q.y() * inv_z + cy;
+        const float u = focal_x * q.x() * inv_z + skew * q.y() * inv_z + cx;
+        const float v = focal_y * q.y() * inv_z + cy;
         if (!(u >= 0.0f && v >= 0.0f && u < u_limit && v < v_limit)) continue;
         const auto x0 = std::size_t(u), y0 = std::size_t(v);
         const float fx = u - float(x0), fy = v - float(y0);
@@ -136,8 +136,8 @@ void accumulate(const KeyFramePoints& key, const GreyImage& live, const PinholeI
         const float intensity = (1 - fy) * ((1 - fx) * i00 + fx * i10) + fy * ((1 - fx) * i01 + fx * i11);
         const float du = (1 - fy) * (i10 - i00) + fy * (i11 - i01);
         const float dv = (1 - fx) * (i01 - i00) + fx * (i11 - i10);
-        const float du_dx = fx_ * inv_z, du_dy = skew * inv_z, du_dz = -(fx_ * q.x() + skew * q.y()) * inv_z * inv_z;
-        const float dv_dy = fy_ * inv_z, dv_dz = -fy_ * q.y() * inv_z * inv_z;
+        const float du_dx = focal_x * inv_z, du_dy = skew * inv_z, du_dz = -(focal_x * q.x() + skew * q.y()) * inv_z * inv_z;
+        const float dv_dy = focal_y * inv_z, dv_dz = -focal_y * q.y() * inv_z * inv_z;
         const Eigen::Vector3f dl_dq(du * du_dx, du * du_dy + dv * dv_dy, du * du_dz + dv * dv_dz);
         const Eigen::Vector3f dl_dphi = q.cross(dl_dq);
         const Quad gradient_low = {0, dl_dq.x(), dl_dq.y(), dl_dq.z()};

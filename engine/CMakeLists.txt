@@ -27,6 +27,7 @@ a4d_module(engine
     src/scene_merge.cpp
     src/shader_module.cpp
     src/skinning.cpp
+    src/texel_buffer_view.cpp
     src/upload.cpp
     src/validation_log.cpp
     src/vulkan_functions.cpp

@@ -14,8 +14,9 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint kBins = 16;
 layout(constant_id = 2) const uint kValues = 7;
 
-layout(std430, set = 0, binding = 0) readonly buffer Key { NidKeyPoint key[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Live { float live[]; };
+#define A4D_NID_TEXEL_BUFFERS
+layout(set = 0, binding = 0) uniform samplerBuffer key;   // NidKeyPoint as RGBA32F texels
+layout(set = 0, binding = 1) uniform samplerBuffer live;  // the live image's 2 × 2 neighbourhoods, RGBA32F
 layout(std430, set = 0, binding = 2) readonly buffer Chunks { NidChunk chunks[]; };
 // Per chunk: kValues values × 4 band rows × bins, then (separately) the chunk's point count.
 layout(std430, set = 0, binding = 3) writeonly buffer Bands { float bands[]; };
@@ -34,7 +35,7 @@ void main() {
     for (uint i = 0u; i < kValues * kBand; ++i) acc[i] = 0.0;
     uint valid = 0u;
     for (uint n = 0u; n < chunk.point_count; ++n) {
-        vec4 entry = key[chunk.first_point + n].point_and_intensity;
+        vec4 entry = texelFetch(key, int(chunk.first_point + n));
         float intensity;
         float dl[6];
         if (!sample_live(entry.xyz, intensity, dl)) continue;

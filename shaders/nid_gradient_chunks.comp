@@ -12,10 +12,13 @@
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint kBins = 16;
 
-layout(std430, set = 0, binding = 0) readonly buffer Key { NidKeyPoint key[]; };
-layout(std430, set = 0, binding = 1) readonly buffer Live { float live[]; };
+#define A4D_NID_TEXEL_BUFFERS
+layout(set = 0, binding = 0) uniform samplerBuffer key;   // NidKeyPoint as RGBA32F texels
+layout(set = 0, binding = 1) uniform samplerBuffer live;  // the live image's 2 × 2 neighbourhoods, RGBA32F
 layout(std430, set = 0, binding = 2) readonly buffer Chunks { NidChunk chunks[]; };
-layout(std430, set = 0, binding = 3) readonly buffer Coefficients { float coefficients[]; };  // bins × bins
+// For each first reference bin r and first live bin l (bins − 3 of each), four RGBA32F texels:
+// texel c holds C[r + a][l + c] for a = 0..3, the coefficients a point with that support meets.
+layout(set = 0, binding = 3) uniform samplerBuffer coefficient_blocks;
 layout(std430, set = 0, binding = 4) writeonly buffer Gradients { float gradients[]; };     // 6 a chunk
 layout(push_constant) uniform Push { NidPush pc; };
 
@@ -25,10 +28,10 @@ void main() {
     uint chunk_index = gl_GlobalInvocationID.x;
     if (chunk_index >= pc.point_count) return;  // point_count carries the chunk count here
     NidChunk chunk = chunks[chunk_index];
-    uint row = chunk.first_reference_bin * kBins;  // the chunk's points share their reference bins
+    uint block_row = chunk.first_reference_bin * (kBins - 3u);  // the chunk's points share their reference bins
     float sum[6] = float[6](0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for (uint n = 0u; n < chunk.point_count; ++n) {
-        vec4 entry = key[chunk.first_point + n].point_and_intensity;
+        vec4 entry = texelFetch(key, int(chunk.first_point + n));
         float intensity;
         float dl[6];
         if (!sample_live(entry.xyz, intensity, dl)) continue;
@@ -36,12 +39,11 @@ void main() {
         vec4 ref_weight, live_weight, unused, live_derivative;
         spline(entry.w, ref_first, ref_weight, unused);
         spline(intensity, live_first, unused, live_derivative);
-        float g = 0.0;
-        for (uint c = 0u; c < 4u; ++c) {
-            uint at = row + uint(live_first) + c;
-            vec4 column = vec4(coefficients[at], coefficients[at + kBins], coefficients[at + 2u * kBins], coefficients[at + 3u * kBins]);
-            g += live_derivative[c] * dot(ref_weight, column);
-        }
+        int block = int(4u * (block_row + uint(live_first)));
+        float g = live_derivative.x * dot(ref_weight, texelFetch(coefficient_blocks, block)) +
+                  live_derivative.y * dot(ref_weight, texelFetch(coefficient_blocks, block + 1)) +
+                  live_derivative.z * dot(ref_weight, texelFetch(coefficient_blocks, block + 2)) +
+                  live_derivative.w * dot(ref_weight, texelFetch(coefficient_blocks, block + 3));
         for (uint k = 0u; k < 6u; ++k) sum[k] += g * dl[k];
     }
     for (uint k = 0u; k < 6u; ++k) gradients[chunk_index * 6u + k] = sum[k];

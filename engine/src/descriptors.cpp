@@ -1,5 +1,6 @@
 #include "attention4d/engine/descriptors.hpp"
 
+#include <iterator>
 #include <string>
 
 #include "attention4d/engine/context.hpp"
@@ -26,10 +27,11 @@ DescriptorArena::DescriptorArena(Context& context, std::uint32_t max_sets) : con
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, max_sets * 2},
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, max_sets * 4},
         {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, max_sets * 2},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, max_sets * 4},
     };
     VkDescriptorPoolCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     info.maxSets = max_sets;
-    info.poolSizeCount = 4;
+    info.poolSizeCount = static_cast<std::uint32_t>(std::size(sizes));
     info.pPoolSizes = sizes;
     vk_check(context.vk().vkCreateDescriptorPool(context.device(), &info, nullptr, &pool_), "vkCreateDescriptorPool");
 }
@@ -57,18 +59,23 @@ void DescriptorArena::reset() {
 
 DescriptorWriter& DescriptorWriter::buffer(std::uint32_t binding, VkBuffer buffer, VkDeviceSize offset, VkDeviceSize range,
                                            VkDescriptorType type) {
-    entries_.push_back({binding, type, {buffer, offset, range}, {}});
+    entries_.push_back({binding, type, {buffer, offset, range}, {}, VK_NULL_HANDLE});
     return *this;
 }
 
 DescriptorWriter& DescriptorWriter::sampled_image(std::uint32_t binding, VkSampler sampler, VkImageView view,
                                                   VkImageLayout layout) {
-    entries_.push_back({binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, {}, {sampler, view, layout}});
+    entries_.push_back({binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, {}, {sampler, view, layout}, VK_NULL_HANDLE});
     return *this;
 }
 
 DescriptorWriter& DescriptorWriter::storage_image(std::uint32_t binding, VkImageView view) {
-    entries_.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, {}, {VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL}});
+    entries_.push_back({binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, {}, {VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL}, VK_NULL_HANDLE});
+    return *this;
+}
+
+DescriptorWriter& DescriptorWriter::texel_buffer(std::uint32_t binding, VkBufferView view, VkDescriptorType type) {
+    entries_.push_back({binding, type, {}, {}, view});
     return *this;
 }
 
@@ -82,7 +89,9 @@ void DescriptorWriter::update(const Context& context) {
         write.descriptorCount = 1;
         write.descriptorType = e.type;
         const bool is_image = e.type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER || e.type == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        const bool is_texel_buffer = e.type == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER || e.type == VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
         if (is_image) write.pImageInfo = &e.image;
+        else if (is_texel_buffer) write.pTexelBufferView = &e.texel_view;
         else write.pBufferInfo = &e.buffer;
         writes.push_back(write);
     }

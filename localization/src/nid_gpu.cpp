@@ -72,25 +72,31 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
     if (kernel != NidKernel::shared_atomics && kernel != NidKernel::private_chunks)
         throw Error("NidGpu runs the Vulkan kernels only; " + nid_kernel_name(kernel) + " is not one of them");
     const std::vector<SpecializationConstant> constants = {{0, workgroup_size_}, {1, static_cast<std::uint32_t>(bins)}};
-    // A kernel whose set 0 is `buffers` storage buffers, bound in order.
-    const auto kernel_of = [&](std::span<const std::uint32_t> spirv, std::uint32_t buffers, std::uint32_t push_bytes,
+    // A kernel whose set 0 holds `types`, bound in order.
+    const auto kernel_of = [&](std::span<const std::uint32_t> spirv, std::initializer_list<VkDescriptorType> types, std::uint32_t push_bytes,
                                const std::vector<SpecializationConstant>& specialization) {
         std::vector<DescriptorBinding> bindings;
-        for (std::uint32_t b = 0; b < buffers; ++b) bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+        for (const VkDescriptorType type : types) bindings.push_back({static_cast<std::uint32_t>(bindings.size()), type});
         return std::make_unique<ComputePipeline>(context, ComputePipelineDesc{spirv, bindings, push_bytes, specialization});
     };
+    constexpr VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    constexpr VkDescriptorType texels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
     if (kernel == NidKernel::shared_atomics) {
         check_atomic_kernel(context, bins);
-        pipeline_ = kernel_of(nid_histogram_comp_spv, 3, sizeof(gpu::NidPush), constants);
+        pipeline_ = kernel_of(nid_histogram_comp_spv, {storage, storage, storage}, sizeof(gpu::NidPush), constants);
     } else {
-        pipeline_ = kernel_of(nid_chunks_comp_spv, 5, sizeof(gpu::NidPush), constants);
-        reduce_ = kernel_of(nid_reduce_comp_spv, 4, sizeof(gpu::NidReducePush), constants);
+        const auto chunk_bindings = {texels, texels, storage, storage, storage};
+        const auto reduce_bindings = {storage, storage, storage, storage};
+        pipeline_ = kernel_of(nid_chunks_comp_spv, chunk_bindings, sizeof(gpu::NidPush), constants);
+        reduce_ = kernel_of(nid_reduce_comp_spv, reduce_bindings, sizeof(gpu::NidReducePush), constants);
         std::vector<SpecializationConstant> joint_only = constants;
         joint_only.push_back({2, 1u});
-        joint_ = kernel_of(nid_chunks_comp_spv, 5, sizeof(gpu::NidPush), joint_only);
-        joint_reduce_ = kernel_of(nid_reduce_comp_spv, 4, sizeof(gpu::NidReducePush), joint_only);
-        gradient_ = kernel_of(nid_gradient_chunks_comp_spv, 5, sizeof(gpu::NidPush), constants);
-        coefficients_ = Buffer(context, std::size_t(bins) * bins * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+        joint_ = kernel_of(nid_chunks_comp_spv, chunk_bindings, sizeof(gpu::NidPush), joint_only);
+        joint_reduce_ = kernel_of(nid_reduce_comp_spv, reduce_bindings, sizeof(gpu::NidReducePush), joint_only);
+        gradient_ = kernel_of(nid_gradient_chunks_comp_spv, {texels, texels, storage, texels, storage}, sizeof(gpu::NidPush), constants);
+        const std::size_t blocks = std::size_t(bins - 3) * (bins - 3);
+        coefficients_ = Buffer(context, blocks * 16 * sizeof(float), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, MemoryUsage::upload);
+        coefficient_texels_ = TexelBufferView(context, coefficients_, VK_FORMAT_R32G32B32A32_SFLOAT, 4 * sizeof(float));
     }
 }
 
@@ -110,9 +116,13 @@ void NidGpu::set_key_frame(const KeyFramePoints& key) {
         const std::uint32_t j = order[i];
         packed[i].point_and_intensity = {key.points[j].x(), key.points[j].y(), key.points[j].z(), key.intensities[j]};
     }
-    key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     key_count_ = packed.size();
-    if (kernel_ != NidKernel::private_chunks) return;
+    if (kernel_ != NidKernel::private_chunks) {
+        key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        return;
+    }
+    key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    key_texels_ = TexelBufferView(context_, key_, VK_FORMAT_R32G32B32A32_SFLOAT, sizeof(gpu::NidKeyPoint));
 
     std::vector<gpu::NidChunk> chunks;
     std::vector<std::uint32_t> row_chunks(static_cast<std::size_t>(bins_) + 1, 0);
@@ -143,13 +153,38 @@ void NidGpu::set_key_frame(const KeyFramePoints& key) {
 }
 
 void NidGpu::set_live_image(const GreyImage& image) {
-    const std::size_t bytes = image.pixels.size() * sizeof(float);
-    if (image.pixels.size() != std::size_t(image.width) * image.height || bytes == 0) throw Error("NidGpu: the live image is empty or malformed");
-    if (!live_.valid() || live_.size() < bytes) live_ = Buffer(context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
-    std::memcpy(live_.mapped(), image.pixels.data(), bytes);
-    live_.flush();
+    if (image.pixels.size() != std::size_t(image.width) * image.height || image.pixels.empty()) throw Error("NidGpu: the live image is empty or malformed");
     live_width_ = image.width;
     live_height_ = image.height;
+    if (kernel_ != NidKernel::private_chunks) {
+        const std::size_t bytes = image.pixels.size() * sizeof(float);
+        if (!live_.valid() || live_.size() < bytes) live_ = Buffer(context_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::upload);
+        std::memcpy(live_.mapped(), image.pixels.data(), bytes);
+        live_.flush();
+        return;
+    }
+    // Each pixel's 2 × 2 neighbourhood as one texel (the last row and column repeat their
+    // neighbours; the kernels sample only where all four pixels exist).
+    const std::size_t bytes = image.pixels.size() * 4 * sizeof(float);
+    if (!live_.valid() || live_.size() < bytes) {
+        live_ = Buffer(context_, bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, MemoryUsage::upload);
+        live_texels_ = TexelBufferView(context_, live_, VK_FORMAT_R32G32B32A32_SFLOAT, 4 * sizeof(float));
+    }
+    auto* quads = static_cast<float*>(live_.mapped());
+    const std::uint32_t w = image.width, h = image.height;
+    for (std::uint32_t y = 0; y < h; ++y) {
+        const float* row = image.pixels.data() + std::size_t(y) * w;
+        const float* below = image.pixels.data() + std::size_t(std::min(y + 1, h - 1)) * w;
+        float* out = quads + std::size_t(y) * w * 4;
+        for (std::uint32_t x = 0; x < w; ++x) {
+            const std::uint32_t right = std::min(x + 1, w - 1);
+            out[4 * x + 0] = row[x];
+            out[4 * x + 1] = row[right];
+            out[4 * x + 2] = below[x];
+            out[4 * x + 3] = below[right];
+        }
+    }
+    live_.flush();
 }
 
 NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, NidGpuTiming* timing) {
@@ -164,7 +199,7 @@ NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isomet
         GpuStage stage(&profiler_, cmd, "nid_histograms");
         record_chunks(cmd, &push, *pipeline_, *reduce_, bands_, 7);
     } else {
-        const VkDescriptorSet set = storage_set(*pipeline_, {key_.handle(), live_.handle(), histograms_.handle()});
+        const VkDescriptorSet set = descriptor_set(*pipeline_, {key_, live_, histograms_});
         context_.vk().vkCmdFillBuffer(cmd, histograms_.handle(), 0, VK_WHOLE_SIZE, 0);
         memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -193,11 +228,14 @@ const float* NidGpu::submit_and_read(VkCommandBuffer cmd, Buffer& buffer) {
     return static_cast<const float*>(buffer.mapped());
 }
 
-VkDescriptorSet NidGpu::storage_set(const ComputePipeline& pipeline, std::initializer_list<VkBuffer> buffers) {
+VkDescriptorSet NidGpu::descriptor_set(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings) {
     const VkDescriptorSet set = arena_.allocate(pipeline.set_layout());
     DescriptorWriter writer(set);
-    std::uint32_t binding = 0;
-    for (VkBuffer buffer : buffers) writer.buffer(binding++, buffer);
+    std::uint32_t index = 0;
+    for (const Binding& b : bindings) {
+        if (b.view != VK_NULL_HANDLE) writer.texel_buffer(index++, b.view);
+        else writer.buffer(index++, b.buffer);
+    }
     writer.update(context_);
     return set;
 }
@@ -206,8 +244,8 @@ void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data, const Com
                            const Buffer& bands, std::uint32_t values) {
     gpu::NidPush push = *static_cast<const gpu::NidPush*>(push_data);
     push.point_count = chunk_count_;  // the chunk pass runs one invocation per chunk
-    const VkDescriptorSet chunk_set = storage_set(chunks, {key_.handle(), live_.handle(), chunks_.handle(), bands.handle(), counts_.handle()});
-    const VkDescriptorSet reduce_set = storage_set(reduce, {bands.handle(), counts_.handle(), row_chunks_.handle(), histograms_.handle()});
+    const VkDescriptorSet chunk_set = descriptor_set(chunks, {key_texels_, live_texels_, chunks_, bands, counts_});
+    const VkDescriptorSet reduce_set = descriptor_set(reduce, {bands, counts_, row_chunks_, histograms_});
     chunks.dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
     memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
@@ -231,11 +269,18 @@ NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t
     if (!with_gradient || value.joint_entropy <= 0) return value;
 
     const std::vector<double> coefficients = nid_gradient_coefficients(joint, value);
+    // The table nid_gradient_chunks.comp reads: a point whose supports start at (r, l) needs
+    // C[r + a][l + c] for a, c in 0..3, four texels of four.
     auto* table = static_cast<float*>(coefficients_.mapped());
-    for (std::size_t i = 0; i < b2; ++i) table[i] = static_cast<float>(coefficients[i]);
+    const std::size_t firsts = std::size_t(bins_) - 3;
+    for (std::size_t r = 0; r < firsts; ++r)
+        for (std::size_t l = 0; l < firsts; ++l)
+            for (std::size_t c = 0; c < 4; ++c)
+                for (std::size_t a = 0; a < 4; ++a)
+                    *table++ = static_cast<float>(coefficients[(r + a) * std::size_t(bins_) + l + c]);
     coefficients_.flush();  // a submission makes host writes before it visible to the device
     const VkDescriptorSet gradient_set =
-        storage_set(*gradient_, {key_.handle(), live_.handle(), chunks_.handle(), coefficients_.handle(), gradients_.handle()});
+        descriptor_set(*gradient_, {key_texels_, live_texels_, chunks_, coefficient_texels_, gradients_});
     cmd = runner_.begin();
     gradient_->dispatch(cmd, gradient_set, &push, group_count(chunk_count_, workgroup_size_));
     const float* parts = submit_and_read(cmd, gradients_);

@@ -1,6 +1,7 @@
-// GLSL shared by the two NID kernels (nid_histogram.comp, nid_chunks.comp): the cubic B-spline
-// Parzen weights and the projection/bilinear sampling of one key-frame point. Expects kBins,
-// the `live` buffer and the push constants `pc` (NidPush) to be declared by the includer.
+// GLSL shared by the NID kernels (nid_histogram.comp, nid_chunks.comp, nid_gradient_chunks.comp):
+// the cubic B-spline Parzen weights and the projection/bilinear sampling of one key-frame point.
+// Expects kBins, the `live` image and the push constants `pc` (NidPush) to be declared by the
+// includer.
 #ifndef A4D_NID_COMMON_GLSL
 #define A4D_NID_COMMON_GLSL
 
@@ -17,7 +18,19 @@ void spline(float value, out int first, out vec4 weight, out vec4 derivative) {
     derivative = vec4(-0.5 * g * g, 1.5 * f * f - 2.0 * f, -1.5 * f * f + f + 0.5, 0.5 * f * f) * scale;
 }
 
-float live_pixel(uint x, uint y) { return live[y * pc.width + x]; }
+// The live image's pixels (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1). `live` is a storage
+// buffer of pixels, or where the includer defines A4D_NID_TEXEL_BUFFERS (the chunk kernels) a
+// texel buffer holding those four at every pixel: lavapipe loads from a storage buffer at a
+// different address in every lane one lane at a time behind a branch, and fetches a texel buffer
+// as a gather, four values at once.
+#ifdef A4D_NID_TEXEL_BUFFERS
+vec4 live_quad(uint x, uint y) { return texelFetch(live, int(y * pc.width + x)); }
+#else
+vec4 live_quad(uint x, uint y) {
+    uint at = y * pc.width + x;
+    return vec4(live[at], live[at + 1u], live[at + pc.width], live[at + pc.width + 1u]);
+}
+#endif
 
 // Transforms a key-frame point into the live frame, projects it and samples the live image
 // bilinearly; false when it falls behind the camera or outside the image. dl receives ∂l/∂ξ
@@ -33,7 +46,8 @@ bool sample_live(vec3 p, out float intensity, out float dl[6]) {
     if (!(u >= 0.0 && v >= 0.0 && u < float(pc.width) - 1.0 && v < float(pc.height) - 1.0)) return false;
     uint x0 = uint(u), y0 = uint(v);
     float fx = u - float(x0), fy = v - float(y0);
-    float i00 = live_pixel(x0, y0), i10 = live_pixel(x0 + 1u, y0), i01 = live_pixel(x0, y0 + 1u), i11 = live_pixel(x0 + 1u, y0 + 1u);
+    vec4 quad = live_quad(x0, y0);
+    float i00 = quad.x, i10 = quad.y, i01 = quad.z, i11 = quad.w;
     intensity = (1.0 - fy) * ((1.0 - fx) * i00 + fx * i10) + fy * ((1.0 - fx) * i01 + fx * i11);
     float du = (1.0 - fy) * (i10 - i00) + fy * (i11 - i01);
     float dv = (1.0 - fx) * (i01 - i00) + fx * (i11 - i10);

@@ -49,6 +49,8 @@ public:
                              VkDeviceSize range = VK_WHOLE_SIZE, VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
     DescriptorWriter& sampled_image(std::uint32_t binding, VkSampler sampler, VkImageView view, VkImageLayout layout);
     DescriptorWriter& storage_image(std::uint32_t binding, VkImageView view);
+    DescriptorWriter& texel_buffer(std::uint32_t binding, VkBufferView view,
+                                   VkDescriptorType type = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
     void update(const Context& context);
 
 private:
@@ -57,6 +59,7 @@ private:
         VkDescriptorType type;
         VkDescriptorBufferInfo buffer;
         VkDescriptorImageInfo image;
+        VkBufferView texel_view;
     };
     VkDescriptorSet set_;
     std::vector<Entry> entries_;

@@ -48,6 +48,8 @@ namespace a4d {
     X(vkDestroyBuffer)                       \
     X(vkGetBufferMemoryRequirements)         \
     X(vkBindBufferMemory)                    \
+    X(vkCreateBufferView)                    \
+    X(vkDestroyBufferView)                   \
     X(vkCreateImage)                         \
     X(vkDestroyImage)                        \
     X(vkGetImageMemoryRequirements)          \

@@ -21,6 +21,7 @@
 #include "attention4d/engine/command_runner.hpp"
 #include "attention4d/engine/compute_pipeline.hpp"
 #include "attention4d/engine/gpu_profiler.hpp"
+#include "attention4d/engine/texel_buffer_view.hpp"
 #include "attention4d/localization/nid.hpp"
 #include "attention4d/localization/nid_evaluator.hpp"
 
@@ -61,8 +62,15 @@ public:
     NidValue evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient = true) override;
 
 private:
-    // A descriptor set of `buffers`, bound in order, for one of the kernels.
-    VkDescriptorSet storage_set(const ComputePipeline& pipeline, std::initializer_list<VkBuffer> buffers);
+    // What a kernel binding reads or writes: a storage buffer or a texel buffer.
+    struct Binding {
+        Binding(const Buffer& storage) : buffer(storage.handle()) {}
+        Binding(const TexelBufferView& texels) : view(texels.handle()) {}
+        VkBuffer buffer = VK_NULL_HANDLE;
+        VkBufferView view = VK_NULL_HANDLE;
+    };
+    // A descriptor set of `bindings`, bound in order, for one of the kernels.
+    VkDescriptorSet descriptor_set(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings);
     // The chunk pass into `bands` and its reduction into histograms_: `values` 7 for the
     // histograms, 1 for the joint histogram alone (`chunks` and `reduce` specialized so).
     void record_chunks(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const ComputePipeline& reduce, const Buffer& bands,
@@ -85,6 +93,8 @@ private:
     GpuProfiler profiler_;
     Buffer key_;
     Buffer live_;
+    // The chunk kernels read the key frame, the live image and the coefficients as texel buffers.
+    TexelBufferView key_texels_, live_texels_, coefficient_texels_;
     Buffer histograms_;
     Buffer chunks_, bands_, counts_, row_chunks_;
     Buffer joint_bands_, coefficients_, gradients_;

@@ -92,7 +92,6 @@ NidGpu::NidGpu(Context& context, int bins, NidKernel kernel, std::uint32_t workg
         std::vector<SpecializationConstant> joint_only = constants;
         joint_only.push_back({2, 1u});
         joint_ = kernel_of(nid_chunks_comp_spv, chunk_bindings, sizeof(gpu::NidPush), joint_only);
-        joint_reduce_ = kernel_of(nid_reduce_comp_spv, reduce_bindings, sizeof(gpu::NidReducePush), joint_only);
         gradient_ = kernel_of(nid_gradient_chunks_comp_spv, {texels, texels, storage, texels, storage}, sizeof(gpu::NidPush), constants);
         const std::size_t blocks = std::size_t(bins - 3) * (bins - 3);
         coefficients_ = Buffer(context, blocks * 16 * sizeof(float), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, MemoryUsage::upload);
@@ -146,8 +145,14 @@ void NidGpu::set_key_frame(const KeyFramePoints& key) {
                     MemoryUsage::device_local);
     counts_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                      MemoryUsage::device_local);
+    // evaluate() sums the joint histogram's bands on the host: 4 × bins floats a chunk, fewer than a
+    // dispatch costs on lavapipe.
     joint_bands_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * 4 * std::size_t(bins_) * sizeof(float),
-                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::device_local);
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::readback);
+    counts_read_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                          MemoryUsage::readback);
+    chunk_first_bins_.clear();
+    for (const gpu::NidChunk& chunk : chunks) chunk_first_bins_.push_back(chunk.first_reference_bin);
     gradients_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * 6 * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                         MemoryUsage::readback);
 }
@@ -240,13 +245,18 @@ VkDescriptorSet NidGpu::descriptor_set(const ComputePipeline& pipeline, std::ini
     return set;
 }
 
-void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const ComputePipeline& reduce,
-                           const Buffer& bands, std::uint32_t values) {
+void NidGpu::record_chunk_pass(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const Buffer& bands,
+                               const Buffer& counts) {
     gpu::NidPush push = *static_cast<const gpu::NidPush*>(push_data);
     push.point_count = chunk_count_;  // the chunk pass runs one invocation per chunk
-    const VkDescriptorSet chunk_set = descriptor_set(chunks, {key_texels_, live_texels_, chunks_, bands, counts_});
-    const VkDescriptorSet reduce_set = descriptor_set(reduce, {bands, counts_, row_chunks_, histograms_});
+    const VkDescriptorSet chunk_set = descriptor_set(chunks, {key_texels_, live_texels_, chunks_, bands, counts});
     chunks.dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
+}
+
+void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const ComputePipeline& reduce,
+                           const Buffer& bands, std::uint32_t values) {
+    record_chunk_pass(cmd, push_data, chunks, bands, counts_);
+    const VkDescriptorSet reduce_set = descriptor_set(reduce, {bands, counts_, row_chunks_, histograms_});
     memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
@@ -259,12 +269,19 @@ NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t
     const gpu::NidPush push = push_of(k, t, live_width_, live_height_, chunk_count_);  // an invocation a chunk
     arena_.reset();
     VkCommandBuffer cmd = runner_.begin();
-    record_chunks(cmd, &push, *joint_, *joint_reduce_, joint_bands_, 1);
-    const std::size_t b2 = std::size_t(bins_) * bins_;
-    const float* sums = submit_and_read(cmd, histograms_);
+    record_chunk_pass(cmd, &push, *joint_, joint_bands_, counts_read_);
+    const float* bands = submit_and_read(cmd, joint_bands_);
+    counts_read_.invalidate();
+    const auto* counts = static_cast<const float*>(counts_read_.mapped());
     NidHistograms joint(bins_);
-    for (std::size_t i = 0; i < b2; ++i) joint.joint[i] = sums[i];
-    joint.count = sums[b2];
+    const std::size_t band = 4 * std::size_t(bins_);
+    for (std::uint32_t c = 0; c < chunk_count_; ++c) {
+        // Band row a of a chunk whose points start at reference bin f is joint row f + a.
+        double* rows = joint.joint.data() + std::size_t(chunk_first_bins_[c]) * bins_;
+        const float* chunk_band = bands + std::size_t(c) * band;
+        for (std::size_t i = 0; i < band; ++i) rows[i] += chunk_band[i];
+        joint.count += counts[c];
+    }
     NidValue value = nid_from_histograms(joint);  // its derivative histograms are zero: so is its gradient
     if (!with_gradient || value.joint_entropy <= 0) return value;
 

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <vector>
 
 #include "attention4d/engine/buffer.hpp"
 #include "attention4d/engine/command_runner.hpp"
@@ -75,6 +76,8 @@ private:
     // histograms, 1 for the joint histogram alone (`chunks` and `reduce` specialized so).
     void record_chunks(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const ComputePipeline& reduce, const Buffer& bands,
                        std::uint32_t values);
+    // The chunk pass alone: `chunks` writes each chunk's band and point count.
+    void record_chunk_pass(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const Buffer& bands, const Buffer& counts);
     // Ends the recording with the kernels' writes made visible to the host, submits it, waits,
     // and returns `buffer`'s floats.
     const float* submit_and_read(VkCommandBuffer cmd, Buffer& buffer);
@@ -88,7 +91,7 @@ private:
     std::unique_ptr<ComputePipeline> pipeline_;  // shared_atomics, or the chunk pass
     std::unique_ptr<ComputePipeline> reduce_;    // private_chunks' second pass
     // evaluate()'s passes (private_chunks): the joint histogram's chunks and their sum, the gradient.
-    std::unique_ptr<ComputePipeline> joint_, joint_reduce_, gradient_;
+    std::unique_ptr<ComputePipeline> joint_, gradient_;
     DescriptorArena arena_;
     GpuProfiler profiler_;
     Buffer key_;
@@ -97,7 +100,8 @@ private:
     TexelBufferView key_texels_, live_texels_, coefficient_texels_;
     Buffer histograms_;
     Buffer chunks_, bands_, counts_, row_chunks_;
-    Buffer joint_bands_, coefficients_, gradients_;
+    Buffer joint_bands_, counts_read_, coefficients_, gradients_;
+    std::vector<std::uint32_t> chunk_first_bins_;  // each chunk's first reference bin, for the host's sum
     std::size_t key_count_ = 0;
     std::uint32_t chunk_count_ = 0;
     std::uint32_t live_width_ = 0, live_height_ = 0;

@@ -1,13 +1,14 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "nid.h"
 #include "nid_chunks.h"
 
 // The atomic-free NID path, pass 1: one invocation per chunk of key-frame points that share their
 // four reference bins (the key frame is sorted by reference bin once, since its intensities do
 // not change while the pose does). The invocation accumulates its points privately into a band
-// of 4 reference bins × all live bins × 7 values and writes the band out; nid_reduce.comp sums
-// the bands. On a CPU driver an atomic costs ~3.6 ns and was ~97% of the atomic kernel's time.
+// of 4 reference bins × all live bins × kValues values and writes the band out; nid_reduce.comp
+// (or, for the joint histogram alone, the host) sums the bands. On a CPU driver an atomic costs ~3.6 ns and was ~97% of the atomic kernel's time.
 // kValues 7: the joint and the six derivative histograms; 1: the joint alone, the first pass of
 // an evaluation whose gradient nid_gradient_chunks.comp sums after it.
 layout(local_size_x_id = 0) in;
@@ -27,12 +28,20 @@ const uint kBand = 4u * kBins;
 
 #include "nid_common.glsl"
 
+// w[c], and 0 outside 0..3.
+float pick(vec4 w, int c) { return c == 0 ? w.x : c == 1 ? w.y : c == 2 ? w.z : c == 3 ? w.w : 0.0; }
+
 void main() {
     uint chunk_index = gl_GlobalInvocationID.x;
     if (chunk_index >= pc.point_count) return;  // point_count carries the chunk count here
     NidChunk chunk = chunks[chunk_index];
-    float acc[kValues * kBand];
-    for (uint i = 0u; i < kValues * kBand; ++i) acc[i] = 0.0;
+    // Value v's live bin b: its four reference rows. Every index is a constant once the loops
+    // over bins are unrolled (kBins is a specialization constant), so the accumulators are
+    // registers and stack slots; indexed by the point's live bin they were an array in memory
+    // that lavapipe reads and writes one lane at a time (16 of those a point took a quarter of
+    // the pass).
+    vec4 columns[kValues * kBins];
+    [[unroll]] for (uint i = 0u; i < kValues * kBins; ++i) columns[i] = vec4(0.0);
     uint valid = 0u;
     for (uint n = 0u; n < chunk.point_count; ++n) {
         vec4 entry = texelFetch(key, int(chunk.first_point + n));
@@ -44,17 +53,17 @@ void main() {
         spline(entry.w, ref_first, ref_weight, unused);  // ref_first == chunk.first_reference_bin
         spline(intensity, live_first, live_weight, live_derivative);
         ++valid;
-        for (uint a = 0u; a < 4u; ++a) {
-            for (uint c = 0u; c < 4u; ++c) {
-                uint slot = a * kBins + uint(live_first) + c;
-                acc[slot] += ref_weight[a] * live_weight[c];
-                if (kValues == 1u) continue;
-                float d = ref_weight[a] * live_derivative[c];
-                for (uint k = 0u; k < 6u; ++k) acc[(1u + k) * kBand + slot] += d * dl[k];
-            }
+        [[unroll]] for (uint b = 0u; b < kBins; ++b) {
+            int c = int(b) - live_first;  // the point's weights reach live bins live_first .. + 3
+            columns[b] += ref_weight * pick(live_weight, c);
+            if (kValues == 1u) continue;
+            vec4 d = ref_weight * pick(live_derivative, c);
+            [[unroll]] for (uint k = 0u; k < 6u; ++k) columns[(1u + k) * kBins + b] += d * dl[k];
         }
     }
     uint base = chunk_index * kValues * kBand;
-    for (uint i = 0u; i < kValues * kBand; ++i) bands[base + i] = acc[i];
+    [[unroll]] for (uint v = 0u; v < kValues; ++v)
+        [[unroll]] for (uint b = 0u; b < kBins; ++b)
+            [[unroll]] for (uint a = 0u; a < 4u; ++a) bands[base + v * kBand + a * kBins + b] = columns[v * kBins + b][a];
     counts[chunk_index] = float(valid);
 }

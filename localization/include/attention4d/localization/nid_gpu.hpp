@@ -38,9 +38,9 @@ struct NidGpuTiming {
 class NidGpu final : public NidEvaluator {
 public:
     // Throws a4d::Error when the kernel cannot run on the device (float atomics, shared memory).
-    // chunk_points: points per invocation of the chunk kernel. 256 measured best on lavapipe
-    // (320×240: 16 → 12.8 ms, 64 → 6.9 ms, 256 → 5.2 ms); its loop stays under lavapipe's
-    // ~65k-iteration cut-off (256 × 112 accumulations).
+    // chunk_points: points per invocation of the chunk kernels. 256 measured best on lavapipe
+    // (320×240 evaluate: 128 → 1.65 ms, 256 → 1.57, 512 → 1.59, 1024 → 1.64); the kernels'
+    // loops over a chunk's points stay far under lavapipe's ~65k-iteration cut-off.
     // workgroup_size 0: 64 for shared_atomics (shared-memory clears and merges are per
     // workgroup), 8 for private_chunks (lavapipe's SIMD width; few invocations per chunk pass).
     NidGpu(Context& context, int bins = 16, NidKernel kernel = NidKernel::private_chunks, std::uint32_t workgroup_size = 0,

@@ -32,6 +32,7 @@ const uint kBand = 4u * kBins;
 float pick(vec4 w, int c) { return c == 0 ? w.x : c == 1 ? w.y : c == 2 ? w.z : c == 3 ? w.w : 0.0; }
 
 void main() {
+    camera = pc;
     uint chunk_index = gl_GlobalInvocationID.x;
     if (chunk_index >= pc.point_count) return;  // point_count carries the chunk count here
     NidChunk chunk = chunks[chunk_index];

@@ -25,6 +25,7 @@ layout(push_constant) uniform Push { NidPush pc; };
 #include "nid_common.glsl"
 
 void main() {
+    camera = pc;
     uint chunk_index = gl_GlobalInvocationID.x;
     if (chunk_index >= pc.point_count) return;  // point_count carries the chunk count here
     NidChunk chunk = chunks[chunk_index];

@@ -24,6 +24,7 @@ shared uint local_count;
 #include "nid_common.glsl"
 
 void main() {
+    camera = pc;
     uint lane = gl_LocalInvocationID.x;
     for (uint i = lane; i < 7u * kBins2; i += gl_WorkGroupSize.x) local_histograms[i] = 0.0;
     if (lane == 0u) local_count = 0u;

@@ -6,11 +6,14 @@
 //  - private_chunks (nid_chunks.comp + nid_reduce.comp): the key frame is sorted by reference bin
 //    once; each invocation accumulates a chunk of points that share their reference bins into a
 //    private band, and a second pass sums the bands. No atomics: on a CPU driver (lavapipe) an
-//    atomic costs ~3.6 ns and dominated the first kernel's time.
+//    atomic costs ~3.6 ns and dominated the first kernel's time. Its kernels read the key frame,
+//    the live image (each pixel's 2 × 2 neighbourhood) and the gradient's coefficients as texel
+//    buffers, which lavapipe fetches as gathers (a storage buffer it reads a lane at a time).
 // evaluate() with private_chunks needs no derivative histograms: the chunks sum the joint
-// histogram alone, the host turns it into NID and the gradient's coefficients
-// (nid_gradient_coefficients), and a third kernel (nid_gradient_chunks.comp) sums each point's
-// coefficient-weighted derivative into six numbers a chunk.
+// histogram alone, the host adds their bands and turns the sum into NID and the gradient's
+// coefficients (nid_gradient_coefficients), and a third kernel (nid_gradient_chunks.comp) sums
+// each point's coefficient-weighted derivative into six numbers a chunk. Two submissions of one
+// dispatch each: on lavapipe a dispatch costs about as much as a submission's round trip.
 #pragma once
 
 #include <cstdint>
@@ -58,8 +61,8 @@ public:
     NidHistograms histograms(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key) override {
         return histograms(intrinsics, live_from_key, nullptr);
     }
-    // private_chunks: the joint histogram, then (with_gradient) the coefficient-weighted gradient
-    // pass, two submissions; shared_atomics: from the histograms.
+    // private_chunks: the joint histogram's chunk pass (its bands summed here), then (with_gradient)
+    // the coefficient-weighted gradient pass; shared_atomics: from the histograms.
     NidValue evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient = true) override;
 
 private:

@@ -173,6 +173,41 @@ TEST_F(Nid, GradientCoefficientsGiveTheGradientFromTheDerivativeHistograms) {
 // The two-pass evaluations (the joint histogram, then the coefficient-weighted gradient): the
 // native kernel with one thread or several, and the Vulkan chunk kernels; the atomic kernel
 // through its histograms.
+// The chunk kernels keep the live image in a texel buffer that grows but does not shrink: a
+// smaller image after a larger one (a pyramid level) and a larger one after it must each be read
+// at their own size. Against the native kernel, which does the same float arithmetic (at
+// 400×300 both are 2e-4 of the gradient off the double reference).
+TEST_F(Nid, TheChunkKernelsReadEachLiveImageAtItsOwnSize) {
+    Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+    truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);
+    truth.linear() = so3::exp(Eigen::Vector3d(-0.02, 0.02, 0.01)).toRotationMatrix();
+    const Eigen::Isometry3d at = exp_left((Vector6d() << 0.01, 0, 0.005, 0, 0.004, 0).finished(), truth);
+    NidGpu gpu(context(), 16, NidKernel::private_chunks);
+    gpu.set_key_frame(key_.points);
+    NidNative native(16, 2);
+    native.set_key_frame(key_.points);
+    for (const double scale : {1.0, 0.5, 1.25}) {
+        RenderView live = view_;
+        const auto width = static_cast<std::uint32_t>(320 * scale), height = static_cast<std::uint32_t>(240 * scale);
+        live.intrinsics = {250 * scale, 250 * scale, (width - 1) / 2.0, (height - 1) / 2.0, 0, width, height};
+        live.world_from_camera = view_.world_from_camera * truth.inverse();
+        const GreyImage image = render_grey(*renderer_, live, {room_});
+        gpu.set_live_image(image);
+        native.set_live_image(image);
+        const NidValue reference = nid_from_histograms(nid_histograms_cpu(key_.points, image, live.intrinsics, at, 16));
+        const NidValue expected = native.evaluate(live.intrinsics, at);
+        const NidValue value = gpu.evaluate(live.intrinsics, at);
+        std::printf("%ux%u: NID %.8f vs %.8f (native %.8f), gradient %.2e from native's, %.2e from the reference's\n", width,
+                    height, value.nid, reference.nid, expected.nid, (value.gradient - expected.gradient).norm() / expected.gradient.norm(),
+                    (value.gradient - reference.gradient).norm() / reference.gradient.norm());
+        EXPECT_GT(reference.count, 1000) << width << "x" << height;
+        EXPECT_EQ(value.count, reference.count) << width << "x" << height;
+        EXPECT_NEAR(value.nid, reference.nid, 1e-5 * reference.nid) << width << "x" << height;
+        EXPECT_LT((value.gradient - expected.gradient).norm(), 1e-5 * expected.gradient.norm()) << width << "x" << height;
+        EXPECT_LT((value.gradient - reference.gradient).norm(), 1e-3 * reference.gradient.norm()) << width << "x" << height;
+    }
+}
+
 TEST_F(Nid, EvaluationWithoutDerivativeHistogramsEqualsTheCpuReference) {
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
     truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);

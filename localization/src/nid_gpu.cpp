@@ -202,7 +202,12 @@ NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isomet
     profiler_.reset(cmd);
     if (kernel_ == NidKernel::private_chunks) {
         GpuStage stage(&profiler_, cmd, "nid_histograms");
-        record_chunks(cmd, &push, *pipeline_, *reduce_, bands_, 7);
+        record_chunk_pass(cmd, &push, *pipeline_, bands_, counts_);
+        const VkDescriptorSet reduce_set = descriptor_set(*reduce_, {bands_, counts_, row_chunks_, histograms_});
+        memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
+        reduce_->dispatch(cmd, reduce_set, &reduce_push, group_count(7 * std::uint32_t(bins_) * bins_ + 1, workgroup_size_));
     } else {
         const VkDescriptorSet set = descriptor_set(*pipeline_, {key_, live_, histograms_});
         context_.vk().vkCmdFillBuffer(cmd, histograms_.handle(), 0, VK_WHOLE_SIZE, 0);
@@ -251,16 +256,6 @@ void NidGpu::record_chunk_pass(VkCommandBuffer cmd, const void* push_data, const
     push.point_count = chunk_count_;  // the chunk pass runs one invocation per chunk
     const VkDescriptorSet chunk_set = descriptor_set(chunks, {key_texels_, live_texels_, chunks_, bands, counts});
     chunks.dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
-}
-
-void NidGpu::record_chunks(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const ComputePipeline& reduce,
-                           const Buffer& bands, std::uint32_t values) {
-    record_chunk_pass(cmd, push_data, chunks, bands, counts_);
-    const VkDescriptorSet reduce_set = descriptor_set(reduce, {bands, counts_, row_chunks_, histograms_});
-    memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    const gpu::NidReducePush reduce_push{chunk_count_, 0, 0, 0};
-    reduce.dispatch(cmd, reduce_set, &reduce_push, group_count(values * std::uint32_t(bins_) * bins_ + 1, workgroup_size_));
 }
 
 NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t, bool with_gradient) {

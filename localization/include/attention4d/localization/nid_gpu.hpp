@@ -75,11 +75,7 @@ private:
     };
     // A descriptor set of `bindings`, bound in order, for one of the kernels.
     VkDescriptorSet descriptor_set(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings);
-    // The chunk pass into `bands` and its reduction into histograms_: `values` 7 for the
-    // histograms, 1 for the joint histogram alone (`chunks` and `reduce` specialized so).
-    void record_chunks(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const ComputePipeline& reduce, const Buffer& bands,
-                       std::uint32_t values);
-    // The chunk pass alone: `chunks` writes each chunk's band and point count.
+    // A chunk pass: `chunks` writes each chunk's band and point count.
     void record_chunk_pass(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const Buffer& bands, const Buffer& counts);
     // Ends the recording with the kernels' writes made visible to the host, submits it, waits,
     // and returns `buffer`'s floats.
@@ -93,7 +89,7 @@ private:
     CommandRunner runner_;
     std::unique_ptr<ComputePipeline> pipeline_;  // shared_atomics, or the chunk pass
     std::unique_ptr<ComputePipeline> reduce_;    // private_chunks' second pass
-    // evaluate()'s passes (private_chunks): the joint histogram's chunks and their sum, the gradient.
+    // evaluate()'s passes (private_chunks): the joint histogram's chunk pass, the gradient pass.
     std::unique_ptr<ComputePipeline> joint_, gradient_;
     DescriptorArena arena_;
     GpuProfiler profiler_;

@@ -8,7 +8,8 @@
 // four reference bins (the key frame is sorted by reference bin once, since its intensities do
 // not change while the pose does). The invocation accumulates its points privately into a band
 // of 4 reference bins × all live bins × kValues values and writes the band out; nid_reduce.comp
-// (or, for the joint histogram alone, the host) sums the bands. On a CPU driver an atomic costs ~3.6 ns and was ~97% of the atomic kernel's time.
+// (or, for the joint histogram alone, the host) sums the bands. On a CPU driver an atomic costs
+// ~3.6 ns and was ~97% of the atomic kernel's time.
 // kValues 7: the joint and the six derivative histograms; 1: the joint alone, the first pass of
 // an evaluation whose gradient nid_gradient_chunks.comp sums after it.
 layout(local_size_x_id = 0) in;

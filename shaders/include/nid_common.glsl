@@ -7,7 +7,7 @@
 
 // The pose and camera, copied from the push constants once: lavapipe reads a push constant as
 // eight loads, one a lane, every time the code names it (inside the kernels' point loops, a
-// fifth of the chunk pass's instructions).
+// tenth of the chunk pass's instructions and a fifth of its time).
 NidPush camera;
 
 // Weights of a value in [0, 1] over bins first..first+3, and their derivatives (same as

@@ -170,9 +170,6 @@ TEST_F(Nid, GradientCoefficientsGiveTheGradientFromTheDerivativeHistograms) {
     for (double c : nid_gradient_coefficients(empty, nid_from_histograms(empty))) EXPECT_EQ(c, 0.0);
 }
 
-// The two-pass evaluations (the joint histogram, then the coefficient-weighted gradient): the
-// native kernel with one thread or several, and the Vulkan chunk kernels; the atomic kernel
-// through its histograms.
 // The chunk kernels keep the live image in a texel buffer that grows but does not shrink: a
 // smaller image after a larger one (a pyramid level) and a larger one after it must each be read
 // at their own size. Against the native kernel, which does the same float arithmetic (at
@@ -208,6 +205,9 @@ TEST_F(Nid, TheChunkKernelsReadEachLiveImageAtItsOwnSize) {
     }
 }
 
+// The two-pass evaluations (the joint histogram, then the coefficient-weighted gradient): the
+// native kernel with one thread or several, and the Vulkan chunk kernels; the atomic kernel
+// through its histograms.
 TEST_F(Nid, EvaluationWithoutDerivativeHistogramsEqualsTheCpuReference) {
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
     truth.translation() = Eigen::Vector3d(-0.03, 0.02, 0.05);

@@ -348,7 +348,9 @@ TEST_F(ObjectsInTheScene, ABoardComingIntoViewAwayFromTheOthersIsFoundWithinTheW
         for (std::size_t k = before; k < scene.tag_observations().size(); ++k) right_seen |= scene.tag_observations()[k].object_id == right_id;
         EXPECT_TRUE(scene.located_at(*scene.find(left_id), t).has_value()) << "frame " << frame;
         if (right_seen && first_seen < 0) first_seen = frame;
-        if (first_seen >= 0) EXPECT_TRUE(right_seen) << "frame " << frame << ": seen since frame " << first_seen;
+        if (first_seen >= 0) {
+            EXPECT_TRUE(right_seen) << "frame " << frame << ": seen since frame " << first_seen;
+        }
         EXPECT_EQ(seen, right_seen ? 2 : 1) << "frame " << frame;
     }
     std::printf("the second board, in view from frame %d, was first found in frame %d\n", kAppears, first_seen);

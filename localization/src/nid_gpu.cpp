@@ -116,11 +116,10 @@ void NidGpu::set_key_frame(const KeyFramePoints& key) {
         packed[i].point_and_intensity = {key.points[j].x(), key.points[j].y(), key.points[j].z(), key.intensities[j]};
     }
     key_count_ = packed.size();
-    if (kernel_ != NidKernel::private_chunks) {
-        key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-        return;
-    }
-    key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    const bool texels = kernel_ == NidKernel::private_chunks;  // the chunk kernels read texels
+    key_ = create_device_buffer(runner_, packed.data(), packed.size() * sizeof(gpu::NidKeyPoint),
+                                texels ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    if (!texels) return;
     key_texels_ = TexelBufferView(context_, key_, VK_FORMAT_R32G32B32A32_SFLOAT, sizeof(gpu::NidKeyPoint));
 
     std::vector<gpu::NidChunk> chunks;
@@ -143,14 +142,12 @@ void NidGpu::set_key_frame(const KeyFramePoints& key) {
     const std::size_t band = 7 * 4 * std::size_t(bins_);
     bands_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * band * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                     MemoryUsage::device_local);
+    // evaluate() sums the joint histogram's bands and the chunks' counts on the host: 4 × bins
+    // floats and one count a chunk, less than a dispatch costs on lavapipe.
     counts_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                     MemoryUsage::device_local);
-    // evaluate() sums the joint histogram's bands on the host: 4 × bins floats a chunk, fewer than a
-    // dispatch costs on lavapipe.
+                     MemoryUsage::readback);
     joint_bands_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * 4 * std::size_t(bins_) * sizeof(float),
                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::readback);
-    counts_read_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                          MemoryUsage::readback);
     chunk_first_bins_.clear();
     for (const gpu::NidChunk& chunk : chunks) chunk_first_bins_.push_back(chunk.first_reference_bin);
     gradients_ = Buffer(context_, std::max<std::size_t>(1, chunks.size()) * 6 * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -202,7 +199,7 @@ NidHistograms NidGpu::histograms(const PinholeIntrinsics& k, const Eigen::Isomet
     profiler_.reset(cmd);
     if (kernel_ == NidKernel::private_chunks) {
         GpuStage stage(&profiler_, cmd, "nid_histograms");
-        record_chunk_pass(cmd, &push, *pipeline_, bands_, counts_);
+        record_chunk_pass(cmd, &push, *pipeline_, bands_);
         const VkDescriptorSet reduce_set = descriptor_set(*reduce_, {bands_, counts_, row_chunks_, histograms_});
         memory_barrier(context_, cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
@@ -250,11 +247,10 @@ VkDescriptorSet NidGpu::descriptor_set(const ComputePipeline& pipeline, std::ini
     return set;
 }
 
-void NidGpu::record_chunk_pass(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const Buffer& bands,
-                               const Buffer& counts) {
+void NidGpu::record_chunk_pass(VkCommandBuffer cmd, const void* push_data, const ComputePipeline& chunks, const Buffer& bands) {
     gpu::NidPush push = *static_cast<const gpu::NidPush*>(push_data);
     push.point_count = chunk_count_;  // the chunk pass runs one invocation per chunk
-    const VkDescriptorSet chunk_set = descriptor_set(chunks, {key_texels_, live_texels_, chunks_, bands, counts});
+    const VkDescriptorSet chunk_set = descriptor_set(chunks, {key_texels_, live_texels_, chunks_, bands, counts_});
     chunks.dispatch(cmd, chunk_set, &push, group_count(chunk_count_, workgroup_size_));
 }
 
@@ -264,10 +260,10 @@ NidValue NidGpu::evaluate(const PinholeIntrinsics& k, const Eigen::Isometry3d& t
     const gpu::NidPush push = push_of(k, t, live_width_, live_height_, chunk_count_);  // an invocation a chunk
     arena_.reset();
     VkCommandBuffer cmd = runner_.begin();
-    record_chunk_pass(cmd, &push, *joint_, joint_bands_, counts_read_);
+    record_chunk_pass(cmd, &push, *joint_, joint_bands_);
     const float* bands = submit_and_read(cmd, joint_bands_);
-    counts_read_.invalidate();
-    const auto* counts = static_cast<const float*>(counts_read_.mapped());
+    counts_.invalidate();
+    const auto* counts = static_cast<const float*>(counts_.mapped());
     NidHistograms joint(bins_);
     const std::size_t band = 4 * std::size_t(bins_);
     for (std::uint32_t c = 0; c < chunk_count_; ++c) {

@@ -75,8 +75,8 @@ private:
     };
     // A descriptor set of `bindings`, bound in order, for one of the kernels.
     VkDescriptorSet descriptor_set(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings);
-    // A chunk pass: `chunks` writes each chunk's band and point count.
-    void record_chunk_pass(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const Buffer& bands, const Buffer& counts);
+    // A chunk pass: `chunks` writes each chunk's band into `bands` and its point count into counts_.
+    void record_chunk_pass(VkCommandBuffer cmd, const void* push, const ComputePipeline& chunks, const Buffer& bands);
     // Ends the recording with the kernels' writes made visible to the host, submits it, waits,
     // and returns `buffer`'s floats.
     const float* submit_and_read(VkCommandBuffer cmd, Buffer& buffer);
@@ -99,7 +99,7 @@ private:
     TexelBufferView key_texels_, live_texels_, coefficient_texels_;
     Buffer histograms_;
     Buffer chunks_, bands_, counts_, row_chunks_;
-    Buffer joint_bands_, counts_read_, coefficients_, gradients_;
+    Buffer joint_bands_, coefficients_, gradients_;
     std::vector<std::uint32_t> chunk_first_bins_;  // each chunk's first reference bin, for the host's sum
     std::size_t key_count_ = 0;
     std::uint32_t chunk_count_ = 0;

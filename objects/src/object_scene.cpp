@@ -162,12 +162,7 @@ ObjectScene::FrameTags ObjectScene::detect_tags(const cv::Mat& grey, const Calib
         bool done = false;  // without the whole image's search
         if (!whole_due && before.tags > 0) {
             if (const std::optional<cv::Rect> window = window_around(before.box, grey.size(), kWindowMarginShare)) {
-                detections = detector.detect(grey(*window), large ? 2.0f : 1.0f);
-                const Eigen::Vector2d origin(window->x, window->y);
-                for (TagDetection& d : detections) {
-                    for (Eigen::Vector2d& corner : d.corners) corner += origin;
-                    d.centre += origin;
-                }
+                detections = detector.detect(grey, *window, large ? 2.0f : 1.0f);
                 now = sighting(detections);
                 done = now.tags >= before.tags;
             }

@@ -42,6 +42,18 @@ std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey, float decimat
     return out;
 }
 
+std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey, const cv::Rect& window, float decimate) const {
+    if (window.empty() || (window & cv::Rect(0, 0, grey.cols, grey.rows)) != window)
+        throw Error("AprilTag detector: the search window is empty or not inside the image");
+    std::vector<TagDetection> out = detect(grey(window), decimate);
+    const Eigen::Vector2d origin(window.x, window.y);
+    for (TagDetection& d : out) {
+        for (Eigen::Vector2d& corner : d.corners) corner += origin;
+        d.centre += origin;
+    }
+    return out;  // the same order: a shift keeps the centres' order along x
+}
+
 std::vector<TagDetection> TagDetector::detect(const cv::Mat& grey) const {
     if (grey.empty() || grey.type() != CV_8UC1) {
         throw Error("AprilTag detector: needs an 8-bit single-channel image");

@@ -57,6 +57,9 @@ public:
     // The same with quads found on an image `decimate` times smaller this once (corners are
     // refined on the full image either way). Not for two threads at once on one detector.
     std::vector<TagDetection> detect(const cv::Mat& grey, float decimate) const;
+    // The same within `window` of the image alone (quads found and corners refined there), the
+    // corners and centres given in the whole image's pixel coordinates.
+    std::vector<TagDetection> detect(const cv::Mat& grey, const cv::Rect& window, float decimate) const;
     const TagFamily& family() const { return family_; }
 
 private:

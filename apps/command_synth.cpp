@@ -31,10 +31,12 @@ void add_synth_command(CLI::App& app) {
     command->add_option("--b-frames", o->b_frames, "H.264 B-frames between reference frames (default 3; 0: none)");
     command->add_option("--photos", o->photos, "a folder of photographs (JPEG/PNG) for the walls, floor and poster instead of the procedural patterns; tags listed in a <photo>.txt beside one are painted out (e.g. ../shared/data/apriltag-real)");
     command->add_flag("--map-gap", o->map_gap, "write map.glb as a scan of the world: another exposure and white balance, blurred textures, mm of geometry noise, small objects missing (the world: truth/world.glb)");
+    command->add_option("--scan-triangles", o->scan_triangles, "with --map-gap: cut the scan's surfaces as densely as a scanner's mesh, to at least this many triangles (e.g. 1000000)");
     command->add_option("--person", o->person_model, "a skinned person who walks about: \"figure\" (the project's own) or a glTF with a skin and a walk clip, e.g. CesiumMan.glb");
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->callback([o, size, codec] {
         o->codec = synth_codec(*codec);
+        if (o->scan_triangles > 0 && !o->map_gap) throw Error("a4d synth: --scan-triangles makes the map a dense scan; it needs --map-gap");
         char x = 0;
         std::istringstream in(*size);
         if (!(in >> o->width >> x >> o->height) || x != 'x') throw Error("--size must be WxH, e.g. 1920x1080, got '" + *size + "'");

@@ -146,6 +146,12 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
         field.quiet = true;
         field.codec = SynthCodec::mpeg4;
         run_cases(field, "1280x720_10s_field", true, {{320, "auto"}});
+        // The scan case: the same, tracked against the scan as a scanner's mesh would be, a
+        // million triangles.
+        SynthOptions scan = field;
+        scan.out = (folder / "scan").string();
+        scan.scan_triangles = 1'000'000;
+        run_cases(scan, "1280x720_10s_scan1m", true, {{320, "auto"}});
     }
     fs::remove_all(folder);
     return records;

@@ -19,6 +19,7 @@ a4d_module(engine
     src/image.cpp
     src/image_export.cpp
     src/memory_allocator.cpp
+    src/mesh_lod.cpp
     src/offscreen_renderer.cpp
     src/png_encoder.cpp
     src/procedural_figure.cpp
@@ -33,7 +34,7 @@ a4d_module(engine
     src/vulkan_functions.cpp
   COMPONENTS core
   PUBLIC Vulkan::Vulkan Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF ZLIB::ZLIB ${A4D_STB_LIBRARY})
+  PRIVATE TinyGLTF::TinyGLTF ZLIB::ZLIB meshoptimizer::meshoptimizer ${A4D_STB_LIBRARY})
 target_include_directories(attention4d_engine PRIVATE ${A4D_STB_INCLUDE_DIR})
 a4d_embed_shaders(attention4d_engine
   ${PROJECT_SOURCE_DIR}/shaders/id_pass.vert

@@ -18,9 +18,10 @@ layout(location = 4) out vec4 out_colour;
 
 void main() {
     DrawData d = draws[in_draw];
+    const bool simplified = pc.first_triangle == kSimplifiedTriangles;
     uint triangle = pc.first_triangle + uint(gl_PrimitiveID);  // within the part
     if ((d.flags & kDrawPerTriangleTexels) != 0u) {
-        out_texel = d.texel_base + triangle;
+        out_texel = simplified ? kNoId : d.texel_base + triangle;
     } else {
         // The ID texture in the paper's sense: texel id = row * width + column of the page's
         // grid, which spans every repeat of the texture the part's UVs cover (TexelPage).
@@ -30,7 +31,7 @@ void main() {
         out_texel = d.texel_base + texel.y * d.texel_width + texel.x;
     }
     out_object = d.object_id;
-    out_primitive = d.triangle_offset + triangle;
+    out_primitive = simplified ? kNoId : d.triangle_offset + triangle;
     out_category = d.category;
     vec4 colour = d.base_color_factor * in_color;
     if (pc.texture_index != kNoTexture) {

@@ -71,6 +71,11 @@ ModelHandle GpuScene::add_model(std::shared_ptr<const SceneData> data) {
                                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     model->indices = create_device_buffer(runner_, data->indices.data(), data->indices.size() * sizeof(std::uint32_t),
                                           VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    model->lods = build_part_lods(*data);
+    if (!model->lods.indices.empty()) {
+        model->lod_indices = create_device_buffer(runner_, model->lods.indices.data(), model->lods.indices.size() * sizeof(std::uint32_t),
+                                                  VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    }
     if (!data->vertex_skins.empty()) {
         model->vertex_skins = create_device_buffer(runner_, data->vertex_skins.data(), data->vertex_skins.size() * sizeof(VertexSkin),
                                                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);

@@ -97,6 +97,53 @@ void collect_visible_clusters(const Part& part, const PartPlanes& view, int leve
     }
 }
 
+// A run of a part's simplified triangles (PartLods::indices), drawn in place of clusters.
+struct IndexRun {
+    std::uint32_t first_index, index_count;
+};
+
+// What one instance of a large part draws in a view that allows `max_error` pixels: the
+// simplified nodes whose error is below it at their distance, and the full clusters elsewhere.
+struct LodSelector {
+    const Part& part;
+    const PartLod& lod;
+    const PartPlanes& view;
+    Eigen::Vector3d eye;  // the camera's centre in part coordinates
+    double focal;         // pixels per unit of part coordinates at distance 1
+    double max_error;
+    double near;
+    std::vector<ClusterRun>& full;
+    std::vector<IndexRun>& simplified;
+    RenderStats& stats;
+
+    void visit(std::size_t level, std::size_t index) {
+        const Eigen::AlignedBox3d& box = part.cluster_levels[level][index];
+        ++stats.cluster_tests;
+        if (classify(view, box) == BoxInView::outside) return;
+        const LodNode& node = lod.levels[level - lod.first_level][index];
+        // The node's error seen from the nearest point of its bounds, in pixels.
+        const double distance = std::max(near, box.exteriorDistance(eye));
+        if (double(node.error) * focal <= max_error * distance) {
+            ++stats.lod_nodes_drawn;
+            stats.triangles_drawn += node.index_count / 3;
+            if (!simplified.empty() && simplified.back().first_index + simplified.back().index_count == node.first_index) {
+                simplified.back().index_count += node.index_count;
+            } else if (node.index_count > 0) {
+                simplified.push_back({node.first_index, node.index_count});
+            }
+            return;
+        }
+        const std::size_t below = level == 0 ? part.clusters.size() : part.cluster_levels[level - 1].size();
+        for (std::size_t child = index * kClusterFanout; child < std::min(below, (index + 1) * kClusterFanout); ++child) {
+            if (level - 1 >= lod.first_level) {
+                visit(level - 1, child);
+            } else {
+                collect_visible_clusters(part, view, static_cast<int>(level) - 1, child, full, stats.cluster_tests);
+            }
+        }
+    }
+};
+
 // Sorted, disjoint, non-touching runs covering the union of `runs`.
 void merge_runs(std::vector<ClusterRun>& runs) {
     std::sort(runs.begin(), runs.end(), [](const ClusterRun& a, const ClusterRun& b) { return a.first < b.first; });
@@ -111,7 +158,8 @@ void merge_runs(std::vector<ClusterRun>& runs) {
     runs.resize(out);
 }
 
-// One draw: a run of consecutive clusters of a part, instanced over its visible instances.
+// One draw: a run of consecutive clusters of a part, instanced over its visible instances, or
+// a run of its simplified nodes' triangles.
 struct Batch {
     ModelHandle model;
     bool skinned;  // drawn with the skinning pipeline
@@ -121,6 +169,8 @@ struct Batch {
     std::uint32_t first_draw;
     std::uint32_t instance_count;
     std::uint32_t texture_index;
+    bool simplified = false;  // then first_cluster/cluster_count are unused and this run is drawn
+    IndexRun simplified_run{0, 0};
 };
 
 // The joint matrices of every posed instance a submission draws, each pose's skin once.
@@ -153,6 +203,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
     std::vector<gpu::DrawData>& draw_data = frame.draw_data;
     RenderStats& stats = frame.stats;
     std::vector<PartPlanes> visible_instances;  // the view's planes in each visible instance's part frame
+    std::vector<Eigen::Matrix4d> visible_world_from_part;
     std::vector<ClusterRun> runs;               // visible clusters of the current part
     for (ModelHandle handle = 0; handle < scene.model_count(); ++handle) {
         const GpuModel& model = scene.model(handle);
@@ -165,6 +216,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                                                     : gpu::kNoTexture;
             const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
             visible_instances.clear();
+            visible_world_from_part.clear();
             // A skinned part is drawn with its instances' poses; its rest-pose clusters say nothing
             // about where a pose puts them, so it is culled as a whole, by its posed bounds.
             const bool skinned = part.skin >= 0 && model.vertex_skins.valid();
@@ -196,11 +248,37 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                 if (skinned) d.joint_base = joints.base_of(*pose, part.skin);
                 draw_data.push_back(d);
                 visible_instances.push_back(planes);
+                visible_world_from_part.push_back(world_from_part);
                 ++stats.parts_drawn;
             }
             if (visible_instances.empty()) continue;
             const auto instance_count = static_cast<std::uint32_t>(visible_instances.size());
             const auto clusters = static_cast<std::uint32_t>(part.clusters.size());
+            const PartLod* lod = model.lods.parts.empty() ? nullptr : &model.lods.parts[p];
+            if (view.max_pixel_error > 0 && view.cull && !skinned && lod && !lod->empty()) {
+                // Each instance its own selection (instances at other distances want other nodes).
+                const double focal = std::max(view.intrinsics.fx, view.intrinsics.fy);
+                std::uint32_t drawn = 0;
+                for (std::uint32_t i = 0; i < instance_count; ++i) {
+                    const Eigen::Vector3d eye =
+                        (visible_world_from_part[i].inverse() * view.world_from_camera.translation().homogeneous()).head<3>();
+                    runs.clear();
+                    std::vector<IndexRun> simplified;
+                    LodSelector{part, *lod, visible_instances[i], eye, focal, view.max_pixel_error, view.near, runs, simplified, stats}
+                        .visit(part.cluster_levels.size() - 1, 0);
+                    for (const ClusterRun& run : runs) {
+                        const Cluster& last = part.clusters[run.end - 1];
+                        stats.triangles_drawn += last.first_triangle + last.triangle_count - part.clusters[run.first].first_triangle;
+                        frame.batches.push_back({handle, false, p, run.first, run.end - run.first, first_draw + i, 1, texture_index});
+                        drawn += run.end - run.first;
+                    }
+                    for (const IndexRun& run : simplified) {
+                        frame.batches.push_back({handle, false, p, 0, 0, first_draw + i, 1, texture_index, true, run});
+                    }
+                }
+                stats.clusters_culled += clusters * instance_count - std::min(drawn, clusters * instance_count);
+                continue;
+            }
             // A part of one cluster was already tested through the part's bounds.
             runs.clear();
             if (view.cull && clusters > 1 && !skinned) {
@@ -234,6 +312,7 @@ struct BoundState {
     ModelHandle model = ~0u;
     std::uint32_t texture_index = gpu::kNoTexture;
     std::uint32_t first_triangle = 0;
+    bool simplified_indices = false;  // the model's simplified-node index buffer is bound
 };
 
 constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -273,8 +352,12 @@ void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelin
             const VkDeviceSize zero[2] = {0, 0};
             const VkBuffer buffers[2] = {model.vertices.handle(), model.vertex_skins.valid() ? model.vertex_skins.handle() : VK_NULL_HANDLE};
             vk.vkCmdBindVertexBuffers(cmd, 0, batch.skinned ? 2 : 1, buffers, zero);
-            vk.vkCmdBindIndexBuffer(cmd, model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             bound.model = batch.model;
+            bound.simplified_indices = !batch.simplified;  // forces the index buffer's bind below
+        }
+        if (batch.simplified != bound.simplified_indices) {
+            vk.vkCmdBindIndexBuffer(cmd, batch.simplified ? model.lod_indices.handle() : model.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+            bound.simplified_indices = batch.simplified;
         }
         if (batch.texture_index != bound.texture_index) {
             bound.texture_index = batch.texture_index;
@@ -284,6 +367,17 @@ void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelin
             vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &texture, 0, nullptr);
         }
         const Part& part = model.data->parts[batch.part];
+        if (batch.simplified) {
+            if (bound.first_triangle != gpu::kSimplifiedTriangles) {
+                bound.first_triangle = gpu::kSimplifiedTriangles;
+                vk.vkCmdPushConstants(cmd, layout, kPushStages, offsetof(gpu::IdPassPush, first_triangle), sizeof(std::uint32_t),
+                                      &bound.first_triangle);
+            }
+            vk.vkCmdDrawIndexed(cmd, batch.simplified_run.index_count, 1, batch.simplified_run.first_index, part.vertex_offset,
+                                first_draw_base + batch.first_draw);
+            ++stats.draw_calls;
+            continue;
+        }
         const Cluster& first = part.clusters[batch.first_cluster];
         const Cluster& last = part.clusters[batch.first_cluster + batch.cluster_count - 1];
         const std::uint32_t triangles = last.first_triangle + last.triangle_count - first.first_triangle;
@@ -602,6 +696,7 @@ RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, st
             total.clusters_culled += stats.clusters_culled;
             total.cluster_tests += stats.cluster_tests;
             total.triangles_drawn += stats.triangles_drawn;
+            total.lod_nodes_drawn += stats.lod_nodes_drawn;
         }
         context_.vk().vkCmdEndRendering(cmd);
     }

@@ -75,10 +75,13 @@ void sort_spatially(SceneData& scene, const Part& part, std::vector<bool>& done)
         centroids[t] = c;
         box.extend(c);
     }
-    const Eigen::Vector3f extent = (box.max() - box.min()).cwiseMax(1e-12f);
+    // One scale for the three axes: a wall or a floor is flat, and stretching its few millimetres
+    // of thickness to the grid's whole depth would let that noise pick the order (each run of
+    // triangles then scattered across the wall: loose cluster bounds, nothing to simplify).
+    const float extent = std::max((box.max() - box.min()).maxCoeff(), 1e-12f);
     std::vector<std::uint32_t> codes(count), order(count);
     for (std::uint32_t t = 0; t < count; ++t) {
-        const Eigen::Vector3f q = ((centroids[t] - box.min()).cwiseQuotient(extent) * 1023.0f).cwiseMax(0.0f).cwiseMin(1023.0f);
+        const Eigen::Vector3f q = ((centroids[t] - box.min()) / extent * 1023.0f).cwiseMax(0.0f).cwiseMin(1023.0f);
         codes[t] = morton(std::uint32_t(q.x()), std::uint32_t(q.y()), std::uint32_t(q.z()));
         order[t] = t;
     }

@@ -33,6 +33,7 @@ KeyFrame render_key_frame(OffscreenRenderer& renderer, const RenderView& view, c
     RenderView v = view;
     v.near = options.near;
     v.colour = true;
+    v.max_pixel_error = options.max_pixel_error;
     const IdPatch patch = renderer.render_full(v, draws);
     KeyFrame key;
     key.world_from_camera = view.world_from_camera;

@@ -107,6 +107,7 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
             RenderView view;
             view.intrinsics = render_intrinsics;
             view.world_from_camera = pose->second;
+            view.max_pixel_error = 1.0;  // a tint by category: simplified maps draw the same outlines
             const IdPatch ids = renderer.render_full(view, scene.draws_at(time));
             // Tint: a third of the category's colour over the frame (BGR), nothing where nothing was drawn.
             for (int row = 0; row < frame.rows; ++row) {

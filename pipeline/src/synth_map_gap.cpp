@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -66,7 +67,136 @@ void regrade_texture(TextureImage& texture, const SynthMapGap& gap) {
             }
 }
 
+double longest_edge(const SceneData& model, const Part& part) {
+    double longest = 0;
+    for (std::uint32_t i = 0; i + 2 < part.index_count; i += 3) {
+        for (int k = 0; k < 3; ++k) {
+            const float* a = model.vertices[static_cast<std::size_t>(part.vertex_offset) + model.indices[part.first_index + i + k]].position;
+            const float* b = model.vertices[static_cast<std::size_t>(part.vertex_offset) + model.indices[part.first_index + i + (k + 1) % 3]].position;
+            longest = std::max(longest, std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) +
+                                                  double(a[2] - b[2]) * (a[2] - b[2])));
+        }
+    }
+    return longest;
+}
+
+// The cuts of each part's edges for an edge length: ceil(longest edge / length), at least 1.
+std::vector<std::uint32_t> cuts_for(const std::vector<double>& longest, double length) {
+    std::vector<std::uint32_t> cuts;
+    for (double l : longest) cuts.push_back(static_cast<std::uint32_t>(std::clamp(std::ceil(l / length), 1.0, 4096.0)));
+    return cuts;
+}
+
+// The vertex at barycentric (1 − s − t, s, t) of three vertices: position, UV and colour.
+Vertex blend(const Vertex& a, const Vertex& b, const Vertex& c, double s, double t) {
+    Vertex out{};
+    const double r = 1 - s - t;
+    for (int k = 0; k < 3; ++k) out.position[k] = static_cast<float>(r * a.position[k] + s * b.position[k] + t * c.position[k]);
+    for (int k = 0; k < 2; ++k) out.uv[k] = static_cast<float>(r * a.uv[k] + s * b.uv[k] + t * c.uv[k]);
+    for (int k = 0; k < 4; ++k) {
+        const auto channel = [&](const Vertex& v) { return double((v.color >> (8 * k)) & 0xFF); };
+        out.color |= static_cast<std::uint32_t>(std::lround(r * channel(a) + s * channel(b) + t * channel(c))) << (8 * k);
+    }
+    return out;
+}
+
 }  // namespace
+
+SceneData densified(const SceneData& model, std::uint64_t triangles) {
+    std::vector<double> longest;
+    std::uint64_t source = 0;
+    for (const Part& part : model.parts) {
+        longest.push_back(part.skin >= 0 ? 0.0 : longest_edge(model, part));
+        source += part.index_count / 3;
+    }
+    if (triangles <= source) return model;
+    const auto total = [&](const std::vector<std::uint32_t>& cuts) {
+        std::uint64_t sum = 0;
+        for (std::size_t p = 0; p < model.parts.size(); ++p) sum += std::uint64_t(model.parts[p].index_count / 3) * cuts[p] * cuts[p];
+        return sum;
+    };
+    // The longest edge length that still gives enough triangles (bisection: fewer as it grows).
+    double lo = 1e-6, hi = *std::max_element(longest.begin(), longest.end());
+    for (int i = 0; i < 60; ++i) {
+        const double mid = std::sqrt(lo * hi);
+        (total(cuts_for(longest, mid)) >= triangles ? lo : hi) = mid;
+    }
+    const std::vector<std::uint32_t> cuts = cuts_for(longest, lo);
+
+    SceneData out = model;
+    out.vertices.clear();
+    out.indices.clear();
+    out.vertex_skins.clear();
+    for (std::size_t p = 0; p < model.parts.size(); ++p) {
+        const Part& part = model.parts[p];
+        Part& cut = out.parts[p];
+        const auto source_vertex = [&](std::uint32_t local) -> const Vertex& {
+            return model.vertices[static_cast<std::size_t>(part.vertex_offset) + local];
+        };
+        cut.vertex_offset = static_cast<std::int32_t>(out.vertices.size());
+        cut.first_index = static_cast<std::uint32_t>(out.indices.size());
+        const std::uint32_t n = part.skin >= 0 ? 1 : cuts[p];
+        // The part's own vertices first, then one vertex per point an edge is cut at (keyed by
+        // the edge's lower vertex, its upper one and the step from the lower), then interiors.
+        std::vector<std::uint32_t> local;  // grid point → part-local vertex, per triangle
+        std::map<std::array<std::uint32_t, 3>, std::uint32_t> edge_points;
+        std::vector<Vertex> vertices;
+        for (std::uint32_t v = 0; v < part.vertex_count; ++v) vertices.push_back(source_vertex(v));
+        std::vector<std::uint32_t> indices;
+        for (std::uint32_t i = 0; i + 2 < part.index_count; i += 3) {
+            const std::uint32_t corner[3] = {model.indices[part.first_index + i], model.indices[part.first_index + i + 1],
+                                             model.indices[part.first_index + i + 2]};
+            // Grid point (a, b) is corner0 + a/n along edge 0→1 and b/n along edge 0→2.
+            const auto point = [&](std::uint32_t a, std::uint32_t b) -> std::uint32_t {
+                const std::uint32_t c = n - a - b;  // weight of corner 0
+                if (a == n) return corner[1];
+                if (b == n) return corner[2];
+                if (c == n) return corner[0];
+                // On an edge when one weight is 0: the same vertex for both triangles of the edge,
+                // placed from the edge's lower vertex so that both compute it alike.
+                std::uint32_t u = 0, w = 0, step = 0;
+                if (b == 0) u = corner[0], w = corner[1], step = a;
+                else if (a == 0) u = corner[0], w = corner[2], step = b;
+                else if (c == 0) u = corner[1], w = corner[2], step = b;
+                else {
+                    vertices.push_back(blend(source_vertex(corner[0]), source_vertex(corner[1]), source_vertex(corner[2]), double(a) / n, double(b) / n));
+                    return static_cast<std::uint32_t>(vertices.size() - 1);
+                }
+                if (u > w) std::swap(u, w), step = n - step;
+                const std::array<std::uint32_t, 3> key{u, w, step};
+                const auto found = edge_points.find(key);
+                if (found != edge_points.end()) return found->second;
+                vertices.push_back(blend(source_vertex(u), source_vertex(w), source_vertex(w), double(step) / n, 0.0));
+                const auto index = static_cast<std::uint32_t>(vertices.size() - 1);
+                edge_points.emplace(key, index);
+                return index;
+            };
+            local.assign(std::size_t(n + 1) * (n + 1), 0);
+            for (std::uint32_t b = 0; b <= n; ++b)
+                for (std::uint32_t a = 0; a + b <= n; ++a) local[b * (n + 1) + a] = point(a, b);
+            const auto at = [&](std::uint32_t a, std::uint32_t b) { return local[b * (n + 1) + a]; };
+            for (std::uint32_t b = 0; b < n; ++b) {
+                for (std::uint32_t a = 0; a + b < n; ++a) {
+                    indices.insert(indices.end(), {at(a, b), at(a + 1, b), at(a, b + 1)});
+                    if (a + b + 1 < n) indices.insert(indices.end(), {at(a + 1, b), at(a + 1, b + 1), at(a, b + 1)});
+                }
+            }
+        }
+        if (!model.vertex_skins.empty()) {
+            for (std::uint32_t v = 0; v < part.vertex_count; ++v) {
+                out.vertex_skins.push_back(model.vertex_skins[static_cast<std::size_t>(part.vertex_offset) + v]);
+            }
+            out.vertex_skins.resize(out.vertices.size() + vertices.size());  // cut points (rigid parts only) follow no joint
+        }
+        out.vertices.insert(out.vertices.end(), vertices.begin(), vertices.end());
+        out.indices.insert(out.indices.end(), indices.begin(), indices.end());
+        cut.vertex_count = static_cast<std::uint32_t>(vertices.size());
+        cut.index_count = static_cast<std::uint32_t>(indices.size());
+    }
+    finalize_parts(out);
+    assign_texel_pages(out);
+    return out;
+}
 
 SceneData scanned_map(const SceneData& world, const SynthMapGap& gap) {
     SceneData map = world;
@@ -99,6 +229,7 @@ SceneData scanned_map(const SceneData& world, const SynthMapGap& gap) {
     }
     map.indices = std::move(indices);
     map.parts = std::move(parts);
+    if (gap.triangles > 0) map = densified(map, gap.triangles);
     if (gap.geometry_noise_m > 0) {
         for (Vertex& vertex : map.vertices) {
             const Eigen::Vector3d d = displacement(vertex.position, gap.seed, gap.geometry_noise_m);
@@ -121,6 +252,7 @@ nlohmann::json describe(const SynthMapGap& gap) {
             {"texture_blur_texels", gap.texture_blur_texels},
             {"geometry_noise_m", gap.geometry_noise_m},
             {"geometry_noise_seed", gap.seed},
+            {"triangles", gap.triangles},
             {"missing", missing}};
 }
 

@@ -202,6 +202,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     TobiiRecordingWriter writer(o.out, camera, camera_from_glasses);
     SynthMapGap gap;
     gap.seed = o.seed;
+    gap.triangles = o.scan_triangles;
     const double tag_size = write_world(scenario, o, gap);
 
     // The world as it really is (not the map where there is a gap), the objects as they really

@@ -10,6 +10,9 @@ A4D_GPU_NAMESPACE_BEGIN
 A4D_CONST(uint, kNoId, 0xFFFFFFFFu)
 // IdPassPush.texture_index when the material has no base-colour texture.
 A4D_CONST(uint, kNoTexture, 0xFFFFFFFFu)
+// IdPassPush.first_triangle of a draw from a part's simplified nodes (mesh_lod.hpp): its
+// triangles are not the mesh's, so it writes no primitive id (nor a per-triangle texel id).
+A4D_CONST(uint, kSimplifiedTriangles, 0xFFFFFFFFu)
 // DrawData.flags
 A4D_CONST(uint, kDrawPerTriangleTexels, 1u)  // no UVs: texel id = page base + triangle index in the part
 A4D_CONST(uint, kDrawHasUv, 2u)

@@ -13,6 +13,7 @@
 #include "attention4d/engine/buffer.hpp"
 #include "attention4d/engine/descriptors.hpp"
 #include "attention4d/engine/image.hpp"
+#include "attention4d/engine/mesh_lod.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
 namespace a4d {
@@ -29,6 +30,10 @@ struct GpuModel {
     Buffer vertices;
     Buffer indices;
     Buffer vertex_skins;  // VertexSkin per vertex, when the model has skinned parts
+    // Simplified nodes of the large rigid parts (mesh_lod.hpp) and their index buffer (empty
+    // when no part has any), for views that allow a pixel error.
+    PartLods lods;
+    Buffer lod_indices;
     std::shared_ptr<const SkinPose> rest_pose;  // drawn for instances that carry no pose
     std::uint32_t first_texture = 0;  // scene-wide index of the model's texture 0
 };

@@ -37,6 +37,12 @@ struct RenderView {
     // way to ask for colour; ID-only passes (gaze lookups, overlays) leave it off.
     bool colour = false;
     bool cull = true;    // CPU frustum culling of parts
+    // How far, in pixels of this view, a surface may be drawn from where the full mesh has it:
+    // above 0, large parts are drawn from their simplified nodes (mesh_lod.hpp) wherever a
+    // node's error is below this at its distance. For images (colour, depth, object, category)
+    // only: where a simplified node is drawn the primitive id is kNoId (and so is the texel id of
+    // parts without UVs). 0: the mesh as given, what gaze lookups need.
+    double max_pixel_error = 0;
 };
 
 // A view rendered into a window of the targets whose top-left pixel is (x, y) (batches of small
@@ -56,6 +62,7 @@ struct RenderStats {
     std::uint32_t clusters_culled = 0;  // clusters of drawn parts outside the view
     std::uint32_t cluster_tests = 0;    // bounding boxes tested while culling clusters
     std::uint64_t triangles_drawn = 0;
+    std::uint32_t lod_nodes_drawn = 0;  // simplified nodes drawn in place of their clusters
 };
 
 class IdRenderer {

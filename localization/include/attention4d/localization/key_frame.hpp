@@ -29,6 +29,10 @@ struct KeyFrameOptions {
     std::uint32_t border = 0;  // pixels this close to the image border are left out
     double blur_sigma = 0.0;   // Gaussian blur of the intensities before they are sampled (pixels)
     double illumination_sigma = 0.0;  // normalize_illumination() before sampling (pixels; 0: off)
+    // Large maps are drawn from their simplified nodes where these are within this many pixels
+    // of the full mesh (RenderView::max_pixel_error): a key frame needs the image, not the
+    // triangles, and half a pixel is below what the key frame's blur already smooths.
+    double max_pixel_error = 0.5;
 };
 
 // Rec. 601 luma of an RGBA8 pixel (R in the low byte), in [0, 1].

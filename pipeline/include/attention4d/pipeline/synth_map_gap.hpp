@@ -21,6 +21,9 @@ struct SynthMapGap {
     Eigen::Vector3d white_balance{1.08, 1.0, 0.9};     // its white balance: R, G, B gains in linear light
     double texture_blur_texels = 2.0;                  // σ of the textures' Gaussian blur (in linear light)
     double geometry_noise_m = 0.002;                   // σ of each vertex's displacement, per axis
+    // A scanner's mesh is dense: every part cut into at least this many triangles in all (0: as
+    // modelled); see densified().
+    std::uint64_t triangles = 0;
     std::uint32_t seed = 1;
     // What the scan lacks: every triangle lying wholly in one of these boxes (model coordinates)
     // — the demo room's two cups on the table and the small box stacked on the boxes.
@@ -38,6 +41,12 @@ struct SynthMapGap {
 // The world as the scan has it. Vertices at the same place move together (the displacement is a
 // function of the position and the seed), so that boxes stay closed.
 SceneData scanned_map(const SceneData& world, const SynthMapGap& gap);
+
+// The model with each part's triangles cut into n² (every edge into n pieces, n from the
+// part's longest edge and one edge length for the whole model, chosen so that the model has at
+// least `triangles`): as dense as a scan, watertight where the model was (the points of an
+// edge are one vertex for both its triangles), UVs and colours interpolated, skinned parts kept.
+SceneData densified(const SceneData& model, std::uint64_t triangles);
 
 // The gap's parameters for truth/synth.json.
 nlohmann::json describe(const SynthMapGap& gap);

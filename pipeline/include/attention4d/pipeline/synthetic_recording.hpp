@@ -49,6 +49,7 @@ struct SynthOptions {
     SynthCodec codec = SynthCodec::h264;  // the scene video's: H.264 as users' videos are, or MPEG-4 Part 2
     int b_frames = -1;                    // H.264's B-frames between references (-1: 3 for h264, 0 for mpeg4)
     bool map_gap = false;                 // map.glb as a scan of truth/world.glb (synth_map_gap.hpp), not the world itself
+    std::uint64_t scan_triangles = 0;     // with map_gap: the scan as dense as a scanner's mesh, this many triangles at least
     std::string photos;                   // a folder of photographs for walls, floor and poster (synth_photographs.hpp); empty: patterns
     std::string person_model;     // glTF of a skinned person walking about, or kBuiltInFigure (empty: none)
     bool quiet = false;

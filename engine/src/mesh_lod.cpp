@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include <meshoptimizer.h>
+
+#include "attention4d/core/parallel_for.hpp"
 
 namespace a4d {
 
@@ -18,10 +21,10 @@ constexpr double kVisibleColourError = 2.0;
 // Simplifies one node's triangles (part-local indices) with their border locked.
 class NodeSimplifier {
 public:
-    NodeSimplifier(const SceneData& scene, const Part& part, float reduction)
-        : scene_(scene), part_(part), reduction_(reduction), local_of_(part.vertex_count, kUnused) {}
+    NodeSimplifier(const SceneData& scene, const Part& part) : scene_(scene), part_(part), local_of_(part.vertex_count, kUnused) {}
 
-    std::vector<std::uint32_t> simplify(const std::vector<std::uint32_t>& source) {
+    // About `reduction` of the source's triangles.
+    std::vector<std::uint32_t> simplify(const std::vector<std::uint32_t>& source, float reduction) {
         // A compact vertex array of the vertices the node uses: the simplifier's work is then
         // per node, not per vertex of the whole part. Copies of a vertex at one place (UV seams)
         // stay apart, so the simplifier sees the seams and keeps them.
@@ -38,7 +41,7 @@ public:
             }
             local_indices_[i] = local_of_[vertex];
         }
-        const std::size_t target = std::max<std::size_t>(3, static_cast<std::size_t>(source.size() / 3 * reduction_) * 3);
+        const std::size_t target = std::max<std::size_t>(3, static_cast<std::size_t>(source.size() / 3 * reduction) * 3);
         std::vector<unsigned int> simplified(source.size());
         // No error bound: the node's error is measured afterwards (SurfaceDeviation), and a
         // render uses a node only where that error is small enough.
@@ -77,7 +80,6 @@ private:
 
     const SceneData& scene_;
     const Part& part_;
-    float reduction_;
     std::vector<std::uint32_t> local_of_;  // part-local vertex → index in used_, or kUnused
     std::vector<std::uint32_t> used_;
     std::vector<float> positions_;
@@ -227,45 +229,58 @@ PartLod build_part_lod(const SceneData& scene, const Part& part, float reduction
     if (part.cluster_levels.size() <= first_level) return lod;
     lod.first_level = first_level;
 
-    NodeSimplifier simplifier(scene, part, reduction);
-    SurfaceDeviation deviation(scene, part);
     std::vector<std::vector<std::uint32_t>> below, current;  // the previous level's nodes' triangles, this level's
     std::vector<float> below_error, below_colour;
     std::size_t span = kClusterFanout;  // clusters a node of level `level` covers
     for (std::uint32_t l = 0; l < first_level; ++l) span *= kClusterFanout;
+    const std::size_t workers = std::max(1u, std::thread::hardware_concurrency());
     for (std::size_t level = first_level; level < part.cluster_levels.size(); ++level, span *= kClusterFanout) {
         const std::size_t nodes = part.cluster_levels[level].size();
         current.assign(nodes, {});
         std::vector<LodNode> out(nodes);
         std::vector<float> errors(nodes, 0.0f), colour_errors(nodes, 0.0f);
-        for (std::size_t n = 0; n < nodes; ++n) {
-            std::vector<std::uint32_t> source;
-            float child_error = 0, child_colour = 0;
-            if (level == first_level) {
-                // The full mesh's triangles under the node.
-                const std::size_t first_cluster = n * span, end_cluster = std::min(part.clusters.size(), (n + 1) * span);
-                const std::uint32_t first = part.clusters[first_cluster].first_triangle;
-                const Cluster& last = part.clusters[end_cluster - 1];
-                const std::uint32_t end = last.first_triangle + last.triangle_count;
-                source.assign(scene.indices.begin() + part.first_index + first * 3, scene.indices.begin() + part.first_index + end * 3);
-            } else {
-                for (std::size_t child = n * kClusterFanout; child < std::min(below.size(), (n + 1) * kClusterFanout); ++child) {
-                    source.insert(source.end(), below[child].begin(), below[child].end());
-                    child_error = std::max(child_error, below_error[child]);
-                    child_colour = std::max(child_colour, below_colour[child]);
+        // The nodes of a level are independent: a share of them to each core, each with its own
+        // scratch space.
+        parallel_for(std::min(workers, nodes), [&](std::size_t worker) {
+            NodeSimplifier simplifier(scene, part);
+            SurfaceDeviation deviation(scene, part);
+            for (std::size_t n = worker; n < nodes; n += workers) {
+                std::vector<std::uint32_t> source;
+                float child_error = 0, child_colour = 0;
+                if (level == first_level) {
+                    // The full mesh's triangles under the node.
+                    const std::size_t first_cluster = n * span, end_cluster = std::min(part.clusters.size(), (n + 1) * span);
+                    const std::uint32_t first = part.clusters[first_cluster].first_triangle;
+                    const Cluster& last = part.clusters[end_cluster - 1];
+                    const std::uint32_t end = last.first_triangle + last.triangle_count;
+                    source.assign(scene.indices.begin() + part.first_index + first * 3, scene.indices.begin() + part.first_index + end * 3);
+                } else {
+                    for (std::size_t child = n * kClusterFanout; child < std::min(below.size(), (n + 1) * kClusterFanout); ++child) {
+                        source.insert(source.end(), below[child].begin(), below[child].end());
+                        child_error = std::max(child_error, below_error[child]);
+                        child_colour = std::max(child_colour, below_colour[child]);
+                    }
                 }
+                current[n] = simplifier.simplify(source, reduction);
+                // Measured on the vertices it was simplified from (the full mesh's at the first
+                // level, the children's after), the children's error added as independent errors
+                // add; never below a child's, so a coarser node is never chosen where a finer one is not.
+                SurfaceDeviation::Deviation own = deviation.measure(simplifier.source_vertices(), current[n]);
+                if (level > first_level && own.distance > 2.0 * child_error) {
+                    // Forced to the target, the simplifier sometimes folds a node whose locked
+                    // border leaves it little room (a sphere's poles: 10 mm where its neighbours
+                    // were 0.3 mm); half as much reduction there.
+                    std::vector<std::uint32_t> gentler = simplifier.simplify(source, std::sqrt(reduction));
+                    const SurfaceDeviation::Deviation retried = deviation.measure(simplifier.source_vertices(), gentler);
+                    if (retried.distance < own.distance) current[n] = std::move(gentler), own = retried;
+                }
+                errors[n] = static_cast<float>(std::sqrt(double(child_error) * child_error + own.distance * own.distance));
+                colour_errors[n] = static_cast<float>(std::sqrt(double(child_colour) * child_colour + own.colour * own.colour));
+                // Vertex colours whose detail the node loses: it is drawn only where its triangles
+                // are a few pixels across, as the colours' own resolution is the vertices'.
+                if (colour_errors[n] > kVisibleColourError) errors[n] = std::max(errors[n], simplifier.colour_detail(current[n]));
             }
-            current[n] = simplifier.simplify(source);
-            // Measured on the vertices it was simplified from (the full mesh's at the first
-            // level, the children's after), the children's error added as independent errors
-            // add; never below a child's, so a coarser node is never chosen where a finer one is not.
-            const SurfaceDeviation::Deviation own = deviation.measure(simplifier.source_vertices(), current[n]);
-            errors[n] = static_cast<float>(std::sqrt(double(child_error) * child_error + own.distance * own.distance));
-            colour_errors[n] = static_cast<float>(std::sqrt(double(child_colour) * child_colour + own.colour * own.colour));
-            // Vertex colours whose detail the node loses: it is drawn only where its triangles
-            // are a few pixels across, as the colours' own resolution is the vertices'.
-            if (colour_errors[n] > kVisibleColourError) errors[n] = std::max(errors[n], simplifier.colour_detail(current[n]));
-        }
+        });
         // Stored level by level in node order: touching nodes of a level are one draw.
         for (std::size_t n = 0; n < nodes; ++n) {
             out[n].first_index = static_cast<std::uint32_t>(all_indices.size());

@@ -26,6 +26,6 @@ void main() {
     }
     gl_Position = pc.clip_from_world * (d.world_from_model * (skin * vec4(in_position, 1.0)));
     out_uv = in_uv;
-    out_color = in_color;
+    out_color = vec4(vertex_colour_in_light(in_color.rgb), in_color.a);
     out_draw = gl_InstanceIndex;
 }

@@ -9,6 +9,7 @@
 #include <tiny_gltf.h>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/srgb.hpp"
 
 namespace a4d {
 
@@ -119,9 +120,10 @@ Eigen::Matrix4d node_local_matrix(const tinygltf::Node& node) {
     return t.matrix();
 }
 
-std::uint32_t pack_rgba(float r, float g, float b, float a) {
-    auto byte = [](float v) { return static_cast<std::uint32_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-    return byte(r) | (byte(g) << 8) | (byte(b) << 16) | (byte(a) << 24);
+// A glTF COLOR_0 (linear light) as Vertex::color holds it: RGB sRGB-encoded, alpha linear.
+std::uint32_t pack_vertex_colour(float r, float g, float b, float a) {
+    auto byte = [](double v) { return static_cast<std::uint32_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5); };
+    return byte(linear_to_srgb(r)) | (byte(linear_to_srgb(g)) << 8) | (byte(linear_to_srgb(b)) << 16) | (byte(a) << 24);
 }
 
 // glTF images decoded by tinygltf (stb) → RGBA8.
@@ -459,7 +461,7 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
                         for (std::size_t v = 0; v < vertex_count; ++v) {
                             const float a = colors.components() == 4 ? colors.component(v, 3) : 1.0f;
                             scene.vertices[vertex_offset + v].color =
-                                pack_rgba(colors.component(v, 0), colors.component(v, 1), colors.component(v, 2), a);
+                                pack_vertex_colour(colors.component(v, 0), colors.component(v, 1), colors.component(v, 2), a);
                         }
                     }
                     if (node.skin >= 0 && primitive.attributes.count("JOINTS_0") && primitive.attributes.count("WEIGHTS_0")) {

@@ -7,6 +7,8 @@
 
 #include <tiny_gltf.h>
 
+#include "attention4d/core/srgb.hpp"
+
 #include "attention4d/core/error.hpp"
 #include "attention4d/core/parallel_for.hpp"
 #include "attention4d/engine/png_encoder.hpp"
@@ -208,7 +210,7 @@ void write_glb(const SceneData& scene, const std::string& path, const std::vecto
     // One glTF mesh and node per part: the part's node name carries over (it is an AOI label).
     for (const Part& part : scene.parts) {
         std::vector<float> positions, uvs;
-        std::vector<std::uint8_t> colors;
+        std::vector<std::uint16_t> colors;  // COLOR_0 in light, 16 bits (8 would band the shadows)
         positions.reserve(part.vertex_count * 3);
         std::vector<double> lo(3, 1e300), hi(3, -1e300);
         bool has_color = false;
@@ -221,7 +223,10 @@ void write_glb(const SceneData& scene, const std::string& path, const std::vecto
             }
             uvs.push_back(vertex.uv[0]);
             uvs.push_back(vertex.uv[1]);
-            for (int c = 0; c < 4; ++c) colors.push_back(static_cast<std::uint8_t>(vertex.color >> (8 * c)));
+            for (int c = 0; c < 4; ++c) {
+                const double code = ((vertex.color >> (8 * c)) & 0xFF) / 255.0;
+                colors.push_back(static_cast<std::uint16_t>(std::lround(65535.0 * (c < 3 ? srgb_to_linear(code) : code))));
+            }
             has_color |= vertex.color != 0xFFFFFFFFu;
         }
         tinygltf::Primitive primitive;
@@ -237,8 +242,8 @@ void write_glb(const SceneData& scene, const std::string& path, const std::vecto
         }
         if (has_color) {
             primitive.attributes["COLOR_0"] =
-                add_accessor(model, add_view(model, colors.data(), colors.size(), TINYGLTF_TARGET_ARRAY_BUFFER),
-                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, part.vertex_count, {}, {}, true);
+                add_accessor(model, add_view(model, colors.data(), colors.size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER),
+                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, part.vertex_count, {}, {}, true);
         }
         if (part.skin >= 0) {
             // Joints as indices into the skin's list; an unused slot names joint 0, as the

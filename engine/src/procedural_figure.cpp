@@ -15,7 +15,7 @@ namespace a4d {
 namespace {
 
 using procedural::Builder;
-using procedural::vertex_colour;
+using procedural::rgba;
 using std::numbers::pi;
 
 constexpr double kDegree = pi / 180.0;
@@ -62,8 +62,8 @@ struct SegmentSpec {
 };
 
 std::vector<SegmentSpec> segments() {
-    const std::uint32_t shirt = vertex_colour(40, 110, 175), trousers = vertex_colour(55, 55, 70),
-                        skin = vertex_colour(225, 175, 130), shoes = vertex_colour(45, 30, 20);
+    const std::uint32_t shirt = rgba(40, 110, 175), trousers = rgba(55, 55, 70),
+                        skin = rgba(225, 175, 130), shoes = rgba(45, 30, 20);
     std::vector<SegmentSpec> s = {
         {"hips", {0, 0.86, 0}, {0, 1.05, 0}, {0.16, 0.10}, {0.155, 0.095}, trousers},
         {"spine", {0, 1.05, 0}, {0, 1.26, 0}, {0.15, 0.09}, {0.16, 0.10}, shirt},

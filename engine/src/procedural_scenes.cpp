@@ -15,7 +15,6 @@ namespace {
 
 using procedural::Builder;
 using procedural::rgba;
-using procedural::vertex_colour;
 using std::numbers::pi;
 
 // A grid of `cells` × `cells` squares, each colour a or b as `dark(column, row)` says.
@@ -142,7 +141,7 @@ SceneData make_sphere_mesh(std::uint32_t triangle_count, double radius) {
             v.position[2] = static_cast<float>(bump * std::sin(theta) * std::sin(phi));
             v.uv[0] = float(s) / segments;
             v.uv[1] = float(r) / rings;
-            v.color = vertex_colour(static_cast<std::uint8_t>(128 + 127 * std::sin(3 * phi)), static_cast<std::uint8_t>(255 * r / rings), 200);
+            v.color = rgba(static_cast<std::uint8_t>(128 + 127 * std::sin(3 * phi)), static_cast<std::uint8_t>(255 * r / rings), 200);
             vertices.push_back(v);
         }
     }
@@ -211,9 +210,9 @@ SceneData make_demo_room() {
               white);
     furniture("boxes", painted,
               {{{0.3, 0, 4.6}, {0.9, 0.5, 5.3}}, {{0.4, 0.5, 4.7}, {0.8, 0.8, 5.1}}, {{3.3, 0, 5.2}, {3.8, 0.9, 5.7}}},
-              vertex_colour(70, 130, 190));
+              rgba(70, 130, 190));
     furniture("cups", painted, {{{1.6, 0.76, 2.7}, {1.7, 0.88, 2.8}}, {{2.2, 0.76, 3.0}, {2.28, 0.86, 3.08}}},
-              vertex_colour(200, 60, 50));
+              rgba(200, 60, 50));
     return b.finish();
 }
 

@@ -9,7 +9,6 @@
 #include <utility>
 #include <vector>
 
-#include "attention4d/core/srgb.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
 namespace a4d::procedural {
@@ -17,13 +16,6 @@ namespace a4d::procedural {
 // Opaque RGBA8 as Vertex::color packs it (R in the low byte): code values, as a texture holds them.
 inline std::uint32_t rgba(std::uint8_t r, std::uint8_t g, std::uint8_t b) { return r | (g << 8) | (b << 16) | (0xFFu << 24); }
 
-// A vertex colour picked as sRGB code values (what an image shows), stored as glTF's COLOR_0 is:
-// linear in light. The render then shows the colour as picked, give or take the 8-bit linear
-// steps in the shadows.
-inline std::uint32_t vertex_colour(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    const auto linear = [](std::uint8_t code) { return static_cast<std::uint8_t>(std::lround(255 * srgb_to_linear(code / 255.0))); };
-    return rgba(linear(r), linear(g), linear(b));
-}
 
 struct Builder {
     SceneData scene;

@@ -337,9 +337,9 @@ SceneData bake_attention(const SceneData& model, const AttentionAccumulator& att
                 Vertex v = model.vertices[model.indices[part.first_index + t * 3 + k] + static_cast<std::uint32_t>(part.vertex_offset)];
                 std::uint32_t colour = 0;
                 for (int c = 0; c < 3; ++c) {
-                    const double base = ((v.color >> (8 * c)) & 0xFF) / 255.0 * factor[c];
+                    const double base = srgb_to_linear(((v.color >> (8 * c)) & 0xFF) / 255.0) * factor[c];
                     const double mixed = base * (1 - heat.alpha) + srgb_to_linear(heat.rgb[static_cast<std::size_t>(c)] / 255.0) * heat.alpha;
-                    colour |= std::uint32_t(to_byte(mixed)) << (8 * c);
+                    colour |= std::uint32_t(to_byte(linear_to_srgb(mixed))) << (8 * c);  // Vertex::color holds code values
                 }
                 colour |= std::uint32_t(to_byte(((v.color >> 24) & 0xFF) / 255.0 * factor[3])) << 24;
                 v.color = colour;

@@ -58,4 +58,11 @@ struct IdPassPush {
 
 A4D_GPU_NAMESPACE_END
 
+#ifndef __cplusplus
+// Vertex colours arrive as sRGB code values (Vertex::color); the pass shades in light.
+vec3 vertex_colour_in_light(vec3 code) {
+    return mix(code / 12.92, pow((code + 0.055) / 1.055, vec3(2.4)), greaterThan(code, vec3(0.04045)));
+}
+#endif
+
 #endif

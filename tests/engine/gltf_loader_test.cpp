@@ -1,5 +1,7 @@
 // glTF loading: the real sample models load and render, a written .glb round-trips, and damaged
 // or foreign files end in a SceneLoadError that names the file and the problem.
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 
 #include "attention4d/core/camera.hpp"
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/srgb.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
@@ -181,6 +184,129 @@ TEST(GltfLoader, WrittenGlbRoundTrips) {
     EXPECT_EQ(loaded.textures[0].rgba, room.textures[0].rgba);
     for (std::size_t i = 0; i < room.vertices.size(); ++i) {
         ASSERT_EQ(std::memcmp(loaded.vertices[i].position, room.vertices[i].position, 12), 0) << "vertex " << i;
+    }
+}
+
+// Vertex colours in every form glTF allows for COLOR_0 — float, normalized unsigned byte and
+// short; VEC3 and VEC4 — render as the colour the file holds, to within one sRGB code value,
+// shadows included (Blender writes normalized unsigned-short VEC4 in light; eight bits of light
+// would have drawn a dark scan as a patchwork).
+class VertexColourForms : public test::ValidatedTest {};
+
+TEST_F(VertexColourForms, EveryFormRendersTheColourItHolds) {
+    // One flat-coloured quad per colour (sRGB code values), side by side.
+    const std::uint8_t codes[8][3] = {{10, 20, 30}, {25, 18, 12}, {50, 60, 40}, {128, 64, 200},
+                                      {240, 250, 230}, {3, 5, 8}, {90, 90, 90}, {200, 30, 10}};
+    std::vector<float> positions;
+    std::vector<std::array<double, 4>> light;  // per vertex, linear
+    std::vector<std::uint32_t> indices;
+    for (int q = 0; q < 8; ++q) {
+        const float x0 = -2.0f + 0.5f * q, x1 = x0 + 0.45f;
+        const auto base = static_cast<std::uint32_t>(positions.size() / 3);
+        for (const auto& [x, y] : {std::pair{x0, -0.3f}, {x1, -0.3f}, {x1, 0.3f}, {x0, 0.3f}}) {
+            positions.insert(positions.end(), {x, y, 0.0f});
+            light.push_back({srgb_to_linear(codes[q][0] / 255.0), srgb_to_linear(codes[q][1] / 255.0), srgb_to_linear(codes[q][2] / 255.0), 1.0});
+        }
+        indices.insert(indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+    const std::string folder = test::temporary_folder("vertex_colour_forms");
+    struct Form {
+        const char* name;
+        int component_type;
+        int components;
+    };
+    const Form forms[] = {{"float_vec3", 5126, 3}, {"float_vec4", 5126, 4}, {"ubyte_vec3", 5121, 3},
+                          {"ubyte_vec4", 5121, 4}, {"ushort_vec3", 5123, 3}, {"ushort_vec4", 5123, 4}};
+    const PinholeIntrinsics k{200, 200, 159.5, 59.5, 0, 320, 120};
+    const Pose camera = look_at({0, 0, -4.5}, {0, 0, 0}, {0, -1, 0});
+    std::vector<std::vector<std::uint32_t>> images;
+    for (const Form& form : forms) {
+        // COLOR_0 as the form stores it, each element padded to 4 bytes as glTF requires; what the
+        // file then holds (quantized) is what must come out.
+        const int component_size = form.component_type == 5126 ? 4 : form.component_type == 5123 ? 2 : 1;
+        const int element = component_size * form.components, stride = (element + 3) / 4 * 4;
+        std::string colours(std::size_t(stride) * light.size(), '\0');
+        std::vector<std::array<double, 3>> held;
+        for (std::size_t v = 0; v < light.size(); ++v) {
+            std::array<double, 3> h{};
+            for (int c = 0; c < form.components; ++c) {
+                char* at = colours.data() + v * stride + c * component_size;
+                const double value = light[v][static_cast<std::size_t>(c)];
+                if (form.component_type == 5126) {
+                    const float f = static_cast<float>(value);
+                    std::memcpy(at, &f, 4);
+                    if (c < 3) h[static_cast<std::size_t>(c)] = f;
+                } else if (form.component_type == 5123) {
+                    const auto u = static_cast<std::uint16_t>(std::lround(value * 65535));
+                    std::memcpy(at, &u, 2);
+                    if (c < 3) h[static_cast<std::size_t>(c)] = u / 65535.0;
+                } else {
+                    const auto u = static_cast<std::uint8_t>(std::lround(value * 255));
+                    std::memcpy(at, &u, 1);
+                    if (c < 3) h[static_cast<std::size_t>(c)] = u / 255.0;
+                }
+            }
+            held.push_back(h);
+        }
+        std::string bin(reinterpret_cast<const char*>(positions.data()), positions.size() * 4);
+        const std::size_t colour_offset = bin.size();
+        bin += colours;
+        const std::size_t index_offset = bin.size();
+        bin.append(reinterpret_cast<const char*>(indices.data()), indices.size() * 4);
+        write_file(folder + "/" + form.name + ".bin", bin);
+        nlohmann::json colour_view = {{"buffer", 0}, {"byteOffset", colour_offset}, {"byteLength", colours.size()}, {"target", 34962}};
+        if (stride != element) colour_view["byteStride"] = stride;
+        nlohmann::json colour_accessor = {{"bufferView", 1}, {"componentType", form.component_type}, {"count", light.size()},
+                                          {"type", form.components == 3 ? "VEC3" : "VEC4"}};
+        if (form.component_type != 5126) colour_accessor["normalized"] = true;
+        const nlohmann::json gltf = {
+            {"asset", {{"version", "2.0"}}},
+            {"buffers", {{{"uri", std::string(form.name) + ".bin"}, {"byteLength", bin.size()}}}},
+            {"bufferViews",
+             {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", colour_offset}, {"target", 34962}},
+              colour_view,
+              {{"buffer", 0}, {"byteOffset", index_offset}, {"byteLength", indices.size() * 4}, {"target", 34963}}}},
+            {"accessors",
+             {{{"bufferView", 0}, {"componentType", 5126}, {"count", positions.size() / 3}, {"type", "VEC3"},
+               {"min", {-2.0, -0.3, 0.0}}, {"max", {1.95, 0.3, 0.0}}},
+              colour_accessor,
+              {{"bufferView", 2}, {"componentType", 5125}, {"count", indices.size()}, {"type", "SCALAR"}}}},
+            {"meshes", {{{"name", "swatches"}, {"primitives", {{{"attributes", {{"POSITION", 0}, {"COLOR_0", 1}}}, {"indices", 2}}}}}}},
+            {"nodes", {{{"name", "swatches"}, {"mesh", 0}}}},
+            {"scenes", {{{"nodes", {0}}}}},
+            {"scene", 0}};
+        const std::string path = folder + "/" + form.name + ".gltf";
+        write_file(path, gltf.dump());
+        ASSERT_EQ(test::validate_gltf({path}), 0) << path;
+
+        OffscreenRenderer renderer(context());
+        DrawInstance instance;
+        instance.model = renderer.add_model(std::make_shared<SceneData>(load_gltf(path)));
+        RenderView view;
+        view.intrinsics = k;
+        view.world_from_camera = camera;
+        view.colour = true;
+        const IdPatch image = renderer.render_full(view, {instance});
+        for (int q = 0; q < 8; ++q) {
+            // The swatch's centre pixel.
+            const Eigen::Vector3d centre(-2.0 + 0.5 * q + 0.225, 0, 0);
+            const Eigen::Vector2d pixel = project(k, camera.inverse() * centre);
+            const std::uint32_t rgba = image.colour[image.index(std::uint32_t(std::lround(pixel.x())), std::uint32_t(std::lround(pixel.y())))];
+            for (int c = 0; c < 3; ++c) {
+                const double expected = 255.0 * linear_to_srgb(held[std::size_t(q) * 4][static_cast<std::size_t>(c)]);
+                EXPECT_NEAR(double((rgba >> (8 * c)) & 0xFF), expected, 1.0)
+                    << form.name << ": swatch " << q << " channel " << c << " (sRGB code " << int(codes[q][c]) << ")";
+            }
+        }
+        images.push_back(image.colour);
+    }
+    // The forms that hold the colours to better than eight bits of light give one image.
+    for (std::size_t f : {1u, 4u, 5u}) {
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < images[0].size(); ++i) {
+            for (int c = 0; c < 3; ++c) differing += std::abs(int((images[0][i] >> (8 * c)) & 0xFF) - int((images[f][i] >> (8 * c)) & 0xFF)) > 1;
+        }
+        EXPECT_EQ(differing, 0u) << forms[f].name << " against " << forms[0].name;
     }
 }
 

@@ -106,9 +106,9 @@ TEST(AttentionExport, PartsWithoutUvsAreColouredPerTriangle) {
     const Part& part = baked.parts.at(0);
     EXPECT_EQ(part.vertex_count, 36u);
     EXPECT_EQ(part.index_count, 36u);
-    // White vertices × the material's factor (0.8, 0.5, 0.2) where nobody looked; COLOR_0
-    // carries it now, under a plain material.
-    const std::uint32_t base = 0xFF000000u | (51u << 16) | (128u << 8) | 204u;
+    // White vertices × the material's factor (0.8, 0.5, 0.2) in light where nobody looked, as
+    // Vertex::color holds it (sRGB codes 231, 188, 124); COLOR_0 carries it now, under a plain material.
+    const std::uint32_t base = 0xFF000000u | (124u << 16) | (188u << 8) | 231u;
     EXPECT_EQ(baked.materials.at(static_cast<std::size_t>(part.material)).base_color_factor, Eigen::Vector4f::Ones());
     for (std::uint32_t t = 0; t < 12; ++t) {
         const std::uint32_t colour = baked.vertices[static_cast<std::size_t>(part.vertex_offset) + t * 3].color;

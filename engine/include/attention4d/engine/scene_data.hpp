@@ -16,7 +16,11 @@ namespace a4d {
 struct Vertex {
     float position[3];
     float uv[2];
-    std::uint32_t color;  // RGBA8, R in the low byte; white when the model has no vertex colours
+    // RGBA8, R in the low byte; white when the model has no vertex colours. RGB are sRGB code
+    // values, as a texture holds them (the shader turns them into light), not glTF's linear
+    // COLOR_0: eight bits of light leave shadows a few steps (an sRGB 20 is linear 1.8/255),
+    // which drew a scan's dark vertex colours as a patchwork. Alpha is linear.
+    std::uint32_t color;
 };
 static_assert(sizeof(Vertex) == 24);
 

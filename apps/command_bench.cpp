@@ -65,6 +65,9 @@ void add_bench_command(CLI::App& app) {
             records.insert(records.end(), r.begin(), r.end());
         }
         std::printf("%s\n", (o->json ? bench::to_json(records) : bench::to_table(records)).c_str());
+        // Out before the device goes (its validation count goes to stderr then): into a pipe, a
+        // report longer than stdout's buffer was cut by that line.
+        std::fflush(stdout);
     });
 }
 

@@ -75,6 +75,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
     struct KeyFrameCost {
         double exact_ms, bounded_ms;
         std::uint64_t exact_triangles, bounded_triangles;
+        std::uint32_t bounded_draws;
     };
     const auto key_frame_cost = [&](std::uint32_t width, std::uint32_t height) {
         RenderView key;
@@ -94,6 +95,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
             bounded_ms.push_back(b.wall_ms);
             cost.exact_triangles = e.stats.triangles_drawn;
             cost.bounded_triangles = b.stats.triangles_drawn;
+            cost.bounded_draws = b.stats.draw_calls;
         }
         cost.exact_ms = median(exact_ms);
         cost.bounded_ms = median(bounded_ms);
@@ -111,6 +113,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
     add("keyframe_320x240_exact_triangles", double(small.exact_triangles), "triangles");
     add("keyframe_320x240_triangles", double(small.bounded_triangles), "triangles");
     add("keyframe_640x480_triangles", double(large.bounded_triangles), "triangles");
+    add("keyframe_320x240_draw_calls", double(small.bounded_draws), "draws");
     if (!gpu.empty()) add("gpu_ms", median(gpu), "ms");
     add("wall_ms", median(wall), "ms");
     add("wall_full_readback_ms", median(wall_full), "ms");

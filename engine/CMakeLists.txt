@@ -18,6 +18,7 @@ a4d_module(engine
     src/id_targets.cpp
     src/image.cpp
     src/image_export.cpp
+    src/lod_cache.cpp
     src/memory_allocator.cpp
     src/mesh_lod.cpp
     src/offscreen_renderer.cpp

@@ -62,6 +62,13 @@ VkDescriptorSet GpuScene::texture_set(std::uint32_t texture_index) const {
 
 ModelHandle GpuScene::add_model(std::shared_ptr<const SceneData> data) {
     if (!data || data->parts.empty()) throw Error("GpuScene::add_model: the model has no parts");
+    PartLods lods = build_part_lods(*data);
+    return add_model(std::move(data), std::move(lods));
+}
+
+ModelHandle GpuScene::add_model(std::shared_ptr<const SceneData> data, PartLods lods) {
+    if (!data || data->parts.empty()) throw Error("GpuScene::add_model: the model has no parts");
+    if (lods.parts.size() != data->parts.size()) throw Error(data->source + ": its simplified nodes are of another model");
     if (textures_.size() + data->textures.size() > max_textures_) {
         throw Error(data->source + ": the scene would hold " + std::to_string(textures_.size() + data->textures.size()) +
                     " textures; this GpuScene was made for " + std::to_string(max_textures_));
@@ -71,7 +78,7 @@ ModelHandle GpuScene::add_model(std::shared_ptr<const SceneData> data) {
                                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     model->indices = create_device_buffer(runner_, data->indices.data(), data->indices.size() * sizeof(std::uint32_t),
                                           VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    model->lods = build_part_lods(*data);
+    model->lods = std::move(lods);
     if (!model->lods.indices.empty()) {
         model->lod_indices = create_device_buffer(runner_, model->lods.indices.data(), model->lods.indices.size() * sizeof(std::uint32_t),
                                                   VK_BUFFER_USAGE_INDEX_BUFFER_BIT);

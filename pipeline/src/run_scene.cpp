@@ -2,22 +2,31 @@
 
 #include <future>
 
+#include "attention4d/engine/lod_cache.hpp"
 #include "attention4d/pipeline/scene_loading.hpp"
 
 namespace a4d {
 
 RunScene::RunScene(const std::string& map, const std::string& objects, ChromeTrace* trace) {
-    // The map is read and its images decoded while the device starts and its pipelines compile.
-    std::future<std::shared_ptr<const SceneData>> loading = std::async(std::launch::async, [&] {
-        TraceScope span(trace, "load map", "load");
-        return load_map(map);
+    // The map is read, its images decoded and its large parts simplified (or their simplified
+    // nodes read from the cache) while the device starts and its pipelines compile.
+    std::future<std::pair<std::shared_ptr<const SceneData>, CachedLods>> loading = std::async(std::launch::async, [&] {
+        std::shared_ptr<const SceneData> scene;
+        {
+            TraceScope span(trace, "load map", "load");
+            scene = load_map(map);
+        }
+        TraceScope span(trace, "simplified map", "load");
+        return std::pair{scene, cached_part_lods(*scene, default_cache_folder())};
     });
     TraceScope span(trace, "device and pipelines");
     context_ = Context::create();
     renderer_ = std::make_unique<OffscreenRenderer>(*context_);
     renderer_->set_trace(trace);
-    map_ = loading.get();
-    map_model_ = renderer_->add_model(map_);
+    auto [scene, lods] = loading.get();
+    map_ = std::move(scene);
+    map_lods_from_cache_ = lods.from_cache;
+    map_model_ = renderer_->add_model(map_, std::move(lods.lods));
     objects_ = std::make_unique<ObjectScene>(*renderer_, map_model_);
     if (!objects.empty()) {
         for (const ObjectSpec& spec : read_objects_file(objects)) names_[objects_->add(spec)] = spec.name;

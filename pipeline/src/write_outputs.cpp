@@ -165,6 +165,8 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["localizer"] = o.localizer;
     out["tracking_width"] = frames.tracking.width;
     if (!frames.nid_kernel.empty()) out["nid_kernel"] = frames.nid_kernel;
+    out["map_triangles"] = scene.map().triangle_count;
+    out["map_simplified_from_cache"] = scene.map_lods_from_cache();
     out["frames"] = summary.frames;
     out["tracked_frames"] = summary.tracked_frames;
     out["blank_frames"] = summary.blank_frames;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 
@@ -44,11 +45,18 @@ void expect_validation_clean(const CliRun& r) {
 }
 
 // The JSON part of an output: from the first line that opens a JSON value to the last that closes it.
+// The JSON document in a command's output: from a line that starts with `open` to the last
+// `close` that makes it whole. The validation layer's "[validation] …" line may come before or
+// after it (stderr and a piped stdout reach the pipe in either order).
 nlohmann::json json_of(const std::string& output, char open, char close) {
-    const auto begin = output.find(std::string("\n") + open) == std::string::npos ? output.find(open)
-                                                                                 : output.find(std::string("\n") + open) + 1;
-    const auto end = output.rfind(close);
-    return nlohmann::json::parse(output.substr(begin, end - begin + 1));
+    for (std::size_t begin = output.find(open); begin != std::string::npos; begin = output.find(open, begin + 1)) {
+        if (begin > 0 && output[begin - 1] != '\n') continue;
+        for (std::size_t end = output.rfind(close); end != std::string::npos && end > begin; end = output.rfind(close, end - 1)) {
+            const std::string candidate = output.substr(begin, end - begin + 1);
+            if (nlohmann::json::accept(candidate)) return nlohmann::json::parse(candidate);
+        }
+    }
+    throw std::runtime_error("no JSON document in the output:\n" + output);
 }
 
 TEST(Cli, InfoJsonNamesTheDevice) {

@@ -1,15 +1,19 @@
 // Level of detail (mesh_lod.hpp): a view that allows a pixel error draws far fewer triangles of a
 // dense, noisy scan-like surface and gives the same image as the full mesh (coverage, depth,
 // colour, object ids) without cracks; gaze views (no pixel error) are untouched and simplified
-// nodes never write a primitive id.
+// nodes never write a primitive id. The cache gives back what was built, and rebuilds a changed
+// model's or a damaged file's.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "attention4d/core/camera.hpp"
+#include "attention4d/engine/lod_cache.hpp"
 #include "attention4d/engine/mesh_lod.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
@@ -173,6 +177,63 @@ TEST_F(MeshLod, AFarViewDrawsTheCoarsestNodesAndANearOneTheFullMesh) {
     // 2 mm of noise is 1.5 px at 0.3 m: the full triangles there.
     EXPECT_EQ(near.lod_nodes_drawn, 0u);
     EXPECT_GT(near.triangles_drawn, 0u);
+}
+
+
+bool same_lods(const PartLods& a, const PartLods& b) {
+    if (a.indices != b.indices || a.parts.size() != b.parts.size() || a.source_triangles != b.source_triangles) return false;
+    for (std::size_t p = 0; p < a.parts.size(); ++p) {
+        if (a.parts[p].first_level != b.parts[p].first_level || a.parts[p].levels.size() != b.parts[p].levels.size()) return false;
+        for (std::size_t l = 0; l < a.parts[p].levels.size(); ++l) {
+            for (std::size_t n = 0; n < a.parts[p].levels[l].size(); ++n) {
+                const LodNode &x = a.parts[p].levels[l][n], &y = b.parts[p].levels[l][n];
+                if (x.first_index != y.first_index || x.index_count != y.index_count || x.error != y.error) return false;
+            }
+        }
+    }
+    return true;
+}
+
+TEST(LodCache, ASecondRunReadsWhatTheFirstBuiltAndAChangedOrDamagedFileIsRebuilt) {
+    const std::filesystem::path folder = test::temporary_folder("lod_cache");
+    const SceneData wall = scanned_wall(120, 0.002);  // 28,800 triangles
+    const CachedLods first = cached_part_lods(wall, folder);
+    EXPECT_FALSE(first.from_cache);
+    ASSERT_FALSE(first.lods.indices.empty());
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(folder / "lod")) files.push_back(entry.path());
+    ASSERT_EQ(files.size(), 1u) << "one file, no partial ones left";
+
+    const CachedLods second = cached_part_lods(wall, folder);
+    EXPECT_TRUE(second.from_cache);
+    EXPECT_TRUE(same_lods(first.lods, second.lods));
+
+    // Another map (one vertex moved): built anew, under its own name.
+    SceneData moved = wall;
+    moved.vertices[100].position[2] += 0.01f;
+    const CachedLods other = cached_part_lods(moved, folder);
+    EXPECT_FALSE(other.from_cache);
+    EXPECT_TRUE(same_lods(other.lods, build_part_lods(moved)));
+
+    // A file cut short, or with an index past the part's vertices, is rebuilt, never trusted.
+    std::filesystem::resize_file(files[0], std::filesystem::file_size(files[0]) / 2);
+    const CachedLods after_cut = cached_part_lods(wall, folder);
+    EXPECT_FALSE(after_cut.from_cache);
+    EXPECT_TRUE(same_lods(after_cut.lods, first.lods));
+    {
+        std::fstream file(files[0], std::ios::in | std::ios::out | std::ios::binary);
+        file.seekp(-4, std::ios::end);
+        const std::uint32_t past = wall.parts[0].vertex_count + 5;
+        file.write(reinterpret_cast<const char*>(&past), 4);
+    }
+    EXPECT_FALSE(cached_part_lods(wall, folder).from_cache);
+    EXPECT_TRUE(cached_part_lods(wall, folder).from_cache);
+
+    // No folder: built, nothing written; a folder that cannot be written: built all the same.
+    EXPECT_FALSE(cached_part_lods(wall, "").from_cache);
+    const CachedLods unwritable = cached_part_lods(wall, "/proc/attention4d_cannot_write_here");
+    EXPECT_FALSE(unwritable.from_cache);
+    EXPECT_TRUE(same_lods(unwritable.lods, first.lods));
 }
 
 }  // namespace

@@ -45,8 +45,10 @@ public:
     GpuScene(const GpuScene&) = delete;
     GpuScene& operator=(const GpuScene&) = delete;
 
-    // Uploads a model (buffers, textures with mipmaps).
+    // Uploads a model (buffers, textures with mipmaps) with its simplified nodes, built here
+    // (build_part_lods) or given (made beforehand, e.g. on another thread or from lod_cache.hpp).
     ModelHandle add_model(std::shared_ptr<const SceneData> model);
+    ModelHandle add_model(std::shared_ptr<const SceneData> model, PartLods lods);
     const GpuModel& model(ModelHandle handle) const { return *models_.at(handle); }
     std::size_t model_count() const { return models_.size(); }
 

@@ -30,6 +30,9 @@ public:
     explicit OffscreenRenderer(Context& context);
 
     ModelHandle add_model(std::shared_ptr<const SceneData> model) { return scene_.add_model(std::move(model)); }
+    ModelHandle add_model(std::shared_ptr<const SceneData> model, PartLods lods) {
+        return scene_.add_model(std::move(model), std::move(lods));
+    }
     GpuScene& scene() { return scene_; }
 
     // Renders the draw list from the view and reads back the rectangles (none: only render);

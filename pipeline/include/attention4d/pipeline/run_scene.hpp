@@ -31,6 +31,8 @@ public:
     const ObjectScene& objects() const { return *objects_; }
     // The static map alone, as the localizers render their key frames.
     DrawList map_only() const;
+    // Whether the map's simplified nodes came from the cache (lod_cache.hpp) rather than being built.
+    bool map_lods_from_cache() const { return map_lods_from_cache_; }
     // "map" for 0, an object's name from the objects file, else the number.
     std::string object_name(std::uint32_t object_id) const;
 
@@ -39,6 +41,7 @@ private:
     std::unique_ptr<Context> context_;
     std::unique_ptr<OffscreenRenderer> renderer_;
     ModelHandle map_model_ = 0;
+    bool map_lods_from_cache_ = false;
     std::unique_ptr<ObjectScene> objects_;
     std::map<std::uint32_t, std::string> names_{{0, "map"}};
 };

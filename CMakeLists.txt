@@ -45,6 +45,8 @@ find_path(A4D_STB_INCLUDE_DIR NAMES stb_image_write.h PATH_SUFFIXES stb REQUIRED
 find_package(ZLIB REQUIRED)
 # meshoptimizer: simplified copies of large maps for renders that need only an image (engine/mesh_lod)
 find_package(meshoptimizer REQUIRED)
+# Assimp: maps as OBJ + MTL + atlases and PLY with vertex colours (pipeline/mesh_file_loader)
+find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)

@@ -5,6 +5,7 @@ a4d_module(pipeline
   SOURCES
     src/inspect.cpp
     src/map_gaze.cpp
+    src/mesh_file_loader.cpp
     src/neon_native_export.cpp
     src/object_tables.cpp
     src/overlay_video.cpp
@@ -32,4 +33,4 @@ a4d_module(pipeline
     src/write_outputs.cpp
   COMPONENTS engine localization gaze objects recordings
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 opencv_core opencv_imgcodecs opencv_imgproc opencv_photo opencv_videoio)
+  PRIVATE CLI11::CLI11 assimp::assimp opencv_core opencv_imgcodecs opencv_imgproc opencv_photo opencv_videoio)

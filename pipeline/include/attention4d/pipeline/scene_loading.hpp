@@ -1,5 +1,6 @@
-// Loads the map a command was given: a glTF file, or the bundled demo room when the path is
-// "demo" (so every command can run without data).
+// Loads the map a command was given: a glTF file, an OBJ, PLY or other mesh file Assimp reads
+// (mesh_file_loader.hpp), or the bundled demo room when the path is "demo" (so every command can
+// run without data).
 #pragma once
 
 #include <memory>

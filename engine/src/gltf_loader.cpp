@@ -122,7 +122,7 @@ Eigen::Matrix4d node_local_matrix(const tinygltf::Node& node) {
 
 // A glTF COLOR_0 (linear light) as Vertex::color holds it: RGB sRGB-encoded, alpha linear.
 std::uint32_t pack_vertex_colour(float r, float g, float b, float a) {
-    auto byte = [](double v) { return static_cast<std::uint32_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5); };
+    auto byte = [](double v) { return v >= 0 ? static_cast<std::uint32_t>(std::min(v, 1.0) * 255.0 + 0.5) : 0u; };  // NaN: 0
     return byte(linear_to_srgb(r)) | (byte(linear_to_srgb(g)) << 8) | (byte(linear_to_srgb(b)) << 16) | (byte(a) << 24);
 }
 
@@ -390,7 +390,7 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
     }
 
     std::vector<bool> visited(model.nodes.size(), false);
-    std::map<std::pair<int, int>, std::array<std::uint32_t, 4>> uploaded;  // (mesh, primitive) → first index, count, vertex offset, vertex count
+    std::map<std::pair<int, int>, MeshSpan> uploaded;  // (mesh, primitive) → where its copy lies
     std::function<void(int, int, const Eigen::Matrix4d&)> visit = [&](int index, int parent, const Eigen::Matrix4d& parent_matrix) {
         if (index < 0 || index >= static_cast<int>(model.nodes.size())) {
             throw SceneLoadError(path, "refers to node " + std::to_string(index) + ", which does not exist");
@@ -510,23 +510,12 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
                     indices = triangle_list(primitive, std::move(indices));
                     const std::size_t first_index = scene.indices.size();
                     scene.indices.insert(scene.indices.end(), indices.begin(), indices.end());
-                    found = uploaded.emplace(key, std::array<std::uint32_t, 4>{static_cast<std::uint32_t>(first_index),
-                                                                             static_cast<std::uint32_t>(indices.size()),
-                                                                             static_cast<std::uint32_t>(vertex_offset),
-                                                                             static_cast<std::uint32_t>(vertex_count)})
+                    found = uploaded.emplace(key, MeshSpan{static_cast<std::uint32_t>(first_index), static_cast<std::uint32_t>(indices.size()),
+                                                           static_cast<std::uint32_t>(vertex_offset), static_cast<std::uint32_t>(vertex_count)})
                                 .first;
                 }
-                if (found->second[1] == 0) continue;
-                Part part;
-                part.first_index = found->second[0];
-                part.index_count = found->second[1];
-                part.vertex_offset = static_cast<std::int32_t>(found->second[2]);
-                part.vertex_count = found->second[3];
-                part.material = primitive.material;
-                part.node = index;
-                part.mesh = node.mesh;
-                part.has_uv = has_uv;
-                part.model_from_part = world;
+                if (found->second.index_count == 0) continue;
+                Part part = part_of_span(found->second, primitive.material, index, node.mesh, has_uv, world);
                 if (node.skin >= 0 && !scene.vertex_skins.empty() && primitive.attributes.count("JOINTS_0") &&
                     primitive.attributes.count("WEIGHTS_0")) {
                     if (node.skin >= static_cast<int>(model.skins.size())) {

@@ -29,7 +29,7 @@ public:
             mix(word);
         }
         std::uint64_t tail = 0;
-        std::memcpy(&tail, p + i, bytes - i);
+        if (bytes > i) std::memcpy(&tail, p + i, bytes - i);
         mix(tail ^ (std::uint64_t(bytes) << 56));
     }
     template <typename T>

@@ -220,7 +220,8 @@ private:
 
 PartLod build_part_lod(const SceneData& scene, const Part& part, float reduction, std::vector<std::uint32_t>& all_indices) {
     PartLod lod;
-    if (part.clusters.empty()) return lod;
+    // A part with a vertex at infinity or NaN (a damaged file) has no bounds to simplify within.
+    if (part.clusters.empty() || part.bounds.isEmpty() || !part.bounds.sizes().allFinite()) return lod;
     const std::uint32_t cluster_triangles = std::max<std::uint32_t>(1, part.clusters.front().triangle_count);
     std::uint32_t first_level = 0;
     for (std::uint64_t covered = std::uint64_t(cluster_triangles) * kClusterFanout; covered < kLodNodeTriangles; covered *= kClusterFanout) {

@@ -160,6 +160,20 @@ void finalize_parts(SceneData& scene, std::uint32_t cluster_triangles) {
     scene.triangle_count = static_cast<std::uint32_t>(triangles);
 }
 
+Part part_of_span(const MeshSpan& span, int material, int node, int mesh, bool has_uv, const Eigen::Matrix4d& model_from_part) {
+    Part part;
+    part.first_index = span.first_index;
+    part.index_count = span.index_count;
+    part.vertex_offset = static_cast<std::int32_t>(span.vertex_offset);
+    part.vertex_count = span.vertex_count;
+    part.material = material;
+    part.node = node;
+    part.mesh = mesh;
+    part.has_uv = has_uv;
+    part.model_from_part = model_from_part;
+    return part;
+}
+
 std::uint32_t TexelPage::texel_at(const Eigen::Vector2d& uv) const {
     // As shaders/id_pass.frag computes it (in float there).
     const double u = (uv.x() - uv_origin.x()) / uv_extent.x(), v = (uv.y() - uv_origin.y()) / uv_extent.y();

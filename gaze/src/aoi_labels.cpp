@@ -193,4 +193,12 @@ std::map<std::string, AoiLabels> read_aoi_file(const std::string& path) {
     return out;
 }
 
+AoiLabels aois_from_node_names(const SceneData& model) {
+    AoiLabels labels;
+    for (const Node& node : model.nodes) {
+        if (!node.name.empty()) labels.nodes.emplace(node.name, node.name);
+    }
+    return labels;
+}
+
 }  // namespace a4d

@@ -40,6 +40,8 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
         const auto named = definitions.find("map");
         if (named == definitions.end() && definitions.size() != 1) throw Error(o.map_aoi + ": no entry for model \"map\"");
         lookup->set_aois(scene.map_model(), named != definitions.end() ? named->second : definitions.begin()->second);
+    } else if (o.map_aoi_from_names) {
+        lookup->set_aois(scene.map_model(), aois_from_node_names(scene.map()));
     }
     FovealWeighting weighting;
     weighting.sigma_deg = o.foveal_sigma_deg;

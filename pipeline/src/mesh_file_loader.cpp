@@ -138,7 +138,7 @@ SceneData load_mesh_file(const std::string& path) {
     }
 
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) out.mesh_names.push_back(scene->mMeshes[m]->mName.C_Str());
-    std::map<unsigned, std::array<std::uint32_t, 4>> copied;  // mesh → first index, count, vertex offset, vertex count
+    std::map<unsigned, MeshSpan> copied;  // mesh → where its copy lies
     std::size_t skipped = 0;
     std::function<void(const aiNode&, int, const Eigen::Matrix4d&)> visit = [&](const aiNode& node, int parent, const Eigen::Matrix4d& parent_matrix) {
         const int index = static_cast<int>(out.nodes.size());
@@ -180,7 +180,7 @@ SceneData load_mesh_file(const std::string& path) {
                     vertex.color = 0xFFFFFFFFu;
                     if (mesh.HasVertexColors(0)) {
                         const aiColor4D& c = mesh.mColors[0][v];
-                        const auto byte = [](float x) { return static_cast<std::uint32_t>(std::clamp(x, 0.0f, 1.0f) * 255.0f + 0.5f); };
+                        const auto byte = [](float x) { return x >= 0 ? static_cast<std::uint32_t>(std::min(x, 1.0f) * 255.0f + 0.5f) : 0u; };
                         vertex.color = byte(c.r) | (byte(c.g) << 8) | (byte(c.b) << 16) | (byte(c.a) << 24);
                     }
                     out.vertices.push_back(vertex);
@@ -191,22 +191,12 @@ SceneData load_mesh_file(const std::string& path) {
                     if (face.mNumIndices != 3) continue;  // points or lines mixed into a mesh
                     out.indices.insert(out.indices.end(), face.mIndices, face.mIndices + 3);
                 }
-                found = copied.emplace(mesh_index, std::array<std::uint32_t, 4>{first_index, static_cast<std::uint32_t>(out.indices.size()) - first_index,
-                                                                                 vertex_offset, mesh.mNumVertices})
+                found = copied.emplace(mesh_index, MeshSpan{first_index, static_cast<std::uint32_t>(out.indices.size()) - first_index, vertex_offset,
+                                                            mesh.mNumVertices})
                             .first;
             }
-            if (found->second[1] == 0) continue;
-            Part part;
-            part.first_index = found->second[0];
-            part.index_count = found->second[1];
-            part.vertex_offset = static_cast<std::int32_t>(found->second[2]);
-            part.vertex_count = found->second[3];
-            part.material = material;
-            part.node = index;
-            part.mesh = static_cast<int>(mesh_index);
-            part.has_uv = has_uv;
-            part.model_from_part = world;
-            out.parts.push_back(part);
+            if (found->second.index_count == 0) continue;
+            out.parts.push_back(part_of_span(found->second, material, index, static_cast<int>(mesh_index), has_uv, world));
         }
         for (unsigned c = 0; c < node.mNumChildren; ++c) visit(*node.mChildren[c], index, world);
     };

@@ -47,9 +47,10 @@ void add_process_options(CLI::App& command, ProcessArguments& a) {
     command.add_option("--camera", o->camera_file,
                        "scene camera calibration: a JSON camera_matrix + dist_coefs (as Pupil Cloud's scene_camera.json) or Pupil's "
                        ".intrinsics; replaces the recording's (a Pupil Player export has none)");
-    command.add_option("--map", o->map, "the map: a glTF file, or \"demo\" for the bundled room");
+    command.add_option("--map", o->map, "the map: a glTF, OBJ or PLY file, or \"demo\" for the bundled room");
     command.add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
-    command.add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format)");
+    command.add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format); without one, the map's named nodes are its AOIs");
+    command.add_flag("!--no-map-node-aois", o->map_aoi_from_names, "without --map-aoi, give the map no AOIs (rather than one per named node)");
     command.add_option("--initial-pose", a.initial_pose,
                        "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects)");
     command.add_option("--out", o->out, "output folder");

@@ -47,6 +47,7 @@ nlohmann::json run_settings(const ProcessOptions& o) {
     settings["hint_candidates"] = o.hint_candidates;
     settings["gravity"] = {o.gravity_world.x(), o.gravity_world.y(), o.gravity_world.z()};
     settings["map_aoi"] = o.map_aoi;
+    settings["map_aoi_from_names"] = o.map_aoi_from_names;
     settings["clock_offset_s"] = o.clock_offset_s;
     settings["max_pose_gap_s"] = o.max_pose_gap_s;
     settings["imu_only_horizon_s"] = o.imu_only_horizon_s;

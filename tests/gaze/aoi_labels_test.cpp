@@ -1,6 +1,7 @@
 // AOI labels on gaze hits: from node names (with their descendants), mesh names and label
 // textures, each checked against where the hit lies in the world; malformed AOI files and
 // names the model lacks are refused with the file and the reason.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -151,6 +152,35 @@ TEST(AoiFiles, MalformedFilesAndUnknownNamesAreRefusedWithTheReason) {
     const std::string message = test::error_message([&] { labels.check_against(make_demo_room(), "aoi.json"); });
     EXPECT_NE(message.find("node 'tabel'"), std::string::npos) << message;
     EXPECT_NE(message.find("'table'"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace a4d
+
+namespace a4d {
+namespace {
+
+// Without an AOI file a map is labelled by its own named nodes: every part's hit says the name
+// of its node (the demo room: "table", "poster", "floor", …); a model without names gets none.
+TEST(AoiFromNames, EveryNamedNodeIsAnAoiOfItsName) {
+    const SceneData room = make_demo_room();
+    const AoiLabels labels = aois_from_node_names(room);
+    EXPECT_NO_THROW(labels.check_against(room, "the demo room"));
+    std::size_t named_parts = 0;
+    for (const Part& part : room.parts) {
+        const std::string& name = room.nodes.at(static_cast<std::size_t>(part.node)).name;
+        if (name.empty()) continue;
+        ++named_parts;
+        EXPECT_EQ(labels.label(room, part.triangle_offset, Eigen::Vector2d::Zero()), name);
+    }
+    EXPECT_GT(named_parts, 5u);
+    for (const char* name : {"table", "poster", "floor"}) {
+        const auto labels_all = labels.all_labels();
+        EXPECT_NE(std::find(labels_all.begin(), labels_all.end(), name), labels_all.end()) << name;
+    }
+    SceneData unnamed = room;
+    for (Node& node : unnamed.nodes) node.name.clear();
+    EXPECT_TRUE(aois_from_node_names(unnamed).all_labels().empty());
 }
 
 }  // namespace

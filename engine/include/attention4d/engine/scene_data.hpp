@@ -83,6 +83,16 @@ struct Part {
     std::vector<std::vector<Eigen::AlignedBox3d>> cluster_levels;
 };
 
+// Where one source mesh's triangles and vertices lie in SceneData's arrays: a mesh that several
+// nodes place is copied once and drawn by a part per node.
+struct MeshSpan {
+    std::uint32_t first_index = 0, index_count = 0;
+    std::uint32_t vertex_offset = 0, vertex_count = 0;
+};
+
+// The part that draws `span` where a node places it (model_from_part: the node's world transform).
+Part part_of_span(const MeshSpan& span, int material, int node, int mesh, bool has_uv, const Eigen::Matrix4d& model_from_part);
+
 inline constexpr std::uint32_t kClusterFanout = 8;
 inline constexpr std::uint32_t kDefaultClusterTriangles = 16;
 

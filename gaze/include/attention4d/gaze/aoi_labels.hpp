@@ -54,6 +54,11 @@ struct AoiLabels {
     void check_against(const SceneData& model, const std::string& what) const;
 };
 
+// A model's AOIs from its own structure: every named node is labelled with its name (a hit
+// takes the name of the nearest named node above its part), as users name the parts of a map in
+// their scanning and modelling tools. Unnamed models get none.
+AoiLabels aois_from_node_names(const SceneData& model);
+
 // Reads an AOI file; throws a4d::Error naming the file and the entry when it is malformed or
 // a label texture cannot be read.
 std::map<std::string, AoiLabels> read_aoi_file(const std::string& path);

@@ -25,6 +25,9 @@ namespace a4d {
 struct ProcessOptions {
     std::string recording, map, objects, out;
     std::string map_aoi;  // AOI file for the map (its entry "map", else its only entry)
+    // Without map_aoi: the map's named nodes (glTF nodes, OBJ objects and groups) are its AOIs,
+    // as users name them in their scanning and modelling tools.
+    bool map_aoi_from_names = true;
     // The scene camera's calibration (RecordingOptions::camera_file): needed for a Pupil Player
     // export, which has none; for another recording it replaces the folder's.
     std::string camera_file;

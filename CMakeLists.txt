@@ -47,6 +47,11 @@ find_package(ZLIB REQUIRED)
 find_package(meshoptimizer REQUIRED)
 # Assimp: maps as OBJ + MTL + atlases and PLY with vertex colours (pipeline/mesh_file_loader)
 find_package(assimp REQUIRED)
+# Only the libraries a binary uses become its own dependencies (Debian's gcc does this by default,
+# clang does not): Assimp's libdraco carries a copy of tinygltf of another version with the same
+# symbols, and named directly before libtinygltf it took the engine's glTF loader over ("one or
+# more FS callback not set" on every .glb). Loaded as Assimp's dependency it comes after.
+add_link_options(LINKER:--as-needed)
 find_package(Threads REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)

@@ -48,7 +48,8 @@ struct LodOptions {
 };
 
 // The simplified nodes of every rigid part of `scene` with at least min_part_triangles
-// triangles (skinned parts move and are drawn whole). Costs about a second a million triangles.
+// triangles (skinned parts move and are drawn whole). Costs 2–3 s a million triangles on two
+// cores (lod_cache.hpp keeps them).
 PartLods build_part_lods(const SceneData& scene, const LodOptions& options = {});
 
 }  // namespace a4d

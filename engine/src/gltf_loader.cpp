@@ -122,8 +122,8 @@ Eigen::Matrix4d node_local_matrix(const tinygltf::Node& node) {
 
 // A glTF COLOR_0 (linear light) as Vertex::color holds it: RGB sRGB-encoded, alpha linear.
 std::uint32_t pack_vertex_colour(float r, float g, float b, float a) {
-    auto byte = [](double v) { return v >= 0 ? static_cast<std::uint32_t>(std::min(v, 1.0) * 255.0 + 0.5) : 0u; };  // NaN: 0
-    return byte(linear_to_srgb(r)) | (byte(linear_to_srgb(g)) << 8) | (byte(linear_to_srgb(b)) << 16) | (byte(a) << 24);
+    return code_value(linear_to_srgb(r)) | (code_value(linear_to_srgb(g)) << 8) | (code_value(linear_to_srgb(b)) << 16) |
+           (code_value(a) << 24);
 }
 
 // glTF images decoded by tinygltf (stb) → RGBA8.

@@ -159,7 +159,7 @@ std::filesystem::path default_cache_folder() {
 CachedLods cached_part_lods(const SceneData& scene, const std::filesystem::path& folder, const LodOptions& options) {
     CachedLods out;
     bool any = false;
-    for (const Part& part : scene.parts) any |= part.skin < 0 && part.index_count / 3 >= options.min_part_triangles;
+    for (const Part& part : scene.parts) any |= simplifies(part, options);
     if (folder.empty() || !any) {
         out.lods = build_part_lods(scene, options);
         return out;

@@ -56,27 +56,8 @@ public:
     // The distinct vertices of the last simplify()'s source.
     const std::vector<std::uint32_t>& source_vertices() const { return used_; }
 
-    // A quarter of the mean edge length of the triangles, in part coordinates: the error that
-    // stands for the colour detail a vertex-coloured node loses (a node is then drawn only where
-    // its triangles are at most four times the pixel bound across).
-    float colour_detail(const std::vector<std::uint32_t>& triangles) const {
-        if (triangles.empty()) return 0;
-        double sum = 0;
-        for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
-            for (int k = 0; k < 3; ++k) {
-                const float* a = position(triangles[t + k]);
-                const float* b = position(triangles[t + (k + 1) % 3]);
-                sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
-            }
-        }
-        return static_cast<float>(0.25 * sum / double(triangles.size()));
-    }
-
 private:
     static constexpr std::uint32_t kUnused = ~0u;
-    const float* position(std::uint32_t vertex) const {
-        return scene_.vertices[static_cast<std::size_t>(part_.vertex_offset) + vertex].position;
-    }
 
     const SceneData& scene_;
     const Part& part_;
@@ -130,6 +111,7 @@ public:
     struct Deviation {
         double distance = 0;  // root mean square, in part coordinates
         double colour = 0;    // root mean square of the vertex colour's difference, in code values (0–255)
+        double mean_edge = 0;  // of the simplified triangles, in part coordinates
     };
 
     Deviation measure(const std::vector<std::uint32_t>& vertices, const std::vector<std::uint32_t>& simplified) {
@@ -142,8 +124,9 @@ public:
                 edges += (position(simplified[t + k]) - position(simplified[t + (k + 1) % 3])).norm();
             }
         }
+        const double mean_edge = edges / double(simplified.size());  // three edges a triangle, three indices
         // Cells about a simplified triangle across.
-        cell_ = std::max({edges / double(simplified.size()), box.sizes().maxCoeff() / 64.0, 1e-9});
+        cell_ = std::max({mean_edge, box.sizes().maxCoeff() / 64.0, 1e-9});
         origin_ = box.min();
         dims_ = (box.sizes() / cell_).array().floor().cast<int>() + 1;
         // Triangles by cell, as offsets into one array (counted, then filled).
@@ -185,7 +168,7 @@ public:
             distance_sum += best;
             if (best_triangle != ~0u) colour_sum += squared_colour_difference(vertex, simplified.data() + best_triangle, best_point);
         }
-        return {std::sqrt(distance_sum / double(vertices.size())), std::sqrt(colour_sum / double(vertices.size()))};
+        return {std::sqrt(distance_sum / double(vertices.size())), std::sqrt(colour_sum / double(vertices.size())), mean_edge};
     }
 
 private:
@@ -278,8 +261,9 @@ PartLod build_part_lod(const SceneData& scene, const Part& part, float reduction
                 errors[n] = static_cast<float>(std::sqrt(double(child_error) * child_error + own.distance * own.distance));
                 colour_errors[n] = static_cast<float>(std::sqrt(double(child_colour) * child_colour + own.colour * own.colour));
                 // Vertex colours whose detail the node loses: it is drawn only where its triangles
-                // are a few pixels across, as the colours' own resolution is the vertices'.
-                if (colour_errors[n] > kVisibleColourError) errors[n] = std::max(errors[n], simplifier.colour_detail(current[n]));
+                // are at most four times the pixel bound across (a quarter of their mean edge
+                // as its error), as the colours' own resolution is the vertices'.
+                if (colour_errors[n] > kVisibleColourError) errors[n] = std::max(errors[n], static_cast<float>(0.25 * own.mean_edge));
             }
         });
         // Stored level by level in node order: touching nodes of a level are one draw.
@@ -299,12 +283,16 @@ PartLod build_part_lod(const SceneData& scene, const Part& part, float reduction
 
 }  // namespace
 
+bool simplifies(const Part& part, const LodOptions& options) {
+    return part.skin < 0 && part.index_count / 3 >= options.min_part_triangles;
+}
+
 PartLods build_part_lods(const SceneData& scene, const LodOptions& options) {
     PartLods lods;
     lods.parts.resize(scene.parts.size());
     for (std::size_t p = 0; p < scene.parts.size(); ++p) {
         const Part& part = scene.parts[p];
-        if (part.skin >= 0 || part.index_count / 3 < options.min_part_triangles) continue;
+        if (!simplifies(part, options)) continue;
         lods.parts[p] = build_part_lod(scene, part, options.reduction, lods.indices);
         if (!lods.parts[p].empty()) lods.source_triangles += part.index_count / 3;
     }

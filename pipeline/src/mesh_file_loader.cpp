@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/srgb.hpp"
 
 namespace a4d {
 
@@ -180,8 +181,7 @@ SceneData load_mesh_file(const std::string& path) {
                     vertex.color = 0xFFFFFFFFu;
                     if (mesh.HasVertexColors(0)) {
                         const aiColor4D& c = mesh.mColors[0][v];
-                        const auto byte = [](float x) { return x >= 0 ? static_cast<std::uint32_t>(std::min(x, 1.0f) * 255.0f + 0.5f) : 0u; };
-                        vertex.color = byte(c.r) | (byte(c.g) << 8) | (byte(c.b) << 16) | (byte(c.a) << 24);
+                        vertex.color = code_value(c.r) | (code_value(c.g) << 8) | (code_value(c.b) << 16) | (code_value(c.a) << 24);
                     }
                     out.vertices.push_back(vertex);
                 }

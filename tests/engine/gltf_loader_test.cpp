@@ -38,15 +38,7 @@ std::string read_file(const std::string& path) {
 
 // Expects load_gltf to throw a SceneLoadError whose message names the file and contains `problem`.
 void expect_load_error(const std::string& path, const std::string& problem) {
-    try {
-        (void)load_gltf(path);
-        ADD_FAILURE() << path << " loaded, but should have been refused";
-    } catch (const SceneLoadError& e) {
-        const std::string message = e.what();
-        EXPECT_NE(message.find(path), std::string::npos) << "the message does not name the file: " << message;
-        EXPECT_NE(message.find(problem), std::string::npos) << "expected '" << problem << "' in: " << message;
-        EXPECT_EQ(e.path(), path);
-    }
+    test::expect_scene_load_error([&] { (void)load_gltf(path); }, path, problem);
 }
 
 // A one-triangle .gltf with its buffer in a .bin beside it; `edit` may damage the JSON.

@@ -92,6 +92,18 @@ int validate_gltf(const std::vector<std::string>& files) {
     return std::system(command.c_str());
 }
 
+void expect_scene_load_error(const std::function<void()>& load, const std::string& path, const std::string& problem) {
+    try {
+        load();
+        ADD_FAILURE() << path << " loaded, but should have been refused";
+    } catch (const SceneLoadError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(path), std::string::npos) << "the message does not name the file: " << message;
+        EXPECT_NE(message.find(problem), std::string::npos) << "expected '" << problem << "' in: " << message;
+        EXPECT_EQ(e.path(), path);
+    }
+}
+
 std::string error_message(const std::function<void()>& f) {
     try {
         f();

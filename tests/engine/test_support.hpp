@@ -77,6 +77,10 @@ void write_gzip_file(const std::string& path, const std::string& text);
 // has errors.
 int validate_gltf(const std::vector<std::string>& files);
 
+// Expects `load` to throw a SceneLoadError for `path` whose message names the file and contains
+// `problem` (a map or model refused for what is wrong with it).
+void expect_scene_load_error(const std::function<void()>& load, const std::string& path, const std::string& problem);
+
 // The message of the a4d::Error that `f` throws; "" when it throws none.
 std::string error_message(const std::function<void()>& f);
 

@@ -65,14 +65,7 @@ void write_obj(const SceneData& model, const std::string& folder, bool with_text
 }
 
 void expect_load_error(const std::string& path, const std::string& problem) {
-    try {
-        (void)load_map(path);
-        ADD_FAILURE() << path << " loaded, but should have been refused";
-    } catch (const SceneLoadError& e) {
-        const std::string message = e.what();
-        EXPECT_NE(message.find(path), std::string::npos) << message;
-        EXPECT_NE(message.find(problem), std::string::npos) << "expected '" << problem << "' in: " << message;
-    }
+    test::expect_scene_load_error([&] { (void)load_map(path); }, path, problem);
 }
 
 TEST_F(MeshFiles, AnObjWithItsAtlasRendersAsTheSameModelWrittenAsGlb) {

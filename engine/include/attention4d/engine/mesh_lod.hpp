@@ -47,6 +47,9 @@ struct LodOptions {
     float reduction = 0.25f;
 };
 
+// Whether build_part_lods simplifies this part: rigid, with at least min_part_triangles triangles.
+bool simplifies(const Part& part, const LodOptions& options);
+
 // The simplified nodes of every rigid part of `scene` with at least min_part_triangles
 // triangles (skinned parts move and are drawn whole). Costs 2–3 s a million triangles on two
 // cores (lod_cache.hpp keeps them).

@@ -8,6 +8,7 @@ add_executable(a4d
   command_process.cpp
   command_inspect.cpp
   command_render.cpp
+  command_study.cpp
   command_synth.cpp
   command_tags.cpp
 )

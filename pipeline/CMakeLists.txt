@@ -18,6 +18,10 @@ a4d_module(pipeline
     src/run_scene.cpp
     src/run_state.cpp
     src/scene_loading.cpp
+    src/study_aggregate.cpp
+    src/study_file.cpp
+    src/study_job_record.cpp
+    src/study_run.cpp
     src/synth_camera.cpp
     src/synth_evaluation.cpp
     src/synth_gaze_script.cpp

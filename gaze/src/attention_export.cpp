@@ -176,6 +176,31 @@ void write_attention_tiff(const AttentionPage& page, const std::string& path) {
     if (!ok) throw Error(path + ": could not write the attention image (disk full?)");
 }
 
+AttentionPage read_attention_tiff(const std::string& path, std::uint32_t page_number) {
+    TIFF* tiff = TIFFOpen(path.c_str(), "r");
+    if (!tiff) throw Error(path + ": cannot open the attention image");
+    std::uint32_t width = 0, height = 0;
+    std::uint16_t samples = 1, bits = 0, format = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
+    TIFFGetField(tiff, TIFFTAG_IMAGEWIDTH, &width);
+    TIFFGetField(tiff, TIFFTAG_IMAGELENGTH, &height);
+    TIFFGetFieldDefaulted(tiff, TIFFTAG_SAMPLESPERPIXEL, &samples);
+    TIFFGetFieldDefaulted(tiff, TIFFTAG_BITSPERSAMPLE, &bits);
+    TIFFGetFieldDefaulted(tiff, TIFFTAG_SAMPLEFORMAT, &format);
+    TIFFGetFieldDefaulted(tiff, TIFFTAG_PLANARCONFIG, &planar);
+    if (width == 0 || height == 0 || samples != 1 || bits != 32 || format != SAMPLEFORMAT_IEEEFP || TIFFIsTiled(tiff)) {
+        TIFFClose(tiff);
+        throw Error(path + ": not an attention page (a single-channel 32-bit float TIFF in strips)");
+    }
+    AttentionPage page{page_number, width, height, std::vector<float>(std::size_t(width) * height)};
+    bool ok = true;
+    for (std::uint32_t y = 0; y < height && ok; ++y) {
+        ok = TIFFReadScanline(tiff, page.seconds.data() + std::size_t(y) * width, y, 0) == 1;
+    }
+    TIFFClose(tiff);
+    if (!ok) throw Error(path + ": the attention image is damaged (a row could not be read)");
+    return page;
+}
+
 namespace {
 
 void write_heatmap_of_shown(const AttentionPage& page, const std::vector<float>& shown, double scale, const HeatmapStyle& style,

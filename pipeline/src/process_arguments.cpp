@@ -14,28 +14,35 @@ namespace a4d {
 
 namespace {
 
-// --config FILE: a JSON object whose keys are the options' long names without the dashes
-// ("tracking-width": 320, "no-imu": true, …); the command line wins over the file.
-void apply_config(CLI::App& command, const std::string& path) {
-    const nlohmann::json config = read_json_file(path, "config file");
-    if (!config.is_object()) throw Error(path + ": a config file is a JSON object of option names and values");
-    for (const auto& [key, value] : config.items()) {
+// Options given as a JSON object whose keys are the options' long names without the dashes
+// ("tracking-width": 320, "no-imu": true, …), each set unless the command line gave it; errors
+// name `where` (the file, and where in it).
+void apply_options(CLI::App& command, const nlohmann::json& options, const std::string& where) {
+    if (!options.is_object()) throw Error(where + ": options are a JSON object of option names and values");
+    for (const auto& [key, value] : options.items()) {
         CLI::Option* option = nullptr;
         try {
             option = command.get_option("--" + key);
         } catch (const CLI::OptionNotFound&) {
-            throw Error(path + ": unknown option \"" + key + "\" (see a4d process --help)");
+            throw Error(where + ": unknown option \"" + key + "\" (see a4d process --help)");
         }
-        if (key == "config") throw Error(path + ": a config file cannot name another");
+        if (key == "config") throw Error(where + ": options cannot name a config file");
         if (option->count() > 0) continue;  // given on the command line
         const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
         try {
             option->add_result(text);
             option->run_callback();
         } catch (const CLI::ParseError& e) {
-            throw Error(path + ": option \"" + key + "\": " + e.what());
+            throw Error(where + ": option \"" + key + "\": " + e.what());
         }
     }
+}
+
+// --config FILE: the options of apply_options in a file; the command line wins over the file.
+void apply_config(CLI::App& command, const std::string& path) {
+    const nlohmann::json config = read_json_file(path, "config file");
+    if (!config.is_object()) throw Error(path + ": a config file is a JSON object of option names and values");
+    apply_options(command, config, path);
 }
 
 }  // namespace
@@ -105,6 +112,18 @@ ProcessOptions finish_process_options(CLI::App& command, ProcessArguments& a) {
         throw Error("--gravity must be three numbers \"x y z\", got '" + a.gravity + "'");
     }
     return o;
+}
+
+ProcessOptions parse_process_options(const nlohmann::json& options, const std::string& where) {
+    CLI::App command{"a4d process", "process"};
+    ProcessArguments parsed;
+    add_process_options(command, parsed);
+    apply_options(command, options, where);
+    try {
+        return finish_process_options(command, parsed);
+    } catch (const Error& e) {
+        throw Error(where + ": " + e.what());
+    }
 }
 
 ProcessOptions parse_process_arguments(const std::vector<std::string>& arguments) {

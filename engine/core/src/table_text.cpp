@@ -24,4 +24,38 @@ std::string csv_field(const std::string& text) {
     return quoted + "\"";
 }
 
+bool read_csv_record(std::istream& in, std::vector<std::string>& fields) {
+    fields.clear();
+    std::string field;
+    bool quoted = false, any = false;
+    for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+        any = true;
+        if (quoted) {
+            if (c != '"') {
+                field += static_cast<char>(c);
+            } else if (in.peek() == '"') {
+                field += '"';
+                in.get();
+            } else {
+                quoted = false;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            fields.push_back(std::move(field));
+            field.clear();
+        } else if (c == '\n') {
+            if (!field.empty() && field.back() == '\r') field.pop_back();
+            fields.push_back(std::move(field));
+            return true;
+        } else {
+            field += static_cast<char>(c);
+        }
+    }
+    if (!any) return false;
+    if (!field.empty() && field.back() == '\r') field.pop_back();
+    fields.push_back(std::move(field));
+    return true;
+}
+
 }  // namespace a4d

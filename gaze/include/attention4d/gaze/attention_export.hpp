@@ -43,6 +43,9 @@ std::vector<std::uint8_t> heatmap_rgba(const AttentionPage& page, double scale, 
 // Each throws a4d::Error naming the file when it cannot be written.
 // A single-channel 32-bit float TIFF (lossless; read by OpenCV, Python's tifffile, ImageJ, GIMP).
 void write_attention_tiff(const AttentionPage& page, const std::string& path);
+// A page write_attention_tiff wrote (any single-channel 32-bit float TIFF); `page` is the page
+// number to give it. Throws a4d::Error naming the file when it is not one.
+AttentionPage read_attention_tiff(const std::string& path, std::uint32_t page);
 void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapStyle& style, const std::string& path);
 
 // Writes <name>_page<N>.tiff and <name>_page<N>.png into `folder` for every page with attention;

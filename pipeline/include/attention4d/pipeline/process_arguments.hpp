@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "attention4d/pipeline/process.hpp"
 
 namespace CLI {
@@ -32,5 +34,10 @@ ProcessOptions finish_process_options(CLI::App& command, ProcessArguments& argum
 // `--name value` arguments (no program name) parsed as `a4d process` parses them. Throws
 // a4d::Error naming the option that is unknown or malformed.
 ProcessOptions parse_process_arguments(const std::vector<std::string>& arguments);
+
+// Options as a JSON object of their long names without the dashes ({"recording": "…",
+// "tracking-width": 320, "no-imu": true}), as a --config file holds them, parsed as `a4d process`
+// parses them. Throws a4d::Error starting with `where` (a file, and where in it).
+ProcessOptions parse_process_options(const nlohmann::json& options, const std::string& where);
 
 }  // namespace a4d

@@ -122,8 +122,9 @@ std::string pose_text(const nlohmann::json& value, const std::string& where) {
     throw Error(where + ": a pose is \"tx ty tz qx qy qz qw\" or an array of those seven numbers");
 }
 
-// The folder exists and is a recording a reader knows (its metadata read, nothing decoded).
-double check_recording_folder(const StudyRecording& recording, const std::string& where) {
+// The folder exists and can be read (else this throws), and a reader knows it (its metadata read,
+// nothing decoded; else `problem` says why).
+void check_recording_folder(StudyRecording& recording, const std::string& where) {
     std::error_code error;
     if (!fs::is_directory(recording.folder, error)) throw Error(where + ": recording folder " + recording.folder + " does not exist");
     fs::directory_iterator listing(recording.folder, error);
@@ -131,9 +132,9 @@ double check_recording_folder(const StudyRecording& recording, const std::string
     RecordingOptions options;
     if (recording.options.contains("camera")) options.camera_file = recording.options["camera"].get<std::string>();
     try {
-        return open_recording(recording.folder, options)->duration_s().value_or(0.0);
+        recording.duration_s = open_recording(recording.folder, options)->duration_s().value_or(0.0);
     } catch (const Error& e) {
-        throw Error(where + ": " + e.what());
+        recording.problem = e.what();
     }
 }
 
@@ -216,7 +217,7 @@ Study read_study_file(const std::string& path, bool check_recordings) {
             } catch (const Error& e) {
                 throw Error(at + ": " + e.what());
             }
-            if (check_recordings) recording.duration_s = check_recording_folder(recording, at);
+            if (check_recordings) check_recording_folder(recording, at);
             study.recordings.push_back(std::move(recording));
         }
     }

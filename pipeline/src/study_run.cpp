@@ -63,6 +63,8 @@ public:
                     static_cast<unsigned long long>(total), eta_text().c_str());
         std::fflush(stdout);
     }
+    // A recording not done again is no part of this run's work.
+    void skip_recording(double duration_s) { total_s_ -= duration_s; }
     void end_recording() {
         done_s_ += current_s_;
         current_s_ = 0;
@@ -108,6 +110,7 @@ StudyJobResult run_recording(const StudyRecording& recording, const StudyRunOpti
         record["inputs"] == inputs) {
         if (!options.quiet) std::printf("%s: finished before with the same inputs and settings: not redone\n", label.c_str());
         result.state = "unchanged";
+        progress.skip_recording(recording.duration_s > 0 ? recording.duration_s : 1.0);
         return result;
     }
     // A run that stopped part-way continues from its tracking.csv when its frame settings hold.
@@ -160,6 +163,10 @@ StudyRunResult run_study(const Study& study, const StudyRunOptions& options) {
     if (!options.quiet) {
         std::printf("study %s: %zu recording%s, %.1f s of video → %s\n", study.name.c_str(), selected.size(), selected.size() == 1 ? "" : "s",
                     total_s, options.out.c_str());
+    }
+    if (!options.quiet) {
+        for (const StudyRecording* recording : selected)
+            if (!recording->problem.empty()) std::printf("  %s will fail: %s\n", recording->key().c_str(), recording->problem.c_str());
     }
     StudyProgress progress(total_s, options.quiet);
     StudyRunResult result;

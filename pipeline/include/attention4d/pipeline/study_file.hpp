@@ -28,6 +28,9 @@ struct StudyRecording {
     std::map<std::string, std::string> labels;  // the participant's, the recording's on top
     StudyResources resources;
     double duration_s = 0;  // of its video, when the folder was checked (0: not known)
+    // What the reader found wrong when the folder was checked (a damaged video, a malformed
+    // calibration): the recording will fail, the others need not.
+    std::string problem;
 
     std::string key() const { return participant + "/" + name; }
 };
@@ -42,8 +45,9 @@ struct Study {
 };
 
 // Reads and checks the study file: every key known, ids unique, every recording's options parsed
-// as `a4d process` parses them. With `check_recordings`, every recording folder is opened too (a
-// missing or unreadable one is named before anything runs). Throws a4d::Error naming the file,
+// as `a4d process` parses them. With `check_recordings`, every recording folder is checked too: a
+// missing or unreadable one is named before anything runs; one whose files a reader rejects keeps
+// the reader's message in `problem`. Throws a4d::Error naming the file,
 // the key and the participant.
 Study read_study_file(const std::string& path, bool check_recordings = true);
 

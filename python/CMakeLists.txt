@@ -4,18 +4,20 @@
 # `cmake --install` puts them into PREFIX/lib/python3.X/dist-packages (docs/python.md).
 pybind11_add_module(attention4d_python MODULE
   src/module.cpp
+  src/background_run.cpp
   src/json_conversion.cpp
   src/pose_conversion.cpp
   src/process_bindings.cpp
   src/recording_bindings.cpp
   src/render_bindings.cpp
+  src/study_bindings.cpp
   src/truth_bindings.cpp)
 set(A4D_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/attention4d)
 set_target_properties(attention4d_python PROPERTIES OUTPUT_NAME _attention4d LIBRARY_OUTPUT_DIRECTORY ${A4D_PYTHON_PACKAGE_DIR})
 target_link_libraries(attention4d_python PRIVATE attention4d::pipeline)
 
 # The package's Python files, copied beside the extension whenever they change.
-set(python_files attention4d/__init__.py attention4d/tables.py)
+set(python_files attention4d/__init__.py attention4d/study.py attention4d/tables.py)
 foreach(file IN LISTS python_files)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/${file}
                      COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${file} ${PROJECT_BINARY_DIR}/python/${file}

@@ -11,6 +11,9 @@ converts arguments and results). What a researcher needs:
     Renderer(map)                           the same, keeping the device and the map loaded
     gaze_hits(map, poses, pixels, camera)   gaze rays looked up in a map, for your own tracking
     synth(out, ...), evaluate(result, truth) recordings with known truth and their scores
+    study_run(study, out), study_aggregate(study, out), read_study(out)
+                                            a study of many participants (a4d study) and its
+                                            group tables
 
 Errors of the library (a bad file: its name and line; a bad option) raise attention4d.Error.
 docs/python.md has an example and the details.
@@ -23,10 +26,11 @@ import pandas as pd
 
 from . import _attention4d
 from ._attention4d import Error, id_colours
+from .study import StudyResults, read_study, study_aggregate, study_run
 from .tables import read_aoi_metrics, read_fixations, read_gaze_hits, read_trajectory
 
-__all__ = ["Error", "Renderer", "Summary", "evaluate", "gaze_hits", "id_colours", "inspect", "process", "read_aoi_metrics",
-           "read_fixations", "read_gaze_hits", "read_trajectory", "render", "synth"]
+__all__ = ["Error", "Renderer", "StudyResults", "Summary", "evaluate", "gaze_hits", "id_colours", "inspect", "process", "read_aoi_metrics",
+           "read_fixations", "read_gaze_hits", "read_study", "read_trajectory", "render", "study_aggregate", "study_run", "synth"]
 
 
 class Summary(dict):

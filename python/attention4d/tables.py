@@ -59,11 +59,14 @@ def read_fixations(out):
     point_x_m … point_z_m (float64); status (categorical: hit, miss); object_id (UInt32); object, aoi
     (string).
     """
+    return _read(os.path.join(out, "fixations.csv"), _fixation_dtypes())
+
+
+def _fixation_dtypes():
     floats = {name: "float64" for name in ("start_s", "end_s", "duration_ms", "dir_x", "dir_y", "dir_z", "dispersion_deg",
                                              "point_x_m", "point_y_m", "point_z_m")}
-    return _read(os.path.join(out, "fixations.csv"),
-                 {**floats, "fixation_id": "Int64", "object_id": "UInt32", "status": _categorical(["hit", "miss"]),
-                  "object": "string", "aoi": "string"})
+    return {**floats, "fixation_id": "Int64", "object_id": "UInt32", "status": _categorical(["hit", "miss"]), "object": "string",
+            "aoi": "string"}
 
 
 def read_aoi_metrics(out):
@@ -74,10 +77,14 @@ def read_aoi_metrics(out):
     total_visit_duration_ms, percent_time_seen (float64, NaN where never fixated); fixation_count,
     visits, revisits (Int64).
     """
+    return _read(os.path.join(out, "aoi_metrics.csv"), _aoi_metric_dtypes())
+
+
+def _aoi_metric_dtypes():
     floats = {name: "float64" for name in ("time_to_first_fixation_ms", "first_fixation_duration_ms", "total_fixation_duration_ms",
                                              "average_fixation_duration_ms", "total_visit_duration_ms", "percent_time_seen")}
     counts = {name: "Int64" for name in ("fixation_count", "visits", "revisits")}
-    return _read(os.path.join(out, "aoi_metrics.csv"), {**floats, **counts, "object_id": "UInt32", "object": "string", "aoi": "string"})
+    return {**floats, **counts, "object_id": "UInt32", "object": "string", "aoi": "string"}
 
 
 def read_trajectory(path):

@@ -13,4 +13,5 @@ PYBIND11_MODULE(_attention4d, m) {
     a4d::python::bind_process(m);
     a4d::python::bind_render(m);
     a4d::python::bind_truth(m);
+    a4d::python::bind_study(m);
 }

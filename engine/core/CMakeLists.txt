@@ -11,5 +11,6 @@ a4d_module(core
     src/lens_distortion.cpp
     src/row_file.cpp
     src/table_text.cpp
+    src/usable_cores.cpp
     src/worker_team.cpp
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

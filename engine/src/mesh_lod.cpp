@@ -7,6 +7,7 @@
 #include <meshoptimizer.h>
 
 #include "attention4d/core/parallel_for.hpp"
+#include "attention4d/core/usable_cores.hpp"
 
 namespace a4d {
 
@@ -217,7 +218,7 @@ PartLod build_part_lod(const SceneData& scene, const Part& part, float reduction
     std::vector<float> below_error, below_colour;
     std::size_t span = kClusterFanout;  // clusters a node of level `level` covers
     for (std::uint32_t l = 0; l < first_level; ++l) span *= kClusterFanout;
-    const std::size_t workers = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t workers = usable_cores();
     for (std::size_t level = first_level; level < part.cluster_levels.size(); ++level, span *= kClusterFanout) {
         const std::size_t nodes = part.cluster_levels[level].size();
         current.assign(nodes, {});

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "attention4d/core/usable_cores.hpp"
+
 namespace a4d {
 
 namespace native_nid {
@@ -270,13 +272,18 @@ private:
 // the same block, and a block's next read would otherwise wait on the store just before it.
 constexpr std::size_t kCopies = 2;
 
-// A thread's share of the key points: [begin, end) on a multiple of four.
+// The key points are cut into this many shares whatever the number of threads, each share summed
+// on its own and the shares added in order: the same frames give the same poses to the last bit
+// on any machine (a study's jobs on a cluster equal its run on a laptop).
+constexpr std::size_t kShares = 16;
+
+// A share of the key points: [begin, end) on a multiple of four.
 std::pair<std::size_t, std::size_t> share_range(std::size_t padded, std::size_t index, std::size_t shares) {
     const std::size_t quads = padded / 4;
     return {quads * index / shares * 4, quads * (index + 1) / shares * 4};
 }
 
-// Pass 1 over one thread's share of the key points: the joint histogram, as one 4 × 4 block of
+// Pass 1 over one share of the key points: the joint histogram, as one 4 × 4 block of
 // spline products a point at its support's first bins; with `keep`, what pass 2 needs of each.
 void count_pass(const KeyQuads& key, const LiveQuads& live, int bins, std::size_t shares, bool keep, Share& share) {
     const auto [begin, end] = share_range(key.x.size(), share.index, shares);
@@ -366,12 +373,12 @@ NidHistograms nid_histograms_native(const KeyFramePoints& key, const GreyImage& 
 }
 
 NidNative::NidNative(int bins, int threads)
-    : bins_(bins), threads_(threads > 0 ? threads : std::max(1, int(std::thread::hardware_concurrency()))) {
+    : bins_(bins), threads_(threads > 0 ? threads : int(usable_cores())) {
     if (bins < 4 || bins > 64) throw std::invalid_argument("NID bins must be in 4..64");
-    shares_.resize(std::size_t(threads_));
+    shares_.resize(kShares);
     for (std::size_t t = 0; t < shares_.size(); ++t) shares_[t].index = t;
     quads_ = std::make_unique<KeyQuads>();
-    team_ = std::make_unique<WorkerTeam>(shares_.size());
+    team_ = std::make_unique<WorkerTeam>(std::min<std::size_t>(std::size_t(threads_), kShares));
 }
 
 NidNative::~NidNative() = default;
@@ -402,7 +409,11 @@ void NidNative::set_key_frame(const KeyFramePoints& key) {
 NidValue NidNative::evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient) {
     if (live_.pixels.empty()) throw std::logic_error("NidNative::evaluate needs a live image first");
     const LiveQuads live(live_, intrinsics, live_from_key);
-    const auto in_parallel = [&](const auto& pass) { team_->run([&](std::size_t member) { pass(shares_[member]); }); };
+    const auto in_parallel = [&](const auto& pass) {
+        team_->run([&](std::size_t member) {
+            for (std::size_t k = member; k < shares_.size(); k += team_->size()) pass(shares_[k]);
+        });
+    };
     in_parallel([&](Share& share) { count_pass(*quads_, live, bins_, shares_.size(), with_gradient, share); });
     NidHistograms joint(bins_);
     const std::size_t firsts = std::size_t(bins_ - 3);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/usable_cores.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/engine/skinning.hpp"
@@ -23,7 +24,7 @@ TagDetectorOptions detector_options(const PoseSourceSpec& pose) {
     TagDetectorOptions options;
     options.family = pose.family;
     options.transfer = pose.transfer;
-    options.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    options.threads = static_cast<int>(usable_cores());
     return options;
 }
 

@@ -34,7 +34,7 @@ NidHistograms nid_histograms_native(const KeyFramePoints& key, const GreyImage& 
 // The kernel as a tracker's evaluator: the key frame and the live image are kept in host memory.
 class NidNative final : public NidEvaluator {
 public:
-    // threads 0: one per hardware thread.
+    // threads 0: usable_cores(). The result does not depend on the number of threads.
     explicit NidNative(int bins = 16, int threads = 0);
     ~NidNative() override;
     void set_key_frame(const KeyFramePoints& key) override;
@@ -52,8 +52,8 @@ private:
     KeyFramePoints key_;
     GreyImage live_;
     std::unique_ptr<native_nid::KeyQuads> quads_;  // the key frame laid out for the evaluation
-    std::unique_ptr<WorkerTeam> team_;              // threads_ members, shares_[k] member k's
-    std::vector<native_nid::Share> shares_;  // one a thread, kept from one evaluation to the next
+    std::unique_ptr<WorkerTeam> team_;              // min(threads_, shares) members; member m sums shares m, m + size, …
+    std::vector<native_nid::Share> shares_;  // a fixed number, kept from one evaluation to the next
 };
 
 }  // namespace a4d

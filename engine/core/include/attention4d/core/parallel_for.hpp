@@ -1,5 +1,5 @@
 // Independent pieces of work (pictures to encode, rows to fill) spread over the cores: the
-// calling thread and up to hardware_concurrency − 1 helpers take the next index until none is
+// calling thread and up to usable_cores() − 1 helpers take the next index until none is
 // left. The first exception thrown by any piece is rethrown once every thread has stopped.
 #pragma once
 
@@ -10,6 +10,8 @@
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "attention4d/core/usable_cores.hpp"
 
 namespace a4d {
 
@@ -30,7 +32,7 @@ void parallel_for(std::size_t count, Work&& work) {
         }
     };
     {
-        const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+        const std::size_t cores = usable_cores();
         const std::size_t helpers = count == 0 ? 0 : std::min(count, cores) - 1;  // this thread is one
         std::vector<std::jthread> threads;
         for (std::size_t t = 0; t < helpers; ++t) threads.emplace_back(run);

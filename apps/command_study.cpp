@@ -41,7 +41,7 @@ void add_study_command(CLI::App& app) {
                   "exit 0 when a recording fails (its study_job.json says why): for workflow engines whose aggregate job should still run");
     run->add_flag("--quiet", o->quiet, "print nothing but errors");
     run->callback([o] {
-        const Study study = read_study_file(o->study);
+        const Study study = read_study_file(o->study, true, o->only);  // a cluster job checks its own folder, not all
         StudyRunOptions options;
         options.out = o->out;
         options.only = o->only;

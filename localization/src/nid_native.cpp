@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <span>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -273,15 +272,10 @@ private:
 // the same block, and a block's next read would otherwise wait on the store just before it.
 constexpr std::size_t kCopies = 2;
 
-// The key points are cut into shares by their number alone (one per kPointsPerShare, at least
-// kMinShares for a few threads' work, at most kShares), whatever the number of threads, each share summed on its own and the shares added in
-// order: the same frames give the same poses to the last bit on any machine (a study's jobs on a
-// cluster equal its run on a laptop). Small key frames keep few shares: each costs its tables'
-// clearing and adding up (16 shares on a 160×120 key frame: 0.22 → 0.26 ms an evaluation).
-constexpr std::size_t kShares = 16, kMinShares = 4;
-constexpr std::size_t kPointsPerShare = 16384;
-
-std::size_t shares_for(std::size_t points) { return std::clamp<std::size_t>(points / kPointsPerShare, kMinShares, kShares); }
+// The key points are cut into this many shares whatever the number of threads, each share summed
+// on its own and the shares added in order: the same frames give the same poses to the last bit
+// on any machine (a study's jobs on a cluster equal its run on a laptop).
+constexpr std::size_t kShares = 16;
 
 // A share of the key points: [begin, end) on a multiple of four.
 std::pair<std::size_t, std::size_t> share_range(std::size_t padded, std::size_t index, std::size_t shares) {
@@ -415,17 +409,15 @@ void NidNative::set_key_frame(const KeyFramePoints& key) {
 NidValue NidNative::evaluate(const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& live_from_key, bool with_gradient) {
     if (live_.pixels.empty()) throw std::logic_error("NidNative::evaluate needs a live image first");
     const LiveQuads live(live_, intrinsics, live_from_key);
-    const std::size_t shares = shares_for(quads_->x.size());
-    const std::span<Share> used(shares_.data(), shares);
     const auto in_parallel = [&](const auto& pass) {
         team_->run([&](std::size_t member) {
-            for (std::size_t k = member; k < shares; k += team_->size()) pass(used[k]);
+            for (std::size_t k = member; k < shares_.size(); k += team_->size()) pass(shares_[k]);
         });
     };
-    in_parallel([&](Share& share) { count_pass(*quads_, live, bins_, shares, with_gradient, share); });
+    in_parallel([&](Share& share) { count_pass(*quads_, live, bins_, shares_.size(), with_gradient, share); });
     NidHistograms joint(bins_);
     const std::size_t firsts = std::size_t(bins_ - 3);
-    for (const Share& share : used) {
+    for (const Share& share : shares_) {
         joint.count += double(share.count);
         for (std::size_t b = 0; b < share.blocks.size(); ++b) {
             const std::size_t first = b % (firsts * firsts), r = first / firsts, l = first % firsts;
@@ -439,7 +431,7 @@ NidValue NidNative::evaluate(const PinholeIntrinsics& intrinsics, const Eigen::I
     std::vector<float> coefficients(exact.size() + 3, 0.0f);  // + 3: the last row's quad may reach past the table
     std::copy(exact.begin(), exact.end(), coefficients.begin());
     in_parallel([&](Share& share) { gradient_pass(*quads_, live, coefficients, bins_, share); });
-    for (const Share& share : used)
+    for (const Share& share : shares_)
         for (int k = 0; k < 6; ++k) value.gradient[k] += share.gradient[k];
     return value;
 }

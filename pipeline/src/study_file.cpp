@@ -138,9 +138,17 @@ void check_recording_folder(StudyRecording& recording, const std::string& where)
     }
 }
 
+// Whether `only` ("", "PARTICIPANT" or "PARTICIPANT/RECORDING") names the recording.
+bool is_selected(const StudyRecording& recording, const std::string& only) {
+    if (only.empty()) return true;
+    const std::size_t slash = only.find('/');
+    const std::string name = slash == std::string::npos ? std::string() : only.substr(slash + 1);
+    return recording.participant == only.substr(0, slash) && (name.empty() || recording.name == name);
+}
+
 }  // namespace
 
-Study read_study_file(const std::string& path, bool check_recordings) {
+Study read_study_file(const std::string& path, bool check_recordings, const std::string& only) {
     const nlohmann::json file = read_json_file(path, "study file");
     Study study;
     study.file = path;
@@ -217,7 +225,7 @@ Study read_study_file(const std::string& path, bool check_recordings) {
             } catch (const Error& e) {
                 throw Error(at + ": " + e.what());
             }
-            if (check_recordings) check_recording_folder(recording, at);
+            if (check_recordings && is_selected(recording, only)) check_recording_folder(recording, at);
             study.recordings.push_back(std::move(recording));
         }
     }
@@ -227,13 +235,8 @@ Study read_study_file(const std::string& path, bool check_recordings) {
 
 std::vector<const StudyRecording*> select_recordings(const Study& study, const std::string& only) {
     std::vector<const StudyRecording*> selected;
-    const std::size_t slash = only.find('/');
-    const std::string participant = only.substr(0, slash);
-    const std::string name = slash == std::string::npos ? std::string() : only.substr(slash + 1);
-    for (const StudyRecording& recording : study.recordings) {
-        if (!only.empty() && (recording.participant != participant || (!name.empty() && recording.name != name))) continue;
-        selected.push_back(&recording);
-    }
+    for (const StudyRecording& recording : study.recordings)
+        if (is_selected(recording, only)) selected.push_back(&recording);
     if (selected.empty()) {
         throw Error(study.file + ": no recording \"" + only + "\" (--only takes PARTICIPANT or PARTICIPANT/RECORDING as the study file names them)");
     }

@@ -14,7 +14,7 @@ namespace a4d::python {
 namespace {
 
 py::dict study_run(const std::string& study_file, const std::string& out, const std::string& only, bool force, bool aggregate, bool quiet) {
-    const Study study = read_study_file(study_file);
+    const Study study = read_study_file(study_file, true, only);
     StudyRunResult result;
     run_in_background(
         [&](const std::atomic<bool>& stop, const ProgressReport&) {

@@ -45,11 +45,11 @@ struct Study {
 };
 
 // Reads and checks the study file: every key known, ids unique, every recording's options parsed
-// as `a4d process` parses them. With `check_recordings`, every recording folder is checked too: a
-// missing or unreadable one is named before anything runs; one whose files a reader rejects keeps
-// the reader's message in `problem`. Throws a4d::Error naming the file,
-// the key and the participant.
-Study read_study_file(const std::string& path, bool check_recordings = true);
+// as `a4d process` parses them. With `check_recordings`, the recording folders `only` names
+// (select_recordings(): "" every one) are checked too: a missing or unreadable one is named
+// before anything runs; one whose files a reader rejects keeps the reader's message in `problem`.
+// Throws a4d::Error naming the file, the key and the participant.
+Study read_study_file(const std::string& path, bool check_recordings = true, const std::string& only = "");
 
 // The recordings `only` names: "" all, "PARTICIPANT" theirs, "PARTICIPANT/RECORDING" one.
 // Throws a4d::Error naming what matched nothing.

@@ -24,7 +24,8 @@ const char* const kPathOptions[] = {"camera"};
 // Checks that `object` (a JSON object, at `where`) has no key but `known`.
 void check_keys(const nlohmann::json& object, const std::string& where, std::initializer_list<const char*> known) {
     if (!object.is_object()) throw Error(where + ": must be a JSON object");
-    for (const auto& [key, value] : object.items()) {
+    for (const auto& item : object.items()) {
+        const std::string& key = item.key();  // a name, not a structured binding: the lambda below captures it
         if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
             std::string list;
             for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string("\"") + k + "\"";

@@ -342,9 +342,18 @@ TEST_F(StudyCommand, AFailingRecordingLeavesTheOthersDone) {
     EXPECT_NE(output.find("not aggregated: P01/s2: failed"), std::string::npos) << output;
 }
 
-// Errors in a study file name the file, the participant and the key, before anything runs.
-TEST_F(StudyCommand, StudyFileErrorsNameTheKeyAndParticipant) {
-    const nlohmann::json good = read_json_file(study_, "study");
+// Errors in a study file name the file, the participant and the key, before anything runs. (The
+// folders need only be there: each error comes before any recording is read.)
+TEST(StudyFile, ErrorsNameTheKeyAndParticipant) {
+    const std::string root_ = test::temporary_folder("study_errors");
+    for (const char* folder : {"rec1", "rec2", "rec3"}) fs::create_directories(root_ + "/" + folder);
+    const nlohmann::json good = {
+        {"map", "demo"},
+        {"participants",
+         {{{"id", "P01"}, {"recordings", {{{"id", "s1"}, {"folder", "rec1"}}, {{"id", "s2"}, {"folder", "rec2"}}}}},
+          {{"id", "P02"}, {"recordings", {{{"id", "s1"}, {"folder", "rec3"}}}}}}}};
+    const std::string study_ = root_ + "/study.json";
+    test::write_text_file(study_, good.dump(2));
     const auto expect_error = [&](const nlohmann::json& study, const std::string& expected) {
         const std::string path = root_ + "/bad.json";
         test::write_text_file(path, study.dump(2));

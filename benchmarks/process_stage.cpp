@@ -18,6 +18,7 @@
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/pipeline/process.hpp"
 #include "attention4d/pipeline/synthetic_recording.hpp"
+#include "peak_memory.hpp"
 
 namespace fs = std::filesystem;
 
@@ -78,13 +79,16 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
             process.tracking_width = width;
             process.nid_kernel = nid_kernel;
             process.quiet = true;
+            const bool measured_memory = reset_peak_memory();
             run_process(process);
+            const std::optional<double> peak_mb = measured_memory ? peak_memory_mb() : std::nullopt;
             const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
             const std::string c = name + "_track" + std::to_string(width) + (nid_kernel == "auto" ? "" : "_" + nid_kernel);
             const double frames = summary["frames"].get<double>();
             records.push_back({"process", c, "real_time_factor", summary["real_time_factor"].get<double>(), "x"});
             records.push_back({"process", c, "wall_s", summary["wall_time_s"].get<double>(), "s"});
             records.push_back({"process", c, "tracked_share", summary["tracking_success_rate"].get<double>(), "fraction"});
+            if (peak_mb) records.push_back({"process", c, "peak_rss_mb", *peak_mb, "MB"});
             const std::map<std::string, double> spans = span_totals(process.out + "/profile.json");
             // A span's total as a record: its name with underscores, per frame (ms) or whole (s).
             const auto span_record = [&](const std::string& stage, double scale, const std::string& suffix, const std::string& unit) {

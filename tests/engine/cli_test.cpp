@@ -373,7 +373,8 @@ TEST(Cli, BenchProcessQuickReportsEveryCase) {
     }
     ASSERT_TRUE(by_case.count("640x360_2s_track320")) << r.output;
     for (const auto& [name, metrics] : by_case) {
-        for (const char* metric : {"real_time_factor", "wall_s", "track_ms_per_frame", "evaluations_per_frame", "attention_outputs_s", "overlay_video_s"})
+        for (const char* metric :
+             {"real_time_factor", "wall_s", "track_ms_per_frame", "evaluations_per_frame", "attention_outputs_s", "overlay_video_s", "peak_rss_mb"})
             EXPECT_GT(metrics.count(metric) ? metrics.at(metric) : 0.0, 0.0) << name << " " << metric;
         EXPECT_EQ(metrics.at("tracked_share"), 1.0) << name;
         EXPECT_LT(metrics.at("trajectory_max_error_mm"), 20.0) << name;

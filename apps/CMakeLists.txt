@@ -11,6 +11,7 @@ add_executable(a4d
   command_study.cpp
   command_synth.cpp
   command_tags.cpp
+  interrupt.cpp
 )
 target_link_libraries(a4d PRIVATE attention4d::pipeline a4d_benchmarks CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 install(TARGETS a4d RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

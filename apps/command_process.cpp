@@ -1,6 +1,4 @@
-#include <atomic>
 #include <cstdio>
-#include <csignal>
 #include <memory>
 
 #include "attention4d/pipeline/process_arguments.hpp"
@@ -8,24 +6,13 @@
 
 namespace a4d::app {
 
-namespace {
-
-std::atomic<bool> interrupted{false};
-
-// Ctrl-C: the pipeline stops reading, writes what it has, and summary.json says so.
-void on_interrupt(int) { interrupted.store(true); }
-
-}  // namespace
-
 void add_process_command(CLI::App& app) {
     auto arguments = std::make_shared<ProcessArguments>();
     auto* command = app.add_subcommand("process", "The main job: a recording and a map in; gaze hits, trajectory, fixations, AOI metrics and attention out");
     add_process_options(*command, *arguments);
     command->callback([command, arguments] {
         ProcessOptions o = finish_process_options(*command, *arguments);
-        o.stop = &interrupted;
-        std::signal(SIGINT, on_interrupt);
-        std::signal(SIGTERM, on_interrupt);
+        o.stop = stop_on_interrupt();  // the pipeline stops reading, writes what it has, and summary.json says so
         ProcessSummary summary;
         try {
             summary = run_process(o);

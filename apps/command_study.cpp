@@ -1,5 +1,3 @@
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -10,15 +8,6 @@
 #include "commands.hpp"
 
 namespace a4d::app {
-
-namespace {
-
-std::atomic<bool> study_interrupted{false};
-
-// Ctrl-C: the recording being processed ends as interrupted (resumable), no other starts.
-void on_study_interrupt(int) { study_interrupted.store(true); }
-
-}  // namespace
 
 // `a4d study run|aggregate|jobs STUDY.json`: a study's recordings through a4d process, and the
 // group outputs (docs/study.md).
@@ -48,9 +37,7 @@ void add_study_command(CLI::App& app) {
         options.force = o->force;
         options.aggregate = o->aggregate;
         options.quiet = o->quiet;
-        options.stop = &study_interrupted;
-        std::signal(SIGINT, on_study_interrupt);
-        std::signal(SIGTERM, on_study_interrupt);
+        options.stop = stop_on_interrupt();  // the recording being processed ends as interrupted (resumable), no other starts
         const StudyRunResult result = run_study(study, options);
         if (result.interrupted) {
             std::fprintf(stderr, "a4d: interrupted: a4d study run again continues (finished recordings are kept, the stopped one resumes)\n");

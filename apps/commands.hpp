@@ -1,9 +1,15 @@
 // The subcommands of a4d. Each registers its options on the CLI11 app and runs when chosen.
 #pragma once
 
+#include <atomic>
+
 #include <CLI/CLI.hpp>
 
 namespace a4d::app {
+
+// Ctrl-C (SIGINT) and SIGTERM set the flag this returns from now on: a long command (process,
+// study run) stops at its next check, writes what it has, and says where it stopped.
+const std::atomic<bool>* stop_on_interrupt();
 
 void add_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);

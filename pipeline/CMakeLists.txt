@@ -3,6 +3,7 @@
 # and the tests all run this code.
 a4d_module(pipeline
   SOURCES
+    src/attention_files.cpp
     src/inspect.cpp
     src/map_gaze.cpp
     src/mesh_file_loader.cpp

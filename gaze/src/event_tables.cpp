@@ -11,13 +11,6 @@ namespace a4d {
 
 namespace {
 
-std::string number(double v) {
-    if (!std::isfinite(v)) return "";
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.10g", v);
-    return buffer;
-}
-
 
 std::string name_of(const ObjectNamer& namer, std::uint32_t id) { return csv_field(namer ? namer(id) : std::to_string(id)); }
 
@@ -39,12 +32,12 @@ void write_fixations_csv(const std::string& path, const IvtResult& fixations, st
     for (std::size_t i = 0; i < fixations.fixations.size(); ++i) {
         const Fixation& f = fixations.fixations[i];
         const Target& t = targets[i];
-        out << i + 1 << ',' << number(f.start) << ',' << number(f.end) << ',' << number(1e3 * f.duration) << ','
-            << number(f.direction.x()) << ',' << number(f.direction.y()) << ',' << number(f.direction.z()) << ','
-            << number(f.dispersion_deg) << ',' << (t.hit ? "hit" : "miss") << ',';
+        out << i + 1 << ',' << ten_digit_decimal(f.start) << ',' << ten_digit_decimal(f.end) << ',' << ten_digit_decimal(1e3 * f.duration) << ','
+            << ten_digit_decimal(f.direction.x()) << ',' << ten_digit_decimal(f.direction.y()) << ',' << ten_digit_decimal(f.direction.z()) << ','
+            << ten_digit_decimal(f.dispersion_deg) << ',' << (t.hit ? "hit" : "miss") << ',';
         if (t.hit) out << t.object_id << ',' << name_of(object_name, t.object_id) << ',' << csv_field(t.aoi);
         else out << ",,";
-        for (int c = 0; c < 3; ++c) out << ',' << number(mean_points[i][c]);
+        for (int c = 0; c < 3; ++c) out << ',' << ten_digit_decimal(mean_points[i][c]);
         out << '\n';
     }
     finish(out, path);
@@ -57,10 +50,10 @@ void write_aoi_metrics_csv(const std::string& path, std::span<const AoiMetrics> 
            "average_fixation_duration_ms,visits,revisits,total_visit_duration_ms,percent_time_seen\n";
     for (const AoiMetrics& m : metrics) {
         out << m.object_id << ',' << name_of(object_name, m.object_id) << ',' << csv_field(m.aoi) << ','
-            << number(1e3 * m.time_to_first_fixation_s) << ',' << number(1e3 * m.first_fixation_duration_s) << ','
-            << number(1e3 * m.total_fixation_duration_s) << ',' << m.fixation_count << ',' << number(1e3 * m.average_fixation_duration_s)
-            << ',' << m.visits << ',' << m.revisits << ',' << number(1e3 * m.total_visit_duration_s) << ',' << number(m.percent_time_seen)
-            << '\n';
+            << ten_digit_decimal(1e3 * m.time_to_first_fixation_s) << ',' << ten_digit_decimal(1e3 * m.first_fixation_duration_s) << ','
+            << ten_digit_decimal(1e3 * m.total_fixation_duration_s) << ',' << m.fixation_count << ','
+            << ten_digit_decimal(1e3 * m.average_fixation_duration_s) << ',' << m.visits << ',' << m.revisits << ','
+            << ten_digit_decimal(1e3 * m.total_visit_duration_s) << ',' << ten_digit_decimal(m.percent_time_seen) << '\n';
     }
     finish(out, path);
 }

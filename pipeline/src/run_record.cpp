@@ -85,21 +85,7 @@ void clear_outputs(const std::string& out, bool keep_tracking) {
 }
 
 // summary.json written whole or not at all (a temporary file renamed over it).
-void write_summary_file(const std::string& out, const nlohmann::json& summary) {
-    const std::string path = out + "/summary.json", temporary = path + ".partial";
-    {
-        std::ofstream file(temporary);
-        file << summary.dump(2) << '\n';
-        file.flush();
-        if (!file) {
-            fs::remove(temporary);
-            throw Error(path + ": could not write (disk full?)");
-        }
-    }
-    std::error_code error;
-    fs::rename(temporary, path, error);
-    if (error) throw Error(path + ": could not write (" + error.message() + ")");
-}
+void write_summary_file(const std::string& out, const nlohmann::json& summary) { write_json_file(out + "/summary.json", summary); }
 
 // The summary of a run that an error stopped: what it says, the stage and frame it stopped in,
 // what the tables hold (whole rows only), and how to go on. Best effort: the disk may be what failed.

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -20,10 +19,9 @@
 #include "attention4d/core/row_file.hpp"
 #include "attention4d/core/table_text.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
-#include "attention4d/engine/gltf_writer.hpp"
-#include "attention4d/engine/scene_merge.hpp"
 #include "attention4d/gaze/attention_export.hpp"
 #include "attention4d/objects/object_config.hpp"
+#include "attention4d/pipeline/attention_files.hpp"
 #include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/pipeline/run_record.hpp"
 #include "attention4d/pipeline/scene_loading.hpp"
@@ -42,13 +40,6 @@ struct Member {
     std::string folder;
     nlohmann::json summary;
 };
-
-std::string number_text(double value) {
-    if (!std::isfinite(value)) return {};
-    char text[32];
-    std::snprintf(text, sizeof text, "%.10g", value);
-    return text;
-}
 
 std::string label_header(const Study& study) {
     std::string header = "participant,recording";
@@ -242,7 +233,7 @@ void write_aoi_metrics_summary(const Study& study, const std::vector<Member>& me
                               std::to_string(per_participant[kFirstFixation].size());
             for (const auto& values : per_participant) {
                 const Statistics s = statistics(values);
-                row += "," + number_text(s.mean) + "," + number_text(s.sd) + "," + number_text(s.median);
+                row += "," + ten_digit_decimal(s.mean) + "," + ten_digit_decimal(s.sd) + "," + ten_digit_decimal(s.median);
             }
             file.append(row + "\n");
         }
@@ -298,25 +289,16 @@ AttentionAccumulator accumulator_of(const Pages& pages, const SceneData& model) 
     return attention;
 }
 
-// Writes one kind of group attention ("sum" or "mean") of every model into out/attention/KIND/.
+// Writes one kind of group attention ("sum" or "mean") of every model into `folder`.
 void write_group_attention(const std::vector<GroupModel>& models, const std::vector<Pages>& pages, const std::string& folder) {
-    HeatmapStyle style;
-    style.blur_texels = 2;  // as a4d process's pictures
-    std::vector<SceneData> baked;
-    baked.reserve(models.size());  // never reallocated: `placed` points into it
-    std::vector<PlacedScene> placed;
-    std::vector<std::vector<std::uint8_t>> merged_pngs;
+    std::vector<AttentionAccumulator> attention;
+    attention.reserve(models.size());  // never reallocated: `files` points into it
+    std::vector<AttentionModel> files;
     for (std::size_t m = 0; m < models.size(); ++m) {
-        const AttentionAccumulator attention = accumulator_of(pages[m], *models[m].model);
-        write_attention_images(attention, 0, *models[m].model, folder, models[m].name, style);
-        baked.push_back(bake_attention(*models[m].model, attention, 0, style));
-        std::vector<std::vector<std::uint8_t>> pngs = encode_textures(baked.back().textures);
-        write_glb(baked.back(), folder + "/" + models[m].name + "_attention.glb", &pngs);
-        if (!models[m].world_from_model) continue;
-        placed.push_back({&baked.back(), *models[m].world_from_model, m == 0 ? "map" : models[m].name});
-        std::move(pngs.begin(), pngs.end(), std::back_inserter(merged_pngs));  // merge_scenes takes them in `placed`'s order
+        attention.push_back(accumulator_of(pages[m], *models[m].model));
+        files.push_back({models[m].name, models[m].model.get(), &attention.back(), 0, models[m].world_from_model});
     }
-    write_glb(merge_scenes(placed), folder + "/attention.glb", &merged_pngs);
+    write_attention_files(files, folder);
 }
 
 // The study's models: the map, then every object of the objects file, each placed in attention.glb
@@ -457,12 +439,7 @@ StudyAggregate aggregate_study(const Study& study, const std::string& out, bool 
     summary["wall_time_s"] = wall_s;  // the recordings' runs, summed
     summary["notes"] = notes;
     summary["recordings"] = entries;
-    const std::string path = out + "/study_summary.json";
-    {
-        std::ofstream file(path);
-        file << summary.dump(2) << '\n';
-        if (!file.flush()) throw Error(path + ": could not write (disk full?)");
-    }
+    write_json_file(out + "/study_summary.json", summary);
     if (!quiet) {
         for (const std::string& missing : result.not_aggregated) std::printf("  not aggregated: %s\n", missing.c_str());
         std::printf("group outputs → %s (aoi_metrics_summary.csv, attention/sum, attention/mean, study_summary.json)\n", out.c_str());

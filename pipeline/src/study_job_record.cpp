@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 #include "attention4d/core/error.hpp"
@@ -79,17 +78,8 @@ nlohmann::json read_job_record(const std::string& out_folder) {
 }
 
 void write_job_record(const std::string& out_folder, const nlohmann::json& record) {
-    const std::string path = out_folder + "/" + kRecordName, temporary = path + ".partial";
     fs::create_directories(out_folder);
-    {
-        std::ofstream file(temporary);
-        file << record.dump(2) << '\n';
-        if (!file.flush()) {
-            fs::remove(temporary);
-            throw Error(path + ": could not write (disk full?)");
-        }
-    }
-    fs::rename(temporary, path);
+    write_json_file(out_folder + "/" + kRecordName, record);
 }
 
 }  // namespace a4d

@@ -4,17 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <future>
-#include <iterator>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/core/row_file.hpp"
 #include "attention4d/core/table_text.hpp"
-#include "attention4d/engine/gltf_writer.hpp"
-#include "attention4d/engine/scene_merge.hpp"
-#include "attention4d/gaze/attention_export.hpp"
 #include "attention4d/gaze/event_tables.hpp"
+#include "attention4d/pipeline/attention_files.hpp"
 #include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/pipeline/overlay_video.hpp"
 
@@ -72,32 +69,13 @@ std::size_t write_fixation_tables(const RunScene& scene, const GazeMapping& gaze
 
 // Attention: float pages, heatmaps and baked models, the map's and each object's; attention.glb
 // holds the map and every object baked, each object where it was at the last tracked frame (else
-// the first), people in their rest pose. Each baked texture is encoded once, for both files it
-// goes into.
+// the first), people in their rest pose.
 void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionAccumulator& attention, const ProcessOptions& o, RunState& run) {
-    HeatmapStyle style;
-    style.blur_texels = 2;
-    const std::string folder = o.out + "/attention";
-    using Pngs = std::vector<std::vector<std::uint8_t>>;
-    std::optional<TraceScope> span(std::in_place, &run.trace, "attention images");
-    write_attention_images(attention, 0, scene.map(), folder, "map", style);
-    span.emplace(&run.trace, "bake attention");
-    const SceneData baked_map = bake_attention(scene.map(), attention, 0, style);
-    span.emplace(&run.trace, "write glb");
-    Pngs merged_pngs = encode_textures(baked_map.textures);
-    write_glb(baked_map, folder + "/map_attention.glb", &merged_pngs);
-    span.reset();
     const ObjectScene& objects = scene.objects();
-    std::vector<SceneData> baked_objects;
-    baked_objects.reserve(objects.objects().size());  // never reallocated: `placed` points into it
-    std::vector<PlacedScene> placed{{&baked_map, Eigen::Isometry3d::Identity(), "map"}};
+    std::vector<AttentionModel> models{{"map", &scene.map(), &attention, 0, Eigen::Isometry3d::Identity()}};
     const DrawList last_scene = objects.draws_at(frames.tracked.empty() ? 0.0 : frames.tracked.back().time);
     const DrawList first_scene = objects.draws_at(frames.tracked.empty() ? 0.0 : frames.tracked.front().time);
     for (const auto& object : objects.objects()) {
-        write_attention_images(attention, object.object_id, *object.data, folder, object.spec.name, style);
-        baked_objects.push_back(bake_attention(*object.data, attention, object.object_id, style));
-        Pngs pngs = encode_textures(baked_objects.back().textures);
-        write_glb(baked_objects.back(), folder + "/" + object.spec.name + "_attention.glb", &pngs);
         const auto where = [&](const DrawList& draws) -> const DrawInstance* {
             for (const DrawInstance& d : draws)
                 if (d.object_id == object.object_id) return &d;
@@ -105,16 +83,11 @@ void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionA
         };
         const DrawInstance* placement = where(last_scene);
         if (!placement) placement = where(first_scene);
-        if (!placement) {
-            run.notes.push_back("attention.glb: " + object.spec.name + " was never placed (no pose at the first or last frame): left out");
-            continue;
-        }
-        placed.push_back({&baked_objects.back(), placement->world_from_model, object.spec.name});
-        // merge_scenes takes the textures in the order of `placed`.
-        std::move(pngs.begin(), pngs.end(), std::back_inserter(merged_pngs));
+        if (!placement) run.notes.push_back("attention.glb: " + object.spec.name + " was never placed (no pose at the first or last frame): left out");
+        models.push_back({object.spec.name, object.data.get(), &attention, object.object_id,
+                          placement ? std::optional(placement->world_from_model) : std::nullopt});
     }
-    span.emplace(&run.trace, "write glb");
-    write_glb(merge_scenes(placed), folder + "/attention.glb", &merged_pngs);
+    write_attention_files(models, o.out + "/attention", &run.trace);
 }
 
 }  // namespace

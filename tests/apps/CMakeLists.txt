@@ -14,8 +14,6 @@ a4d_test(pupil_player_test LONG TIMEOUT 900
 a4d_test(recording_variants_test LONG TIMEOUT 600 LIBS attention4d::recordings a4d_cli_runner nlohmann_json::nlohmann_json)
 a4d_test(study_test LONG TIMEOUT 600
   LIBS attention4d::pipeline a4d_cli_runner nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
-target_compile_definitions(study_test PRIVATE A4D_CLI="$<TARGET_FILE:a4d>")
-add_dependencies(study_test a4d)
 
 # The study's Snakemake workflow and sbatch --array script on a real one-node Slurm started by the
 # test itself (as root: exit 77 skips it elsewhere, saying why), each compared with a local run.

@@ -10,4 +10,9 @@ namespace a4d::test {
 // environment; returns its exit status, stdout and stderr in `output`.
 int run_a4d(const std::string& arguments, std::string& output, const std::string& environment = "");
 
+// Starts `a4d ARGUMENTS` (validation on, its output into `log`) and kills it outright (SIGKILL)
+// once `file` has `lines` lines or more — no handler runs — or lets it end if it ends first.
+// Returns std::system()'s status: exit code 128 + SIGKILL when it was killed.
+int run_a4d_killed_when(const std::string& arguments, const std::string& file, int lines, const std::string& log);
+
 }  // namespace a4d::test

@@ -637,10 +637,7 @@ TEST_F(ProcessCommand, FailuresPartWayLoseNothingAndResumeFinishesTheRun) {
         const std::string out = test::temporary_folder("process_killed");
         // Killed outright once 30 frames are on disk: no handler runs, summary.json still says
         // "running", tracking.csv may end in a part row.
-        const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' " + arguments + "'" + out + "' > '" + out + ".log' 2>&1 & child=$!; " +
-                                    "while [ \"$(cat '" + out + "/tracking.csv' 2>/dev/null | wc -l)\" -lt 31 ] && kill -0 $child 2>/dev/null; do sleep 0.02; done; " +
-                                    "kill -KILL $child; wait $child";
-        const int status = std::system(command.c_str());
+        const int status = test::run_a4d_killed_when(arguments + "'" + out + "'", out + "/tracking.csv", 31, out + ".log");
         ASSERT_TRUE(WIFEXITED(status));
         ASSERT_EQ(WEXITSTATUS(status), 128 + SIGKILL) << test::read_text_file(out + ".log");
         EXPECT_EQ(read_summary(out)["state"], "running");

@@ -271,10 +271,7 @@ TEST_F(StudyCommand, GroupOutputsAreTheRecordingsOwn) {
 TEST_F(StudyCommand, AKillMidStudyRedoesOnlyTheUnfinished) {
     const std::string out = root_ + "/out";
     const std::string second = recording_out(out, recordings_[1]);
-    const std::string command = "A4D_VALIDATION=1 '" A4D_CLI "' study run '" + study_ + "' --out '" + out + "' > '" + out + ".log' 2>&1 & child=$!; " +
-                                "while [ \"$(cat '" + second + "/tracking.csv' 2>/dev/null | wc -l)\" -lt 21 ] && kill -0 $child 2>/dev/null; do sleep 0.02; done; " +
-                                "kill -KILL $child; wait $child";
-    const int status = std::system(command.c_str());
+    const int status = test::run_a4d_killed_when("study run '" + study_ + "' --out '" + out + "'", second + "/tracking.csv", 21, out + ".log");
     ASSERT_TRUE(WIFEXITED(status));
     ASSERT_EQ(WEXITSTATUS(status), 128 + SIGKILL) << test::read_text_file(out + ".log");
     EXPECT_TRUE(fs::exists(recording_out(out, recordings_[0]) + "/study_job.json"));

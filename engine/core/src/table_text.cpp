@@ -1,5 +1,6 @@
 #include "attention4d/core/table_text.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace a4d {
@@ -15,6 +16,13 @@ std::string shortest_decimal(double value) {
         if (back == value) return shorter;
     }
     return buffer;
+}
+
+std::string ten_digit_decimal(double value) {
+    if (!std::isfinite(value)) return {};
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", value);
+    return text;
 }
 
 std::string csv_field(const std::string& text) {

@@ -12,4 +12,8 @@ namespace a4d {
 // Throws a4d::Error "<path>: cannot open the <what>" or "<path>: not valid JSON (…)".
 nlohmann::json read_json_file(const std::string& path, const std::string& what);
 
+// Writes `value` (indented by 2, a newline at the end) whole or not at all: to a temporary file
+// beside `path`, renamed over it. Throws a4d::Error "<path>: could not write (…)".
+void write_json_file(const std::string& path, const nlohmann::json& value);
+
 }  // namespace a4d

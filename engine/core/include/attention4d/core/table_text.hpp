@@ -10,6 +10,9 @@
 namespace a4d {
 
 std::string shortest_decimal(double value);
+// The 10 significant digits of the summary tables (fixations.csv, aoi_metrics.csv and the study's
+// group tables); "" (none) when the value is not finite.
+std::string ten_digit_decimal(double value);
 
 std::string csv_field(const std::string& text);
 

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(attention4d VERSION 0.1.0 DESCRIPTION "Spatio-temporal gaze mapping onto a changing 3D world" LANGUAGES C CXX)
+project(attention4d VERSION 0.1.0 DESCRIPTION "Spatio-temporal gaze mapping onto a changing 3D world" LANGUAGES C CXX ASM)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +33,7 @@ option(A4D_PYTHON "Build the Python module when pybind11 is found" ON)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(cmake/EmbedShaders.cmake)
+include(cmake/EmbedFiles.cmake)
 include(cmake/Module.cmake)
 
 find_package(Vulkan 1.3 REQUIRED)

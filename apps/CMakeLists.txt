@@ -9,6 +9,7 @@ add_executable(a4d
   command_inspect.cpp
   command_render.cpp
   command_study.cpp
+  command_report.cpp
   command_synth.cpp
   command_tags.cpp
   interrupt.cpp

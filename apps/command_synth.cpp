@@ -35,7 +35,7 @@ void add_synth_command(CLI::App& app) {
     command->add_option("--person", o->person_model, "a skinned person who walks about: \"figure\" (the project's own) or a glTF with a skin and a walk clip, e.g. CesiumMan.glb");
     command->add_flag("--quiet", o->quiet, "print nothing but errors");
     command->callback([o, size, codec] {
-        o->codec = synth_codec(*codec);
+        o->codec = video_codec(*codec);
         if (o->scan_triangles > 0 && !o->map_gap) throw Error("a4d synth: --scan-triangles makes the map a dense scan; it needs --map-gap");
         char x = 0;
         std::istringstream in(*size);

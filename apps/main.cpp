@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     a4d::app::add_synth_command(app);
     a4d::app::add_eval_command(app);
     a4d::app::add_study_command(app);
+    a4d::app::add_report_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -126,7 +126,7 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
     walk.duration_s = options.quick ? 2.0 : 10.0;
     if (options.quick) walk.width = 640, walk.height = 360;
     walk.quiet = true;
-    walk.codec = SynthCodec::mpeg4;  // what the baselines were measured on
+    walk.codec = VideoCodec::mpeg4;  // what the baselines were measured on
     std::vector<Case> cases = {{320, "auto"}};
     if (default_nid_kernel(*Context::create()) == NidKernel::native_cpu) cases.push_back({320, "private-chunks"});
     if (!options.quick) cases.push_back({640, "auto"});
@@ -148,7 +148,7 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
         field.person_model = kBuiltInFigure;
         field.map_gap = true;
         field.quiet = true;
-        field.codec = SynthCodec::mpeg4;
+        field.codec = VideoCodec::mpeg4;
         run_cases(field, "1280x720_10s_field", true, {{320, "auto"}});
         // The scan case: the same, tracked against the scan as a scanner's mesh would be, a
         // million triangles.

@@ -15,6 +15,9 @@ a4d_module(pipeline
     src/process_arguments.cpp
     src/pupil_player_export.cpp
     src/relocalization.cpp
+    src/report.cpp
+    src/report_data.cpp
+    src/report_libraries.cpp
     src/run_record.cpp
     src/run_scene.cpp
     src/run_state.cpp
@@ -29,7 +32,7 @@ a4d_module(pipeline
     src/synth_map_gap.cpp
     src/synth_photographs.cpp
     src/synth_scenarios.cpp
-    src/synth_video_writer.cpp
+    src/video_file_writer.cpp
     src/synthetic_recording.cpp
     src/top_view_plot.cpp
     src/track_frames.cpp
@@ -39,3 +42,27 @@ a4d_module(pipeline
   COMPONENTS engine localization gaze objects recordings
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11 assimp::assimp opencv_core opencv_imgcodecs opencv_imgproc opencv_photo opencv_videoio)
+
+# report.html's own page and the npm libraries it runs on (scripts/setup pins them into .tools/),
+# linked into the library: every report carries them inline.
+set(A4D_NODE_MODULES ${PROJECT_SOURCE_DIR}/.tools/node_modules CACHE PATH "npm packages installed by scripts/setup (three, uplot)")
+foreach(file three/build/three.core.js uplot/dist/uPlot.iife.min.js)
+  if(NOT EXISTS ${A4D_NODE_MODULES}/${file})
+    message(FATAL_ERROR "${A4D_NODE_MODULES}/${file} is missing: report.html's libraries come from npm; run scripts/setup")
+  endif()
+endforeach()
+set(three ${A4D_NODE_MODULES}/three)
+a4d_embed_files(attention4d_pipeline
+  a4d_report_page_html report/report.html
+  a4d_report_js report/report.js
+  a4d_report_css report/report.css
+  a4d_three_core_js ${three}/build/three.core.js
+  a4d_three_module_js ${three}/build/three.module.js
+  a4d_three_gltf_loader_js ${three}/examples/jsm/loaders/GLTFLoader.js
+  a4d_three_buffer_geometry_utils_js ${three}/examples/jsm/utils/BufferGeometryUtils.js
+  a4d_three_skeleton_utils_js ${three}/examples/jsm/utils/SkeletonUtils.js
+  a4d_three_orbit_controls_js ${three}/examples/jsm/controls/OrbitControls.js
+  a4d_three_license ${three}/LICENSE
+  a4d_uplot_js ${A4D_NODE_MODULES}/uplot/dist/uPlot.iife.min.js
+  a4d_uplot_css ${A4D_NODE_MODULES}/uplot/dist/uPlot.min.css
+  a4d_uplot_license ${A4D_NODE_MODULES}/uplot/LICENSE)

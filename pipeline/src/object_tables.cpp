@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+
+#include <nlohmann/json.hpp>
 
 #include "attention4d/core/error.hpp"
 #include "attention4d/core/row_file.hpp"
@@ -33,14 +36,37 @@ std::string pose_fields(const Eigen::Isometry3d& pose) {
     return text;
 }
 
+// objects/NAME_joints.jsonl: the person's body at each of `times`, as a joint stream
+// (objects/joint_stream.hpp) that names every joint of the model's skins: what a4d read, resampled.
+void write_joint_table(const ObjectScene::Object& object, const std::vector<double>& times, const std::string& path) {
+    std::vector<int> joints;
+    for (const Skin& skin : object.data->skins) joints.insert(joints.end(), skin.joints.begin(), skin.joints.end());
+    std::sort(joints.begin(), joints.end());
+    joints.erase(std::unique(joints.begin(), joints.end()), joints.end());
+    std::ofstream file(path, std::ios::binary);
+    if (!file) throw Error(path + ": cannot write");
+    for (const double t : times) {
+        const std::optional<JointTrack::Body> body = object.joints->at(t);
+        if (!body) continue;
+        const auto quaternion = [](const Eigen::Quaterniond& q) { return nlohmann::json::array({q.x(), q.y(), q.z(), q.w()}); };
+        const Eigen::Quaterniond root_rotation(body->world_from_object.linear());
+        const Eigen::Vector3d root = body->world_from_object.translation();
+        nlohmann::json line = {{"t", t}, {"object", object.spec.name}, {"frame", "world"}};
+        line["root"] = {root.x(), root.y(), root.z(), root_rotation.x(), root_rotation.y(), root_rotation.z(), root_rotation.w()};
+        nlohmann::json& rotations = line["joints"];
+        for (const int node : joints)
+            rotations[object.data->nodes[std::size_t(node)].name] = quaternion(Eigen::Quaterniond(Eigen::Matrix3d(body->locals[std::size_t(node)].topLeftCorner<3, 3>())).normalized());
+        file << line.dump() << '\n';
+    }
+    if (!file.flush()) throw Error(path + ": cannot write (disk full?)");
+}
+
 }  // namespace
 
 void write_object_tables(const ObjectScene& objects, const Trajectory& tracked, const std::string& folder) {
     std::filesystem::create_directories(folder);
     std::map<std::string, std::string> stems;  // file stem → the object's name
     for (const ObjectScene::Object& object : objects.objects()) {
-        const ObjectPoseSource source = object.spec.pose.source;
-        if (source != ObjectPoseSource::apriltag && source != ObjectPoseSource::stream) continue;
         const auto [taken, fresh] = stems.emplace(object_file_stem(object.spec.name), object.spec.name);
         if (!fresh) {
             throw Error(folder + "/" + taken->first + ".tum: objects '" + taken->second + "' and '" + object.spec.name +
@@ -65,6 +91,7 @@ void write_object_tables(const ObjectScene& objects, const Trajectory& tracked, 
         }
         sources.flush();
         write_tum(trajectory, stem + ".tum");
+        if (object.spec.pose.source == ObjectPoseSource::joints && object.joints) write_joint_table(object, times, stem + "_joints.jsonl");
     }
     const std::vector<TagObservation>& seen = objects.tag_observations();
     if (seen.empty() && std::none_of(objects.objects().begin(), objects.objects().end(),

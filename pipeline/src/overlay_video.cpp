@@ -15,6 +15,7 @@
 #include "attention4d/engine/image_export.hpp"
 #include "attention4d/engine/offscreen_renderer.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/pipeline/video_file_writer.hpp"
 
 namespace a4d {
 
@@ -61,9 +62,10 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
     if (!input.isOpened()) throw Error(video + ": cannot open the scene video (FFmpeg)");
     const double fps = input.get(cv::CAP_PROP_FPS) > 0 ? input.get(cv::CAP_PROP_FPS) : 25.0;
     const PinholeIntrinsics& k = camera.intrinsics;
-    cv::VideoWriter output(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
-                           cv::Size(static_cast<int>(k.width), static_cast<int>(k.height)));
-    if (!output.isOpened()) throw Error(path + ": cannot create the overlay video (FFmpeg, MPEG-4)");
+    // H.264 (crf 23, libx264's default quality): what browsers play, report.html among them.
+    // yuv420p needs an even size: an odd side gets one black row or column.
+    const int even_width = static_cast<int>(k.width + k.width % 2), even_height = static_cast<int>(k.height + k.height % 2);
+    VideoFileWriter output(path, VideoCodec::h264, 0, fps, even_width, even_height, 23);
     // Where each pixel of the (distorted) video lies in the undistorted render: once.
     const std::vector<std::int32_t> source = render_pixel_of_video_pixels(camera, render_intrinsics);
     std::map<double, Eigen::Isometry3d> pose_at_frame;
@@ -90,7 +92,12 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
     });
     encoder = std::jthread([&] {
         try {
-            while (std::optional<DecodedFrame> frame = drawn.pop()) output.write(frame->image);
+            while (std::optional<DecodedFrame> frame = drawn.pop()) {
+                if (frame->image.cols != even_width || frame->image.rows != even_height)
+                    cv::copyMakeBorder(frame->image, frame->image, 0, even_height - frame->image.rows, 0, even_width - frame->image.cols,
+                                       cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+                output.write(frame->image);
+            }
         } catch (...) {
             encoder_failure = std::current_exception();
             drawn.close();
@@ -147,7 +154,7 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
     decoder.join();
     if (decoder_failure) std::rethrow_exception(decoder_failure);
     if (encoder_failure) std::rethrow_exception(encoder_failure);
-    output.release();
+    output.finish();
 }
 
 }  // namespace a4d

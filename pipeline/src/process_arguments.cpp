@@ -95,6 +95,7 @@ void add_process_options(CLI::App& command, ProcessArguments& a) {
     command.add_option("--gravity", a.gravity, "gravity in the map's frame, \"x y z\" m/s² (glTF maps are y-up)")->capture_default_str();
     command.add_flag("--quiet", o->quiet, "print nothing but errors");
     command.add_flag("!--no-overlay", o->overlay, "skip overlay.mp4 (the second pass over the video)");
+    command.add_flag("!--no-report", o->report, "skip report.html (the results as a page for a browser)");
     command.add_flag("--resume", o->resume,
                      "continue the run in --out that stopped (an error, Ctrl-C, a kill): frames in its tracking.csv are kept, the rest tracked");
 }

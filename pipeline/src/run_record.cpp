@@ -78,7 +78,7 @@ void check_resumable(const std::string& out, const nlohmann::json& settings) {
 // this run's; tracking.csv stays when the run resumes from it.
 void clear_outputs(const std::string& out, bool keep_tracking) {
     for (const char* name : {"gaze_hits.csv", "events.csv", "fixations.csv", "aoi_metrics.csv", "trajectory.tum", "trajectory_imu.tum", "overlay.mp4",
-                             "profile.json", "attention", "objects"}) {
+                             "profile.json", "report.html", "attention", "objects"}) {
         fs::remove_all(out + "/" + name);
     }
     if (!keep_tracking) fs::remove(out + "/tracking.csv");

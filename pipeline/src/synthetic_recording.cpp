@@ -31,7 +31,7 @@
 #include "attention4d/pipeline/synth_map_gap.hpp"
 #include "attention4d/pipeline/synth_photographs.hpp"
 #include "attention4d/pipeline/synth_scenarios.hpp"
-#include "attention4d/pipeline/synth_video_writer.hpp"
+#include "attention4d/pipeline/video_file_writer.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -192,7 +192,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     if (o.out.empty()) throw Error("a4d synth: --out is required");
     if (o.duration_s <= 0 || o.fps <= 0 || o.gaze_hz <= 0 || o.imu_hz <= 0) throw Error("a4d synth: duration and rates must be positive");
     if (o.width < 64 || o.height < 48) throw Error("a4d synth: the scene camera must be at least 64x48");
-    if (o.b_frames >= 0 && o.codec == SynthCodec::mpeg4 && o.b_frames != 0) throw Error("a4d synth: --b-frames is for --codec h264 (the MPEG-4 writer has none)");
+    if (o.b_frames >= 0 && o.codec == VideoCodec::mpeg4 && o.b_frames != 0) throw Error("a4d synth: --b-frames is for --codec h264 (the MPEG-4 writer has none)");
     if (o.motion_blur_ms < 0 || o.motion_blur_ms * 1e-3 > 1.0 / o.fps) throw Error("a4d synth: --motion-blur must be between 0 and a frame's time");
     if (!o.person_model.empty() && o.person_model != kBuiltInFigure && !fs::exists(o.person_model))
         throw Error(o.person_model + ": no such person model (--person: a skinned glTF, or \"" + std::string(kBuiltInFigure) + "\" for the built-in one)");
@@ -222,8 +222,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     SynthSummary summary;
     // The video: each frame exposed over the blur time around its timestamp, through the lens.
     const LensRendering lens(camera);
-    const int b_frames = o.b_frames >= 0 ? o.b_frames : o.codec == SynthCodec::h264 ? 3 : 0;
-    SynthVideoWriter video(o.out + "/scenevideo.mp4", o.codec, b_frames, o.fps, static_cast<int>(o.width), static_cast<int>(o.height));
+    const int b_frames = o.b_frames >= 0 ? o.b_frames : o.codec == VideoCodec::h264 ? 3 : 0;
+    VideoFileWriter video(o.out + "/scenevideo.mp4", o.codec, b_frames, o.fps, static_cast<int>(o.width), static_cast<int>(o.height));
     std::mt19937 rng(o.seed);
     const double exposure_s = o.motion_blur_ms * 1e-3;
     int most_sub_frames = 0;

@@ -14,6 +14,7 @@
 #include "attention4d/pipeline/attention_files.hpp"
 #include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/pipeline/overlay_video.hpp"
+#include "attention4d/pipeline/report.hpp"
 
 namespace a4d {
 
@@ -100,11 +101,8 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     const double duration = recording.duration_s().value_or(gaze.fixation_inputs.empty() ? 1.0 : gaze.fixation_inputs.back().time);
     const std::size_t fixations = write_fixation_tables(scene, gaze, o, duration, run);
 
-    // The objects' trajectories and the tags seen, where any object is measured or streamed.
-    const auto& all = scene.objects().objects();
-    if (std::any_of(all.begin(), all.end(), [](const ObjectScene::Object& object) {
-            return object.spec.pose.source == ObjectPoseSource::apriltag || object.spec.pose.source == ObjectPoseSource::stream;
-        })) {
+    // The objects' trajectories and the tags seen (report.html poses the objects from them).
+    if (!scene.objects().objects().empty()) {
         run.at.stage = "object tables";
         write_object_tables(scene.objects(), frames.tracked, o.out + "/objects");
     }
@@ -138,6 +136,8 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["localizer"] = o.localizer;
     out["tracking_width"] = frames.tracking.width;
     if (!frames.nid_kernel.empty()) out["nid_kernel"] = frames.nid_kernel;
+    const PinholeIntrinsics& k = recording.camera().intrinsics;
+    out["camera"] = {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}};
     out["map_triangles"] = scene.map().triangle_count;
     out["map_simplified_from_cache"] = scene.map_lods_from_cache();
     out["frames"] = summary.frames;
@@ -169,6 +169,17 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["gaze_samples_after_video_without_pose"] = gaze.after_video_without_pose;
     out["warnings"] = run.notes;
     out["settings"] = run.settings;
+    // The report shows this summary; one that cannot be written costs the run nothing but itself.
+    if (o.report) {
+        run.at.stage = "report";
+        try {
+            TraceScope span(&run.trace, "report");
+            write_run_report(o.out, out);
+        } catch (const Error& e) {
+            run.notes.push_back(std::string("report.html was not written: ") + e.what());
+            out["warnings"] = run.notes;
+        }
+    }
     run.trace.write(o.out + "/profile.json");
     write_summary_file(o.out, out);
     if (!o.quiet) {

@@ -32,7 +32,7 @@ void bind_truth(py::module_& m) {
             o.gaze_bias_deg = gaze_bias_deg;
             o.motion_blur_ms = motion_blur_ms;
             o.person_model = person;
-            o.codec = synth_codec(codec);
+            o.codec = video_codec(codec);
             o.b_frames = b_frames;
             o.map_gap = map_gap;
             o.quiet = true;

@@ -1,9 +1,11 @@
-// objects/ of `a4d process`'s output: what became of each rigid object whose pose was measured
-// (tag-tracked) or streamed, and every tag seen (docs/outputs.md#objects):
+// objects/ of `a4d process`'s output: what became of each object (tag-tracked, streamed, fixed,
+// animated or driven by joints), and every tag seen (docs/outputs.md#objects):
 //   objects/NAME.tum          object → world wherever its pose was known, at the tracked frames'
 //                             times and the track's own samples' (TUM: time tx ty tz qx qy qz qw)
 //   objects/NAME_sources.csv  line for line with NAME.tum: time_s, source (measured,
-//                             interpolated, held, predicted, stream)
+//                             interpolated, held, predicted, stream, fixed, animation, joints)
+//   objects/NAME_joints.jsonl  a person driven by a joint stream: its body at the same times, as
+//                             a joint stream naming every joint of its skins
 //   objects/tag_detections.csv  one row per tag of a tag-tracked object per frame it was seen in
 // NAME is the objects file's name with any character but letters, digits, '.', '-', '_' as '_'.
 #pragma once

@@ -62,6 +62,7 @@ struct ProcessOptions {
     double ivt_threshold_deg_s = 30.0;
     bool quiet = false;
     bool overlay = true;                            // write overlay.mp4
+    bool report = true;                             // write report.html
     const std::atomic<bool>* stop = nullptr;        // set (Ctrl-C): finish the outputs and end
     // Told how far a stage is ("frames": frames done of the video's count; "gaze": samples of the
     // duration's estimate) as often as the console is, on the thread that runs the pipeline.

@@ -30,7 +30,7 @@
 #include <Eigen/Geometry>
 
 #include "attention4d/core/imu_sample.hpp"
-#include "attention4d/pipeline/synth_video_writer.hpp"
+#include "attention4d/pipeline/video_file_writer.hpp"
 
 namespace a4d {
 
@@ -46,7 +46,7 @@ struct SynthOptions {
     double gaze_noise_deg = 0.5;
     double gaze_bias_deg = 0.0;  // a constant calibration error, to the right
     double motion_blur_ms = 8.0;  // the exposure time the video is blurred over (0: sharp)
-    SynthCodec codec = SynthCodec::h264;  // the scene video's: H.264 as users' videos are, or MPEG-4 Part 2
+    VideoCodec codec = VideoCodec::h264;  // the scene video's: H.264 as users' videos are, or MPEG-4 Part 2
     int b_frames = -1;                    // H.264's B-frames between references (-1: 3 for h264, 0 for mpeg4)
     bool map_gap = false;                 // map.glb as a scan of truth/world.glb (synth_map_gap.hpp), not the world itself
     std::uint64_t scan_triangles = 0;     // with map_gap: the scan as dense as a scanner's mesh, this many triangles at least

@@ -1,4 +1,4 @@
-#include "attention4d/pipeline/synth_video_writer.hpp"
+#include "attention4d/pipeline/video_file_writer.hpp"
 
 #include <csignal>
 #include <cstdlib>
@@ -35,37 +35,42 @@ std::string shell_quoted(const std::string& text) {
 
 }  // namespace
 
-SynthCodec synth_codec(const std::string& name) {
-    if (name == "h264") return SynthCodec::h264;
-    if (name == "mpeg4") return SynthCodec::mpeg4;
-    throw Error("a4d synth: --codec must be h264 or mpeg4, got '" + name + "'");
+VideoCodec video_codec(const std::string& name) {
+    if (name == "h264") return VideoCodec::h264;
+    if (name == "mpeg4") return VideoCodec::mpeg4;
+    throw Error("--codec must be h264 or mpeg4, got '" + name + "'");
 }
 
-std::string to_string(SynthCodec codec) { return codec == SynthCodec::h264 ? "h264" : "mpeg4"; }
+std::string to_string(VideoCodec codec) { return codec == VideoCodec::h264 ? "h264" : "mpeg4"; }
 
-struct SynthVideoWriter::OpenCv {
+struct VideoFileWriter::OpenCv {
     cv::VideoWriter video;
 };
 
-SynthVideoWriter::SynthVideoWriter(const std::string& path, SynthCodec codec, int b_frames, double fps, int width, int height)
+VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf)
     : path_(path), width_(width), height_(height) {
-    if (codec == SynthCodec::mpeg4) {
-        if (b_frames != 0) throw Error("a4d synth: --b-frames is for --codec h264 (OpenCV's MPEG-4 writer has none)");
+    if (codec == VideoCodec::mpeg4) {
+        if (b_frames != 0) throw Error(path + ": B-frames are for H.264 (OpenCV's MPEG-4 writer has none)");
         opencv_ = std::make_unique<OpenCv>();
         opencv_->video.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(width, height));
         if (!opencv_->video.isOpened()) throw Error(path + ": OpenCV's FFmpeg backend cannot write MPEG-4 video here");
         return;
     }
-    if (b_frames < 0 || b_frames > 16) throw Error("a4d synth: --b-frames must be 0 to 16 (H.264's limit), got " + std::to_string(b_frames));
+    if (b_frames < 0 || b_frames > 16) throw Error(path + ": B-frames must be 0 to 16 (H.264's limit), got " + std::to_string(b_frames));
+    if (width % 2 != 0 || height % 2 != 0)
+        throw Error(path + ": H.264 in yuv420p (what players take) needs an even width and height, got " + std::to_string(width) + "x" +
+                    std::to_string(height));
+    if (crf < 0 || crf > 51) throw Error(path + ": libx264's crf must be 0 to 51, got " + std::to_string(crf));
     if (!on_path("ffmpeg"))
         throw Error(path + ": --codec h264 needs the ffmpeg command-line tool (Debian package ffmpeg, installed by scripts/setup), "
                            "and there is no ffmpeg on PATH; or write --codec mpeg4");
-    // Constant frame rate, timestamps frame index / fps; visually lossless (crf 15): the codec's
+    // Constant frame rate, timestamps frame index / fps. At crf 15 visually lossless: the codec's
     // block structure, chroma subsampling and frame reordering, little more.
     std::ostringstream command;
     command.precision(17);
     command << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s " << width << 'x' << height << " -r " << fps
-            << " -i - -an -c:v libx264 -preset veryfast -crf 15 -bf " << b_frames << " -pix_fmt yuv420p -movflags +faststart "
+            << " -i - -an -c:v libx264 -preset veryfast -crf " << crf << " -bf " << b_frames
+            << " -pix_fmt yuv420p -movflags +faststart "
             << shell_quoted(path);
     // A failing ffmpeg closes the pipe: the next write must return an error, not kill a4d.
     std::signal(SIGPIPE, SIG_IGN);
@@ -73,11 +78,11 @@ SynthVideoWriter::SynthVideoWriter(const std::string& path, SynthCodec codec, in
     if (!ffmpeg_) throw Error(path + ": could not start ffmpeg");
 }
 
-SynthVideoWriter::~SynthVideoWriter() {
+VideoFileWriter::~VideoFileWriter() {
     if (ffmpeg_) pclose(ffmpeg_);
 }
 
-void SynthVideoWriter::write(const cv::Mat& bgr) {
+void VideoFileWriter::write(const cv::Mat& bgr) {
     if (bgr.type() != CV_8UC3 || bgr.cols != width_ || bgr.rows != height_) throw Error(path_ + ": a frame of another size or type than the video's");
     if (opencv_) {
         opencv_->video.write(bgr);
@@ -89,7 +94,7 @@ void SynthVideoWriter::write(const cv::Mat& bgr) {
     }
 }
 
-void SynthVideoWriter::finish() {
+void VideoFileWriter::finish() {
     if (opencv_) {
         opencv_->video.release();
         return;

@@ -1,0 +1,25 @@
+// report.html: a run's results (or a study's) as one page a browser opens from disk, with no
+// server and no network — the attention-baked world in 3D with the head's path, the camera's
+// frustum, the gaze hits and the objects where they were; the overlay video scrubbed together
+// with a timeline of what was looked at and how the camera was tracked; the AOI figures as
+// sortable tables and charts. Everything but the video is inside the file (docs/report.md).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace a4d {
+
+// A run's report into `out`, beside the outputs; `summary`: the run's summary.json object.
+// Throws a4d::Error naming a file it needs and cannot read, or report.html when it cannot write it.
+void write_run_report(const std::string& out, const nlohmann::json& summary);
+
+// A study's report into its output folder; `study_summary`: its study_summary.json object.
+void write_study_report(const std::string& out, const nlohmann::json& study_summary);
+
+// `a4d report OUT`: the report of whatever `out` holds (study_summary.json: a study's; else
+// summary.json: a run's). Returns the report's path.
+std::string write_report(const std::string& out);
+
+}  // namespace a4d

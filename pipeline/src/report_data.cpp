@@ -1,0 +1,297 @@
+#include "attention4d/pipeline/report_data.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "attention4d/core/error.hpp"
+#include "attention4d/core/table_text.hpp"
+#include "attention4d/pipeline/object_tables.hpp"
+#include "attention4d/recordings/tum_trajectory.hpp"
+
+namespace fs = std::filesystem;
+
+namespace a4d {
+
+namespace {
+
+// Numbers as the page needs them: positions to 0.1 mm, rotations to 1e-6, NID to 1e-4 (the
+// page's size grows with every digit of 10^5 samples).
+double rounded(double value, double step) { return std::isfinite(value) ? std::round(value / step) * step : 0.0; }
+
+std::string whole_file(const std::string& path, const std::string& what) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open the " + what + " (report.html needs it)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// A table we wrote, by column name: the header, then each record's fields.
+class Table {
+public:
+    Table(const std::string& path, const std::string& what) : path_(path), in_(path, std::ios::binary) {
+        if (!in_) throw Error(path + ": cannot open the " + what + " (report.html needs it)");
+        if (!read_csv_record(in_, header_)) throw Error(path + ": empty (no header line)");
+    }
+    std::size_t column(const std::string& name) const {
+        for (std::size_t i = 0; i < header_.size(); ++i)
+            if (header_[i] == name) return i;
+        throw Error(path_ + ": no column '" + name + "'");
+    }
+    bool next(std::vector<std::string>& fields) {
+        if (!read_csv_record(in_, fields)) return false;
+        ++line_;
+        if (fields.size() < header_.size()) throw Error(path_ + ": line " + std::to_string(line_ + 1) + " has fewer fields than the header");
+        return true;
+    }
+    double number(const std::string& text) const {
+        if (text.empty()) return std::nan("");
+        try {
+            std::size_t used = 0;
+            const double value = std::stod(text, &used);
+            if (used == text.size()) return value;
+        } catch (const std::exception&) {
+        }
+        throw Error(path_ + ": line " + std::to_string(line_ + 1) + ": '" + text + "' is not a number");
+    }
+
+private:
+    std::string path_;
+    std::ifstream in_;
+    std::vector<std::string> header_;
+    std::uint64_t line_ = 0;
+};
+
+// Index of a name in a growing list.
+int index_of(std::vector<std::string>& names, const std::string& name) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return static_cast<int>(i);
+    names.push_back(name);
+    return static_cast<int>(names.size() - 1);
+}
+
+nlohmann::json frames_of(const std::string& out) {
+    Table table(out + "/tracking.csv", "tracking table");
+    const std::size_t time = table.column("time_s"), status = table.column("status"), nid = table.column("final_nid");
+    const std::size_t tx = table.column("tx");
+    std::vector<std::string> statuses;
+    nlohmann::json t = nlohmann::json::array(), code = nlohmann::json::array(), nids = nlohmann::json::array();
+    nlohmann::json pose_t = nlohmann::json::array(), poses = nlohmann::json::array();
+    for (std::vector<std::string> f; table.next(f);) {
+        const double at = table.number(f[time]);
+        t.push_back(at);
+        code.push_back(index_of(statuses, f[status]));
+        const double n = table.number(f[nid]);
+        nids.push_back(std::isfinite(n) ? nlohmann::json(rounded(n, 1e-4)) : nlohmann::json());
+        if (!f[tx].empty()) {
+            pose_t.push_back(at);
+            for (std::size_t c = 0; c < 7; ++c) poses.push_back(rounded(table.number(f[tx + c]), c < 3 ? 1e-4 : 1e-6));
+        }
+    }
+    return {{"t", t}, {"status", code}, {"status_names", statuses}, {"nid", nids}, {"pose_t", pose_t}, {"pose", poses}};
+}
+
+// gaze_hits.csv as columns; hits also by label (object / AOI) and world point.
+nlohmann::json samples_of(const std::string& out, std::vector<std::pair<std::string, std::string>>& labels) {
+    Table table(out + "/gaze_hits.csv", "gaze table");
+    const std::size_t time = table.column("time_s"), status = table.column("status"), source = table.column("pose_source");
+    const std::size_t object = table.column("object"), aoi = table.column("aoi"), part = table.column("part");
+    const std::size_t x = table.column("world_x_m");
+    std::vector<std::string> statuses, sources;
+    std::map<std::pair<std::string, std::string>, int> label_index;
+    for (std::size_t i = 0; i < labels.size(); ++i) label_index[labels[i]] = static_cast<int>(i);
+    nlohmann::json t = nlohmann::json::array(), code = nlohmann::json::array(), pose = nlohmann::json::array();
+    nlohmann::json label = nlohmann::json::array(), parts = nlohmann::json::array(), points = nlohmann::json::array();
+    for (std::vector<std::string> f; table.next(f);) {
+        t.push_back(table.number(f[time]));
+        code.push_back(index_of(statuses, f[status]));
+        pose.push_back(index_of(sources, f[source]));
+        if (f[status] != "hit") {
+            label.push_back(-1);
+            parts.push_back(-1);
+            continue;
+        }
+        const auto key = std::make_pair(f[object], f[aoi]);
+        const auto [at, fresh] = label_index.emplace(key, static_cast<int>(labels.size()));
+        if (fresh) labels.push_back(key);
+        label.push_back(at->second);
+        parts.push_back(f[part].empty() ? -1 : std::stoi(f[part]));
+        for (std::size_t c = 0; c < 3; ++c) points.push_back(rounded(table.number(f[x + c]), 1e-4));
+    }
+    return {{"t", t}, {"status", code}, {"status_names", statuses}, {"pose_source", pose}, {"pose_source_names", sources},
+            {"label", label}, {"part", parts}, {"hit_point", points}};
+}
+
+nlohmann::json fixations_of(const std::string& path, std::vector<std::pair<std::string, std::string>>& labels, bool with_recording) {
+    Table table(path, "fixation table");
+    const std::size_t start = table.column("start_s"), end = table.column("end_s"), status = table.column("status");
+    const std::size_t object = table.column("object"), aoi = table.column("aoi");
+    const std::size_t participant = with_recording ? table.column("participant") : 0, recording = with_recording ? table.column("recording") : 0;
+    nlohmann::json s = nlohmann::json::array(), e = nlohmann::json::array(), label = nlohmann::json::array(), who = nlohmann::json::array();
+    for (std::vector<std::string> f; table.next(f);) {
+        s.push_back(table.number(f[start]));
+        e.push_back(table.number(f[end]));
+        int index = -1;
+        if (f[status] == "hit") {
+            const auto key = std::make_pair(f[object], f[aoi]);
+            const auto found = std::find(labels.begin(), labels.end(), key);
+            index = static_cast<int>(found - labels.begin());
+            if (found == labels.end()) labels.push_back(key);
+        }
+        label.push_back(index);
+        if (with_recording) who.push_back(f[participant] + "/" + f[recording]);
+    }
+    nlohmann::json result = {{"start", s}, {"end", e}, {"label", label}};
+    if (with_recording) result["recording"] = who;
+    return result;
+}
+
+nlohmann::json labels_json(const std::vector<std::pair<std::string, std::string>>& labels) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& [object, aoi] : labels) list.push_back({{"object", object}, {"aoi", aoi}});
+    return list;
+}
+
+// An object's trajectory as the page interpolates it: times, and 7 numbers a pose.
+nlohmann::json trajectory_json(const Trajectory& trajectory) {
+    nlohmann::json t = nlohmann::json::array(), pose = nlohmann::json::array();
+    for (const StampedPose& p : trajectory) {
+        t.push_back(p.time);
+        const Eigen::Quaterniond q(p.pose.linear());
+        for (const double v : {p.pose.translation().x(), p.pose.translation().y(), p.pose.translation().z()}) pose.push_back(rounded(v, 1e-4));
+        for (const double v : {q.x(), q.y(), q.z(), q.w()}) pose.push_back(rounded(v, 1e-6));
+    }
+    return {{"t", t}, {"pose", pose}};
+}
+
+// objects/NAME_joints.jsonl, at most ~15 bodies a second (the page poses the person between them).
+nlohmann::json joints_json(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open the person's joint table");
+    std::vector<std::string> names;
+    nlohmann::json t = nlohmann::json::array(), rotations = nlohmann::json::array();
+    double last = -1e300;
+    std::size_t line_number = 0;
+    for (std::string line; std::getline(in, line);) {
+        ++line_number;
+        if (line.empty()) continue;
+        nlohmann::json body;
+        try {
+            body = nlohmann::json::parse(line);
+        } catch (const nlohmann::json::exception& e) {
+            throw Error(path + ": line " + std::to_string(line_number) + " is not JSON (" + e.what() + ")");
+        }
+        const double time = body.at("t").get<double>();
+        if (time - last < 1.0 / 15 - 1e-9) continue;
+        last = time;
+        if (names.empty())
+            for (const auto& [name, q] : body.at("joints").items()) names.push_back(name);
+        t.push_back(time);
+        for (const std::string& name : names) {
+            const nlohmann::json& q = body.at("joints").at(name);
+            for (int c = 0; c < 4; ++c) rotations.push_back(rounded(q.at(c).get<double>(), 1e-6));
+        }
+    }
+    return {{"names", names}, {"t", t}, {"rotation", rotations}};
+}
+
+// The overlay's codec, for the page to say so where a browser will not play it: H.264's sample
+// entry ('avc1') sits in the moov box, at the front (faststart) or the end.
+bool plays_in_browsers(const std::string& video) {
+    std::ifstream in(video, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    return bytes.find("avc1") != std::string::npos;
+}
+
+nlohmann::json files_json(const std::string& out, const std::vector<std::string>& names) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const std::string& name : names) {
+        std::error_code error;
+        const auto size = fs::file_size(out + "/" + name, error);
+        if (!error) files.push_back({{"name", name}, {"bytes", size}});
+    }
+    return files;
+}
+
+}  // namespace
+
+ReportData run_report_data(const std::string& out, const nlohmann::json& summary) {
+    ReportData report;
+    nlohmann::json& page = report.page;
+    page["kind"] = "run";
+    page["summary"] = summary;
+    page["frames"] = frames_of(out);
+    std::vector<std::pair<std::string, std::string>> labels;
+    page["samples"] = samples_of(out, labels);
+    page["fixations"] = fixations_of(out + "/fixations.csv", labels, false);
+    page["labels"] = labels_json(labels);
+    page["aoi_metrics_csv"] = whole_file(out + "/aoi_metrics.csv", "AOI metrics table");
+
+    const std::string map_glb = out + "/attention/map_attention.glb";
+    if (!fs::exists(map_glb)) throw Error(map_glb + ": missing (report.html draws the map from it)");
+    nlohmann::json models = nlohmann::json::array();
+    models.push_back({{"name", "map"}});
+    report.models.push_back({"map", map_glb});
+    // Every object with a baked model and a trajectory, posed along it.
+    std::vector<std::string> not_shown;
+    std::error_code error;
+    for (const auto& entry : fs::directory_iterator(out + "/attention", error)) {
+        const std::string file = entry.path().filename().string();
+        const std::string suffix = "_attention.glb";
+        if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        const std::string name = file.substr(0, file.size() - suffix.size());
+        if (name == "map") continue;
+        const std::string stem = out + "/objects/" + object_file_stem(name);
+        if (!fs::exists(stem + ".tum")) {
+            not_shown.push_back(name);
+            continue;
+        }
+        nlohmann::json model = {{"name", name}, {"trajectory", trajectory_json(read_tum(stem + ".tum"))}};
+        if (fs::exists(stem + "_joints.jsonl")) model["joints"] = joints_json(stem + "_joints.jsonl");
+        models.push_back(model);
+        report.models.push_back({name, entry.path().string()});
+    }
+    page["models"] = models;
+    page["objects_not_shown"] = not_shown;  // baked, but with no trajectory to place them by
+    const bool video = fs::exists(out + "/overlay.mp4");
+    page["video"] = video ? nlohmann::json{{"file", "overlay.mp4"}, {"plays_in_browsers", plays_in_browsers(out + "/overlay.mp4")}} : nlohmann::json();
+    page["files"] = files_json(out, {"gaze_hits.csv", "fixations.csv", "aoi_metrics.csv", "tracking.csv", "events.csv", "trajectory.tum",
+                                     "trajectory_imu.tum", "summary.json", "profile.json", "overlay.mp4", "attention/attention.glb"});
+    return report;
+}
+
+ReportData study_report_data(const std::string& out, const nlohmann::json& study_summary) {
+    ReportData report;
+    nlohmann::json& page = report.page;
+    page["kind"] = "study";
+    page["summary"] = study_summary;
+    std::vector<std::pair<std::string, std::string>> labels;
+    if (fs::exists(out + "/fixations.csv")) page["fixations"] = fixations_of(out + "/fixations.csv", labels, true);
+    page["labels"] = labels_json(labels);
+    page["aoi_metrics_csv"] = fs::exists(out + "/aoi_metrics.csv") ? whole_file(out + "/aoi_metrics.csv", "AOI metrics table") : "";
+    page["aoi_metrics_summary_csv"] =
+        fs::exists(out + "/aoi_metrics_summary.csv") ? whole_file(out + "/aoi_metrics_summary.csv", "AOI summary table") : "";
+    nlohmann::json reports = nlohmann::json::array();
+    for (const nlohmann::json& entry : study_summary.value("recordings", nlohmann::json::array())) {
+        const std::string report_file = entry.value("folder", "") + "/report.html";
+        reports.push_back(fs::exists(out + "/" + report_file) ? nlohmann::json(report_file) : nlohmann::json());
+    }
+    page["recording_reports"] = reports;
+    nlohmann::json models = nlohmann::json::array();
+    const std::string mean = out + "/attention/mean/attention.glb";
+    if (fs::exists(mean)) {
+        models.push_back({{"name", "group attention (mean)"}});
+        report.models.push_back({"group attention (mean)", mean});
+    }
+    page["models"] = models;
+    page["objects_not_shown"] = nlohmann::json::array();
+    page["video"] = nullptr;
+    page["files"] = files_json(out, {"aoi_metrics.csv", "aoi_metrics_summary.csv", "fixations.csv", "gaze_hits_files.csv", "study_summary.json",
+                                     "attention/mean/attention.glb", "attention/sum/attention.glb"});
+    return report;
+}
+
+}  // namespace a4d

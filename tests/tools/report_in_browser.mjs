@@ -1,0 +1,200 @@
+// Opens a report.html in Debian's Chromium, headless, through puppeteer-core (scripts/setup pins
+// it into .tools/), and checks what a researcher would see:
+//   node report_in_browser.mjs FOLDER [--screenshot FILE.png] [--chromium PATH]
+// FOLDER holds report.html and the outputs it was written from (an a4d process or a4d study
+// output folder). Checks, each printed as it passes; exit 1 at the first failure:
+//   - the page loads with no console error, no page error and no request outside FOLDER
+//     (file:// inside it, data: and blob: URLs only);
+//   - the 3D canvas is not blank: pixels read back differ from the background;
+//   - the AOI table's figures are aoi_metrics.csv's (aoi_metrics_summary.csv's for a study), cell for cell;
+//   - a run: clicking the timeline at a time moves the video's currentTime and the camera frustum
+//     to that time (the frustum where tracking.csv has the camera then); clicking the 3D view,
+//     seen from the wearer, where gaze_hits.csv has a hit names that hit's object;
+//   - a study: one row per recording, each finished one linking its own report.html.
+// Prints the time from navigation to the page being ready (a figure, never a pass/fail check).
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const modules = path.resolve(here, '../../.tools/node_modules');
+const { default: puppeteer } = await import(pathToFileURL(path.join(modules, 'puppeteer-core/lib/esm/puppeteer/puppeteer-core.js')).href);
+
+const args = process.argv.slice(2);
+const folder = path.resolve(args[0] || '');
+const option = (name) => { const i = args.indexOf(name); return i >= 0 ? args[i + 1] : undefined; };
+const screenshot = option('--screenshot');
+const chromium = option('--chromium') || '/usr/bin/chromium';
+
+function fail(message) {
+  console.error(`FAIL: ${message}`);
+  process.exit(1);
+}
+const pass = (message) => console.log(`ok: ${message}`);
+if (!fs.existsSync(path.join(folder, 'report.html'))) fail(`${folder}/report.html does not exist`);
+if (!fs.existsSync(chromium)) fail(`${chromium} does not exist (Debian package chromium, installed by scripts/setup)`);
+
+function parseCsv(text) {  // RFC 4180, as the project writes it
+  const rows = [];
+  let row = [], field = '', quoted = false;
+  for (let i = 0; i < text.length; ++i) {
+    const c = text[i];
+    if (quoted) {
+      if (c === '"' && text[i + 1] === '"') { field += '"'; ++i; } else if (c === '"') quoted = false; else field += c;
+    } else if (c === '"') quoted = true;
+    else if (c === ',') { row.push(field); field = ''; }
+    else if (c === '\n') { row.push(field); rows.push(row); row = []; field = ''; }
+    else field += c;
+  }
+  if (field !== '' || row.length) { row.push(field); rows.push(row); }
+  return rows;
+}
+const table = (name) => {
+  const [header, ...rows] = parseCsv(fs.readFileSync(path.join(folder, name), 'utf8'));
+  return { header, rows, col: (c) => header.indexOf(c) };
+};
+
+const study = fs.existsSync(path.join(folder, 'study_summary.json'));
+const browser = await puppeteer.launch({
+  executablePath: chromium,
+  headless: true,
+  // --no-sandbox: CI runs as root, where Chromium's sandbox will not start. SwiftShader: WebGL on
+  // the CPU, as a machine without a GPU has it.
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--mute-audio', '--autoplay-policy=no-user-gesture-required'],
+});
+const timer = setTimeout(() => { console.error('FAIL: the browser test did not finish in 240 s'); browser.process()?.kill('SIGKILL'); process.exit(1); }, 240000);
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1400, height: 1000 });
+  const problems = [];
+  page.on('console', (message) => { if (message.type() === 'error') problems.push(`console error: ${message.text()}`); });
+  page.on('pageerror', (error) => problems.push(`page error: ${error.message}`));
+  const inside = pathToFileURL(folder).href + '/';
+  const requests = [];
+  page.on('request', (request) => {
+    const url = request.url();
+    requests.push(url);
+    if (!(url.startsWith(inside) || url.startsWith('data:') || url.startsWith('blob:'))) problems.push(`a request outside the folder: ${url}`);
+  });
+  const started = Date.now();
+  await page.goto(pathToFileURL(path.join(folder, 'report.html')).href, { waitUntil: 'load', timeout: 120000 });
+  await page.waitForFunction(() => window.a4dReport && window.a4dReport.ready, { timeout: 120000 });
+  const readyMs = Date.now() - started;
+  const errors = await page.evaluate(() => window.a4dReport.errors);
+  if (errors.length) fail(`the page reported: ${errors.join('; ')}`);
+  if (problems.length) fail(problems.join('; '));
+  console.log(`report ready in ${readyMs} ms (${(fs.statSync(path.join(folder, 'report.html')).size / 1e6).toFixed(1)} MB, ${requests.length} requests)`);
+  pass('loads with no console error and no request outside the folder');
+
+  // The 3D view is drawn: pixels unlike the background.
+  const drawn = await page.evaluate(() => {
+    const r = window.a4dReport, source = r.canvas;
+    const copy = document.createElement('canvas');
+    copy.width = source.width; copy.height = source.height;
+    const context = copy.getContext('2d');
+    context.drawImage(source, 0, 0);
+    const pixels = context.getImageData(0, 0, copy.width, copy.height).data;
+    let differing = 0;
+    for (let i = 0; i < pixels.length; i += 4) {
+      if (Math.abs(pixels[i] - r.background[0]) + Math.abs(pixels[i + 1] - r.background[1]) + Math.abs(pixels[i + 2] - r.background[2]) > 30) ++differing;
+    }
+    return { share: differing / (pixels.length / 4), models: r.modelCount };
+  });
+  if (!(drawn.share > 0.05)) fail(`the 3D canvas is blank: ${(100 * drawn.share).toFixed(2)} % of its pixels differ from the background`);
+  pass(`3D canvas drawn: ${(100 * drawn.share).toFixed(1)} % of its pixels differ from the background (${drawn.models} models)`);
+
+  // The AOI table holds the file's text, cell for cell.
+  const csv = table(study ? 'aoi_metrics_summary.csv' : 'aoi_metrics.csv');
+  const cells = await page.evaluate(() => [...document.querySelectorAll('#aoi-table tbody tr')]
+    .sort((a, b) => Number(a.dataset.row) - Number(b.dataset.row))
+    .map((tr) => Object.fromEntries([...tr.querySelectorAll('td')].map((td) => [td.dataset.column, td.textContent]))));
+  if (cells.length !== csv.rows.length) fail(`the AOI table has ${cells.length} rows, the file ${csv.rows.length}`);
+  csv.rows.forEach((row, r) => csv.header.forEach((name, c) => {
+    if (cells[r][name] !== row[c]) fail(`AOI table row ${r} column ${name}: the page shows '${cells[r][name]}', the file has '${row[c]}'`);
+  }));
+  pass(`AOI table equals the file: ${csv.rows.length} rows × ${csv.header.length} columns`);
+
+  if (study) {
+    const summary = JSON.parse(fs.readFileSync(path.join(folder, 'study_summary.json'), 'utf8'));
+    const links = await page.evaluate(() => [...document.querySelectorAll('#recordings-table tbody tr')].map((tr) => {
+      const a = tr.querySelector('a');
+      return a ? a.getAttribute('href') : null;
+    }));
+    if (links.length !== summary.recordings.length) fail(`the recordings table has ${links.length} rows, the study ${summary.recordings.length}`);
+    summary.recordings.forEach((entry) => {
+      if (entry.state !== 'finished') return;
+      const link = `${entry.folder}/report.html`;
+      if (!links.includes(encodeURI(link))) fail(`no link to ${link}`);
+      if (!fs.existsSync(path.join(folder, link))) fail(`${link} does not exist`);
+    });
+    pass(`recordings table: ${links.length} rows, each finished recording linked to its report`);
+  } else {
+    // Seek by clicking the timeline; the video and the frustum follow.
+    const tracking = table('tracking.csv');
+    const tracked = tracking.rows.filter((f) => f[tracking.col('status')] === 'tracked');
+    const poseOf = (f) => [0, 1, 2].map((k) => Number(f[tracking.col('tx') + k]));
+    const target = Number(tracked[Math.floor(tracked.length * 0.6)][tracking.col('time_s')]);
+    const before = await page.evaluate(() => window.a4dReport.frustumApex());
+    const point = await page.evaluate((t) => window.a4dReport.timelinePagePoint(t), target);
+    await page.mouse.click(point.x, point.y);
+    await page.waitForFunction(() => window.a4dReport.video && !window.a4dReport.video.seeking && window.a4dReport.video.readyState >= 2, { timeout: 30000 });
+    const after = await page.evaluate(() => ({ time: window.a4dReport.time(), video: window.a4dReport.video.currentTime, apex: window.a4dReport.frustumApex() }));
+    if (Math.abs(after.time - target) > 0.05) fail(`clicking the timeline at ${target} s moved the report to ${after.time} s`);
+    if (Math.abs(after.video - after.time) > 0.002) fail(`the video is at ${after.video} s, the report at ${after.time} s`);
+    if (!after.apex) fail(`no frustum at ${after.time} s, a tracked time`);
+    // The camera where tracking.csv has it then (between its two frames around that time).
+    const times = tracked.map((f) => Number(f[tracking.col('time_s')]));
+    let i = times.findIndex((t) => t > after.time);
+    if (i <= 0) i = times.length - 1;
+    const s = Math.min(Math.max((after.time - times[i - 1]) / (times[i] - times[i - 1]), 0), 1);
+    const a = poseOf(tracked[i - 1]), b = poseOf(tracked[i]);
+    const expected = a.map((v, k) => v + (b[k] - v) * s);
+    const off = Math.hypot(...expected.map((v, k) => v - after.apex[k]));
+    if (off > 0.002) fail(`the frustum is ${off} m from the camera's tracked position at ${after.time} s`);
+    if (before && Math.hypot(...before.map((v, k) => v - after.apex[k])) < 1e-3) fail('the frustum did not move');
+    pass(`timeline click at ${target.toFixed(3)} s: report at ${after.time.toFixed(3)} s, video at ${after.video.toFixed(3)} s, frustum ${(1000 * off).toFixed(2)} mm from the tracked camera`);
+
+    // Click where gaze_hits.csv has hits, seen from the wearer: the page names their objects.
+    const hits = table('gaze_hits.csv');
+    const h = (f, name) => f[hits.col(name)];
+    const rows = hits.rows;
+    // Hits in the middle of a run of five on the same object, posed by tracking: not on an edge.
+    const candidates = [];
+    for (let r = 2; r + 2 < rows.length; ++r) {
+      const f = rows[r];
+      if (h(f, 'status') !== 'hit' || h(f, 'pose_source') !== 'tracked') continue;
+      if ([-2, -1, 1, 2].every((d) => h(rows[r + d], 'status') === 'hit' && h(rows[r + d], 'object') === h(f, 'object'))) candidates.push(f);
+    }
+    const objects = [...new Set(candidates.map((f) => h(f, 'object')))];
+    const chosen = [];
+    for (const object of objects) {
+      const of = candidates.filter((f) => h(f, 'object') === object);
+      for (const k of [0.2, 0.5, 0.8]) chosen.push(of[Math.floor(of.length * k)]);
+    }
+    if (chosen.length === 0) fail('gaze_hits.csv has no hit to click');
+    await page.evaluate(() => window.a4dReport.viewFromWearer(true));
+    for (const f of chosen) {
+      const t = Number(h(f, 'time_s'));
+      await page.evaluate((time) => window.a4dReport.seek(time), t);
+      await page.waitForFunction(() => !window.a4dReport.video.seeking, { timeout: 30000 });
+      const world = ['world_x_m', 'world_y_m', 'world_z_m'].map((name) => Number(h(f, name)));
+      const pixel = await page.evaluate((p) => window.a4dReport.projectToPage(p), world);
+      await page.mouse.click(pixel.x, pixel.y);
+      const picked = await page.evaluate(() => ({ ...window.a4dReport.picked, text: document.getElementById('picked').textContent }));
+      if (picked.object !== h(f, 'object')) fail(`at ${t} s the click on gaze_hits.csv's hit (${h(f, 'object')}) named '${picked.object}' (${picked.text})`);
+      if (!picked.text.includes(h(f, 'object'))) fail(`the card says '${picked.text}', not naming ${h(f, 'object')}`);
+    }
+    pass(`clicks on ${chosen.length} gaze hits (${objects.join(', ')}) named their objects`);
+    await page.evaluate(() => window.a4dReport.viewFromWearer(false));
+  }
+  if (problems.length) fail(problems.join('; '));
+  if (screenshot) {
+    await page.evaluate(() => window.a4dReport.seek(window.a4dReport.duration * 0.4));
+    await new Promise((resolve) => setTimeout(resolve, 500));
+    await page.screenshot({ path: screenshot, fullPage: !!option("--full-page") || args.includes("--full-page") });
+    pass(`screenshot: ${screenshot}`);
+  }
+} finally {
+  clearTimeout(timer);
+  await browser.close();
+}

@@ -18,6 +18,7 @@ a4d_module(pipeline
     src/report.cpp
     src/report_data.cpp
     src/report_libraries.cpp
+    src/report_models.cpp
     src/run_record.cpp
     src/run_scene.cpp
     src/run_state.cpp
@@ -41,7 +42,7 @@ a4d_module(pipeline
     src/write_outputs.cpp
   COMPONENTS engine localization gaze objects recordings
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 assimp::assimp opencv_core opencv_imgcodecs opencv_imgproc opencv_photo opencv_videoio)
+  PRIVATE CLI11::CLI11 assimp::assimp meshoptimizer::meshoptimizer opencv_core opencv_imgcodecs opencv_imgproc opencv_photo opencv_videoio)
 
 # report.html's own page and the npm libraries it runs on (scripts/setup pins them into .tools/),
 # linked into the library: every report carries them inline.

@@ -6,8 +6,11 @@ import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
+const report = (window.a4dReport = { ready: false, errors: [], timings_ms: {} });
+const mark = (name) => { report.timings_ms[name] = Math.round(performance.now()); };
+mark('script');
 const data = JSON.parse(document.getElementById('a4d-data').textContent);
-const report = (window.a4dReport = { ready: false, errors: [] });
+mark('data');
 const $ = (id) => document.getElementById(id);
 
 function fail(message) {
@@ -377,21 +380,27 @@ async function world() {
   const models = [];
   for (let i = 0; i < data.models.length; ++i) {
     const info = data.models[i];
-    const gltf = await new Promise((resolve, reject) => loader.parse(modelBuffer(i), '', resolve, reject));
+    const buffer = modelBuffer(i);
+    mark(`model ${i} decoded`);
+    const gltf = await new Promise((resolve, reject) => loader.parse(buffer, '', resolve, reject));
+    mark(`model ${i} parsed`);
     const root = new THREE.Group();
     root.add(gltf.scene);
     root.userData.model = info.name;
     // The baked heatmap over the base colour is the picture: shown unlit, as the ID pass sees it.
-    // Front faces only, whatever the material says: a room's walls face inwards, so from outside
-    // the near walls vanish and its inside shows ("both sides" shows the rest).
+    // Faces as the file has them, but the map's seen from outside: front faces only, whatever its
+    // materials say — a room's walls face inwards, so the near walls vanish and its inside shows
+    // ("both sides" shows the rest; the wearer's view shows the map as the file has it).
     gltf.scene.traverse((node) => {
       if (!node.isMesh) return;
       const old = node.material;
       node.material = new THREE.MeshBasicMaterial({ map: old.map || null, color: old.color || 0xffffff, vertexColors: !!node.geometry.attributes.color,
-        side: THREE.FrontSide, transparent: old.transparent, opacity: old.opacity, alphaTest: old.alphaTest });
+        side: old.side, transparent: old.transparent, opacity: old.opacity, alphaTest: old.alphaTest });
       const association = gltf.parser.associations.get(node);
       node.userData.part = association && association.meshes !== undefined ? association.meshes : -1;
       node.userData.model = info.name;
+      node.userData.side = old.side;
+      node.userData.isMap = isRun && i === 0;
       pickable.push(node);
     });
     const bones = new Map();
@@ -515,7 +524,12 @@ async function world() {
         gazeRay.geometry.attributes.position.needsUpdate = true;
       }
     }
-    renderer.clippingPlanes = $('cut').checked && !$('follow').checked ? [cut] : [];
+    const fromWearer = $('follow').checked;
+    renderer.clippingPlanes = $('cut').checked && !fromWearer ? [cut] : [];
+    for (const mesh of pickable) {
+      const side = $('both-sides').checked ? THREE.DoubleSide : mesh.userData.isMap && !fromWearer ? THREE.FrontSide : mesh.userData.side;
+      if (mesh.material.side !== side) { mesh.material.side = side; mesh.material.needsUpdate = true; }
+    }
     if ($('follow').checked && wearer) {
       controls.enabled = false;
       camera.position.copy(wearer.p);
@@ -549,10 +563,7 @@ async function world() {
     draw();
   });
   $('hits-so-far').addEventListener('change', () => { place(now); draw(); });
-  $('both-sides').addEventListener('change', () => {
-    for (const mesh of pickable) { mesh.material.side = $('both-sides').checked ? THREE.DoubleSide : THREE.FrontSide; mesh.material.needsUpdate = true; }
-    draw();
-  });
+  $('both-sides').addEventListener('change', () => { place(now); draw(); });
   $('cut').addEventListener('change', () => { place(now); draw(); });
   window.addEventListener('resize', draw);
 
@@ -582,6 +593,7 @@ async function world() {
   report.canvas = canvas;
   place(now);
   draw();
+  mark('first draw');
   setTimeout(draw, 0);
 }
 
@@ -648,7 +660,13 @@ function video() {
 function legend() {
   $('legend').innerHTML = labels.map((l, i) => `<span>${swatch(labelColour(i))}${labelName(i)}</span>`).join('');
   const hidden = data.objects_not_shown || [];
-  $('not-shown').textContent = hidden.length ? `not shown (no trajectory in objects/): ${hidden.join(', ')}` : '';
+  const notes = [];
+  if (hidden.length) notes.push(`not shown (no trajectory in objects/): ${hidden.join(', ')}`);
+  for (const m of data.models) {
+    if (m.shown_triangles < m.triangles) notes.push(`${m.name} shown simplified: ${m.shown_triangles} of its ${m.triangles} triangles`);
+    if (m.textures_resized) notes.push(`${m.name}: ${m.textures_resized} textures shown at 2048 px`);
+  }
+  $('not-shown').textContent = notes.join(' · ');
 }
 
 async function main() {
@@ -658,6 +676,7 @@ async function main() {
     recordingsTable();
     numbers();
     timeline();
+    mark('charts');
     video();
     if (data.models.length) await world(); else $('world').hidden = true;
     setTime(0);

@@ -8,20 +8,13 @@
 #include "attention4d/core/json_file.hpp"
 #include "attention4d/pipeline/report_data.hpp"
 #include "attention4d/pipeline/report_libraries.hpp"
+#include "attention4d/pipeline/report_models.hpp"
 
 namespace fs = std::filesystem;
 
 namespace a4d {
 
 namespace {
-
-std::string file_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open (report.html inlines it)");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return bytes.str();
-}
 
 void fill(std::string& page, const std::string& marker, const std::string& text) {
     const std::string tag = "<!--a4d:" + marker + "-->";
@@ -42,17 +35,22 @@ std::string html_text(const std::string& text) {
 }
 
 // The page from its template, then written whole or not at all (a temporary file renamed).
-void write_page(const std::string& out, const ReportData& data, const std::string& title) {
+void write_page(const std::string& out, ReportData data, const std::string& title) {
+    // The models as a browser gets them (report_models.hpp), and what the copies left out.
+    std::string models;
+    for (std::size_t i = 0; i < data.models.size(); ++i) {
+        const DisplayModel shown = display_model(data.models[i].glb);
+        nlohmann::json& entry = data.page["models"][i];
+        entry["triangles"] = shown.triangles;
+        entry["shown_triangles"] = shown.shown_triangles;
+        entry["textures_resized"] = shown.textures_resized;
+        models += "<script type=\"application/octet-stream\" id=\"a4d-model-" + std::to_string(i) + "\">" + base64(shown.glb) + "</script>\n";
+    }
     std::string page(report_page_template());
     fill(page, "title", html_text(title));
     fill(page, "style", "<style>" + script_text(report_style(), "report.css") + "</style>");
     fill(page, "libraries", report_libraries_html());
     fill(page, "data", "<script type=\"application/json\" id=\"a4d-data\">" + script_text(data.page.dump(), "the report's data") + "</script>");
-    std::string models;
-    for (std::size_t i = 0; i < data.models.size(); ++i) {
-        models += "<script type=\"application/octet-stream\" id=\"a4d-model-" + std::to_string(i) + "\">" + base64(file_bytes(data.models[i].glb)) +
-                  "</script>\n";
-    }
     fill(page, "models", models);
     fill(page, "app", "<script type=\"module\">" + script_text(report_app_script(), "report.js") + "</script>");
     const std::string path = out + "/report.html", temporary = path + ".partial";

@@ -1,7 +1,5 @@
 #include "attention4d/pipeline/report_libraries.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include "attention4d/core/error.hpp"
 
 // The embedded files (pipeline/CMakeLists.txt names them).
@@ -96,7 +94,10 @@ std::string base64(std::string_view bytes) {
 }
 
 std::string report_libraries_html() {
-    nlohmann::json imports = nlohmann::json::object();
+    // Each module's text as it is (base64 would add a third for the page to parse), in an inert
+    // <script type="text/plain">; a classic script turns them into blob: URLs and declares the
+    // import map before any module loads.
+    std::string html;
     for (const ModuleFile& module : three_modules()) {
         std::string text(module.text);
         for (const auto& [from, to] : module.imports) {
@@ -107,9 +108,18 @@ std::string report_libraries_html() {
                 throw Error(std::string("report.html: three.js module ") + module.name + " imports a file the report does not carry (" + relative +
                             "…): pipeline/src/report_libraries.cpp must list it");
         }
-        imports[module.name] = "data:text/javascript;base64," + base64(text);
+        html += "<script type=\"text/plain\" data-module=\"" + std::string(module.name) + "\">" + script_text(text, module.name) + "</script>\n";
     }
-    std::string html = "<script type=\"importmap\">" + nlohmann::json{{"imports", imports}}.dump() + "</script>\n";
+    html += R"(<script>{
+  const imports = {};
+  for (const element of document.querySelectorAll('script[data-module]'))
+    imports[element.dataset.module] = URL.createObjectURL(new Blob([element.textContent], { type: 'text/javascript' }));
+  const map = document.createElement('script');
+  map.type = 'importmap';
+  map.textContent = JSON.stringify({ imports });
+  document.currentScript.after(map);
+}</script>
+)";
     html += "<style>" + script_text(A4D_VIEW(a4d_uplot_css), "uPlot.min.css") + "</style>\n";
     html += "<script>" + script_text(A4D_VIEW(a4d_uplot_js), "uPlot.iife.min.js") + "</script>\n";
     html += "<!-- three.js: " + comment_text(A4D_VIEW(a4d_three_license)) + "\n     uPlot: " + comment_text(A4D_VIEW(a4d_uplot_license)) + " -->\n";

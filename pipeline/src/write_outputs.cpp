@@ -169,19 +169,19 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["gaze_samples_after_video_without_pose"] = gaze.after_video_without_pose;
     out["warnings"] = run.notes;
     out["settings"] = run.settings;
-    // The report shows this summary; one that cannot be written costs the run nothing but itself.
+    run.trace.write(o.out + "/profile.json");
+    write_summary_file(o.out, out);
+    // The report shows the files as they are now; one that cannot be written costs the run
+    // nothing but itself, and says so in the summary.
     if (o.report) {
-        run.at.stage = "report";
         try {
-            TraceScope span(&run.trace, "report");
             write_run_report(o.out, out);
         } catch (const Error& e) {
             run.notes.push_back(std::string("report.html was not written: ") + e.what());
             out["warnings"] = run.notes;
+            write_summary_file(o.out, out);
         }
     }
-    run.trace.write(o.out + "/profile.json");
-    write_summary_file(o.out, out);
     if (!o.quiet) {
         std::printf("%llu frames (%llu tracked), %llu gaze samples → %s/gaze_hits.csv; %zu fixations; %.1f s wall, real-time factor %.2f\n",
                     static_cast<unsigned long long>(summary.frames), static_cast<unsigned long long>(summary.tracked_frames),

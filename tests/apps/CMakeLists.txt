@@ -20,3 +20,5 @@ a4d_test(study_test LONG TIMEOUT 600
 add_test(NAME StudyOnSlurm.SnakemakeAndArrayEqualTheLocalRun
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_on_slurm.sh $<TARGET_FILE:a4d> ${PROJECT_SOURCE_DIR})
 set_tests_properties(StudyOnSlurm.SnakemakeAndArrayEqualTheLocalRun PROPERTIES TIMEOUT 900 COST 100 SKIP_RETURN_CODE 77)
+# report.html in Debian's Chromium (tests/tools/report_in_browser.mjs through puppeteer-core).
+a4d_test(report_test LONG TIMEOUT 600 LIBS attention4d::pipeline a4d_cli_runner nlohmann_json::nlohmann_json)

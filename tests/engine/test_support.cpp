@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/wait.h>
 #include <zlib.h>
 
 #include "attention4d/core/error.hpp"
@@ -90,6 +91,17 @@ int validate_gltf(const std::vector<std::string>& files) {
     for (const std::string& file : files) command += " '" + file + "'";
     std::fflush(stdout);  // the validator's lines follow the test's own in the log
     return std::system(command.c_str());
+}
+
+int check_report_in_browser(const std::string& folder, std::string& output) {
+    const std::string command = "'" A4D_NODE "' '" A4D_SOURCE_DIR "/tests/tools/report_in_browser.mjs' '" + folder + "' 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) throw std::runtime_error("cannot start " + command);
+    output.clear();
+    char buffer[4096];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+    const int status = pclose(pipe);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
 void expect_scene_load_error(const std::function<void()>& load, const std::string& path, const std::string& problem) {

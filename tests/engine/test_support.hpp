@@ -77,6 +77,10 @@ void write_gzip_file(const std::string& path, const std::string& text);
 // has errors.
 int validate_gltf(const std::vector<std::string>& files);
 
+// Runs tests/tools/report_in_browser.mjs on the report.html in `folder` (Debian's Chromium,
+// headless, through puppeteer-core); its lines go to `output`. 0 when every check passed.
+int check_report_in_browser(const std::string& folder, std::string& output);
+
 // Expects `load` to throw a SceneLoadError for `path` whose message names the file and contains
 // `problem` (a map or model refused for what is wrong with it).
 void expect_scene_load_error(const std::function<void()>& load, const std::string& path, const std::string& problem);

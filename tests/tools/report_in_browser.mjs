@@ -83,6 +83,8 @@ try {
   const errors = await page.evaluate(() => window.a4dReport.errors);
   if (errors.length) fail(`the page reported: ${errors.join('; ')}`);
   if (problems.length) fail(problems.join('; '));
+  const timings = await page.evaluate(() => ({ ...window.a4dReport.timings_ms, ...Object.fromEntries(performance.getEntriesByType('navigation').map((e) => [['responseEnd', Math.round(e.responseEnd)], ['domInteractive', Math.round(e.domInteractive)]]).flat()) }));
+  console.log(`page timings (ms since navigation): ${JSON.stringify(timings)}`);
   console.log(`report ready in ${readyMs} ms (${(fs.statSync(path.join(folder, 'report.html')).size / 1e6).toFixed(1)} MB, ${requests.length} requests)`);
   pass('loads with no console error and no request outside the folder');
 

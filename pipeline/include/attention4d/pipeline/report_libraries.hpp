@@ -3,8 +3,8 @@
 // a4d at build time (cmake/EmbedFiles.cmake) from the versions scripts/setup pins.
 //
 // A page opened from disk (file://) may not load ES modules from files beside it, nor fetch()
-// them: three.js's modules go in as data: URLs under an import map, each one's relative imports
-// rewritten to the names the map gives the others.
+// them: three.js's modules go in as text, become blob: URLs under an import map the page declares
+// before any module loads, each one's relative imports rewritten to the names the map gives the others.
 #pragma once
 
 #include <string>
@@ -16,7 +16,7 @@ std::string_view report_page_template();  // report.html with <!--a4d:…--> mar
 std::string_view report_app_script();      // the page's code (an ES module importing 'three', …)
 std::string_view report_style();
 
-// <script type="importmap"> for 'three' and its addons, uPlot as a classic script with its
+// three.js's modules and the script that maps 'three' and its addons to them, uPlot as a classic script with its
 // stylesheet, and the libraries' licence texts (MIT: their notices travel with them). Throws
 // a4d::Error when a module imports a file the map does not hold (a library upgraded without
 // updating the map here).

@@ -312,7 +312,7 @@ function timeline() {
         ctx.fillRect(x0, y0, Math.max(x1 - x0, 1), y1 - y0);
       }
     });
-    const x = u.valToPos(now, 'x', true);
+    const x = isRun ? u.valToPos(now, 'x', true) : -1;  // a study's rows have no common "now"
     ctx.strokeStyle = '#2f6fde';
     ctx.lineWidth = 2 * devicePixelRatio;
     ctx.beginPath();
@@ -330,7 +330,7 @@ function timeline() {
   }
   const width = $('timeline').clientWidth || 1200;
   const chart = new uPlot({
-    width, height: (isRun ? 150 : 40) + 26 * rows.length,
+    width, height: (isRun ? 150 : 70) + (isRun ? 26 : 30) * rows.length,
     scales: { x: { time: false, range: [0, duration] }, y: { range: [bottom, top + 0.05] } },
     axes: [{ label: 'seconds' }, { splits: () => ticks, values: (u, splits) => splits.map(tickName), size: 110 }],
     series,
@@ -466,7 +466,12 @@ async function world() {
       if (s.label[i] < 0) return;
       hitTimes.push(t);
       const colour = new THREE.Color(labelColour(s.label[i]));
-      positions.set(s.hit_point.slice(3 * k, 3 * k + 3), 3 * k);
+      // 2 cm back towards the camera it was seen from: drawn on the surface, not inside a
+      // scan's noise or a simplified copy's.
+      const point = new THREE.Vector3(...s.hit_point.slice(3 * k, 3 * k + 3));
+      const from = poseAt(track, t, maxPoseGap);
+      if (from) point.add(from.p.clone().sub(point).setLength(0.02));
+      positions.set(point.toArray(), 3 * k);
       colours.set([colour.r, colour.g, colour.b], 3 * k);
       ++k;
     });

@@ -1,6 +1,7 @@
 #include "attention4d/pipeline/report_models.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -143,6 +144,54 @@ std::uint64_t triangles_of(const nlohmann::json& json) {
     return n;
 }
 
+std::size_t component_bytes(int type) { return type == 5126 || type == 5125 ? 4 : type == 5123 || type == 5122 ? 2 : 1; }
+
+std::size_t components(const std::string& type) {
+    static const std::map<std::string, std::size_t> n = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}};
+    const auto it = n.find(type);
+    return it == n.end() ? 0 : it->second;
+}
+
+// After simplification most of a primitive's vertices are unused: each of its attributes keeps
+// only the used ones (where the attribute's data is its own and not interleaved), `indices`
+// renumbered to match.
+void compact_vertices(Glb& glb, const nlohmann::json& primitive, std::vector<std::uint32_t>& indices, std::size_t vertex_count,
+                      const std::map<std::size_t, int>& view_users, const std::map<std::size_t, int>& accessor_users) {
+    nlohmann::json& accessors = glb.json["accessors"];
+    std::vector<std::pair<std::size_t, std::size_t>> attributes;  // accessor, element bytes
+    for (const auto& [name, index] : primitive["attributes"].items()) {
+        const std::size_t a = index.get<std::size_t>();
+        const nlohmann::json& accessor = accessors[a];
+        if (!accessor.contains("bufferView") || accessor.value("count", std::size_t(0)) != vertex_count || accessor_users.at(a) != 1) return;
+        const std::size_t view = accessor["bufferView"];
+        const std::size_t element = component_bytes(accessor.value("componentType", 0)) * components(accessor.value("type", ""));
+        const nlohmann::json& buffer_view = glb.json["bufferViews"][view];
+        if (element == 0 || view_users.at(view) != 1 || buffer_view.value("byteStride", element) != element) return;
+        attributes.emplace_back(a, element);
+    }
+    std::vector<unsigned int> remap(vertex_count);
+    const std::size_t kept = meshopt_optimizeVertexFetchRemap(remap.data(), indices.data(), indices.size(), vertex_count);
+    meshopt_remapIndexBuffer(indices.data(), indices.data(), indices.size(), remap.data());
+    for (const auto& [a, element] : attributes) {
+        nlohmann::json& accessor = accessors[a];
+        std::string& bytes = glb.views[accessor["bufferView"].get<std::size_t>()];
+        std::string kept_bytes(kept * element, '\0');
+        meshopt_remapVertexBuffer(kept_bytes.data(), bytes.data() + accessor.value("byteOffset", 0), vertex_count, element, remap.data());
+        bytes = std::move(kept_bytes);
+        accessor["byteOffset"] = 0;
+        accessor["count"] = kept;
+        if (accessor.contains("min") && accessor.value("componentType", 0) == 5126) {  // POSITION must say its bounds
+            const std::size_t n = components(accessor["type"]);
+            std::vector<float> low(n, INFINITY), high(n, -INFINITY);
+            const float* v = reinterpret_cast<const float*>(bytes.data());
+            for (std::size_t i = 0; i < kept; ++i)
+                for (std::size_t c = 0; c < n; ++c) low[c] = std::min(low[c], v[i * n + c]), high[c] = std::max(high[c], v[i * n + c]);
+            accessor["min"] = low;
+            accessor["max"] = high;
+        }
+    }
+}
+
 // Every large rigid primitive's triangles down to the share that leaves kDisplayTriangles in all.
 void simplify_triangles(Glb& glb, std::uint64_t triangles, const std::string& path) {
     const float share = float(kDisplayTriangles) / float(triangles);
@@ -150,6 +199,10 @@ void simplify_triangles(Glb& glb, std::uint64_t triangles, const std::string& pa
     std::map<std::size_t, int> view_users;
     for (const nlohmann::json& accessor : accessors)
         if (accessor.contains("bufferView")) ++view_users[accessor["bufferView"].get<std::size_t>()];
+    std::map<std::size_t, int> accessor_users;  // primitives reading each vertex attribute
+    for (const nlohmann::json& mesh : glb.json["meshes"])
+        for (const nlohmann::json& primitive : mesh["primitives"])
+            for (const auto& [name, index] : primitive["attributes"].items()) ++accessor_users[index.get<std::size_t>()];
     for (nlohmann::json& mesh : glb.json["meshes"]) {
         for (nlohmann::json& primitive : mesh["primitives"]) {
             const nlohmann::json& attributes = primitive["attributes"];
@@ -173,8 +226,9 @@ void simplify_triangles(Glb& glb, std::uint64_t triangles, const std::string& pa
             const std::size_t target = std::max<std::size_t>(3, std::size_t(float(count / 3) * share) * 3);
             const float* positions = reinterpret_cast<const float*>(position_bytes.data() + position.value("byteOffset", 0));
             float error = 0;
-            simplified.resize(meshopt_simplify(simplified.data(), indices.data(), count, positions, position.at("count"), stride, target, 0.02f,
+            simplified.resize(meshopt_simplify(simplified.data(), indices.data(), count, positions, position.at("count"), stride, target, 0.01f,
                                                meshopt_SimplifyLockBorder, &error));
+            compact_vertices(glb, primitive, simplified, position.at("count"), view_users, accessor_users);
             std::string bytes(reinterpret_cast<const char*>(simplified.data()), simplified.size() * 4);
             if (view_users[index_view] == 1) {
                 glb.views[index_view] = std::move(bytes);

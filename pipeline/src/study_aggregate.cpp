@@ -23,6 +23,7 @@
 #include "attention4d/objects/object_config.hpp"
 #include "attention4d/pipeline/attention_files.hpp"
 #include "attention4d/pipeline/object_tables.hpp"
+#include "attention4d/pipeline/report.hpp"
 #include "attention4d/pipeline/run_record.hpp"
 #include "attention4d/pipeline/scene_loading.hpp"
 #include "attention4d/pipeline/study_job_record.hpp"
@@ -390,7 +391,8 @@ nlohmann::json recording_entry(const StudyRecording& recording, const std::strin
 StudyAggregate aggregate_study(const Study& study, const std::string& out, bool quiet) {
     StudyAggregate result;
     fs::create_directories(out);
-    for (const char* name : {"aoi_metrics.csv", "aoi_metrics_summary.csv", "fixations.csv", "gaze_hits_files.csv", "attention", "study_summary.json"}) {
+    for (const char* name : {"aoi_metrics.csv", "aoi_metrics_summary.csv", "fixations.csv", "gaze_hits_files.csv", "attention", "study_summary.json",
+                             "report.html"}) {
         fs::remove_all(out + "/" + name);  // what is there is this aggregate's
     }
     std::vector<Member> members;
@@ -440,9 +442,16 @@ StudyAggregate aggregate_study(const Study& study, const std::string& out, bool 
     summary["notes"] = notes;
     summary["recordings"] = entries;
     write_json_file(out + "/study_summary.json", summary);
+    // The group's report; one that cannot be written costs the aggregate nothing but itself.
+    try {
+        write_study_report(out, summary);
+    } catch (const Error& e) {
+        summary["notes"].push_back(std::string("report.html was not written: ") + e.what());
+        write_json_file(out + "/study_summary.json", summary);
+    }
     if (!quiet) {
         for (const std::string& missing : result.not_aggregated) std::printf("  not aggregated: %s\n", missing.c_str());
-        std::printf("group outputs → %s (aoi_metrics_summary.csv, attention/sum, attention/mean, study_summary.json)\n", out.c_str());
+        std::printf("group outputs → %s (aoi_metrics_summary.csv, attention/sum, attention/mean, study_summary.json, report.html)\n", out.c_str());
     }
     return result;
 }

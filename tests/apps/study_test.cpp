@@ -258,6 +258,12 @@ TEST_F(StudyCommand, GroupOutputsAreTheRecordingsOwn) {
                                    out + "/attention/sum/board_attention.glb", out + "/attention/mean/map_attention.glb"}),
               0);
 
+    // The study's report in Chromium: the summary table as the file, each recording linked to
+    // its own report.
+    std::string browser;
+    EXPECT_EQ(test::check_report_in_browser(out, browser), 0) << browser;
+    EXPECT_NE(browser.find("each finished recording linked to its report"), std::string::npos) << browser;
+
     // aggregate alone writes the same again.
     const std::string before = test::read_text_file(out + "/aoi_metrics_summary.csv");
     output.clear();

@@ -686,7 +686,7 @@ async function main() {
     if (data.models.length) await world(); else $('world').hidden = true;
     setTime(0);
   } catch (error) {
-    fail(`report: ${error && error.stack ? error.stack : error}`);
+    fail(`report: ${error && error.message ? error.message : error}${error && error.stack ? ` (${error.stack.split('\n')[0]})` : ''}`);
   }
   report.ready = true;
 }

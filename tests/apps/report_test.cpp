@@ -1,5 +1,5 @@
 // report.html end to end: a4d process writes it for a recording with a carried tag board and a
-// walking person, Debian's Chromium opens it (tests/tools/report_in_browser.mjs: no console error,
+// walking person, Debian's Chromium and Firefox open it (tests/tools/report_in_browser.mjs: no console error,
 // no request outside the folder, a drawn 3D view, the AOI table as the file, the timeline
 // seeking the video and the frustum, clicks naming gaze hits' objects); the page's data against
 // the files it came from; `a4d report` writing the same page again; --no-report; errors.
@@ -82,6 +82,14 @@ TEST_F(ReportCommand, ChromiumShowsTheRun) {
         EXPECT_NE(output.find(check), std::string::npos) << check << " is missing from:\n" << output;
     // The carried board was clicked on where the gaze hit it (not the map alone).
     EXPECT_NE(output.find("(board"), std::string::npos) << output;
+}
+
+TEST_F(ReportCommand, FirefoxShowsTheRun) {
+    std::string output;
+    EXPECT_EQ(test::check_report_in_browser(*out_, output, "firefox"), 0) << output;
+    std::printf("%s", output.c_str());
+    for (const char* check : {"no console error", "3D canvas drawn", "AOI table equals the file", "timeline click", "named their objects"})
+        EXPECT_NE(output.find(check), std::string::npos) << check << " is missing from:\n" << output;
 }
 
 TEST_F(ReportCommand, ThePageHoldsTheFilesItCameFrom) {

@@ -93,8 +93,9 @@ int validate_gltf(const std::vector<std::string>& files) {
     return std::system(command.c_str());
 }
 
-int check_report_in_browser(const std::string& folder, std::string& output) {
-    const std::string command = "'" A4D_NODE "' '" A4D_SOURCE_DIR "/tests/tools/report_in_browser.mjs' '" + folder + "' 2>&1";
+int check_report_in_browser(const std::string& folder, std::string& output, const std::string& browser) {
+    const std::string script = "'" A4D_NODE "' '" A4D_SOURCE_DIR "/tests/tools/report_in_browser.mjs' '" + folder + "' --browser " + browser;
+    const std::string command = (browser == "firefox" ? "xvfb-run -a " + script : script) + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) throw std::runtime_error("cannot start " + command);
     output.clear();

@@ -77,9 +77,10 @@ void write_gzip_file(const std::string& path, const std::string& text);
 // has errors.
 int validate_gltf(const std::vector<std::string>& files);
 
-// Runs tests/tools/report_in_browser.mjs on the report.html in `folder` (Debian's Chromium,
-// headless, through puppeteer-core); its lines go to `output`. 0 when every check passed.
-int check_report_in_browser(const std::string& folder, std::string& output);
+// Runs tests/tools/report_in_browser.mjs on the report.html in `folder` through puppeteer-core:
+// in Debian's Chromium, headless, or ("firefox") in Firefox ESR under xvfb-run. Its lines go to
+// `output`. 0 when every check passed.
+int check_report_in_browser(const std::string& folder, std::string& output, const std::string& browser = "chromium");
 
 // Expects `load` to throw a SceneLoadError for `path` whose message names the file and contains
 // `problem` (a map or model refused for what is wrong with it).

@@ -1,6 +1,7 @@
-// Opens a report.html in Debian's Chromium, headless, through puppeteer-core (scripts/setup pins
+// Opens a report.html in Debian's Chromium, headless, or Firefox ESR (under xvfb-run: headless
+// Firefox makes no WebGL context without a display), through puppeteer-core (scripts/setup pins
 // it into .tools/), and checks what a researcher would see:
-//   node report_in_browser.mjs FOLDER [--screenshot FILE.png] [--chromium PATH]
+//   node report_in_browser.mjs FOLDER [--screenshot FILE.png [--full-page]] [--browser chromium|firefox] [--executable PATH]
 // FOLDER holds report.html and the outputs it was written from (an a4d process or a4d study
 // output folder). Checks, each printed as it passes; exit 1 at the first failure:
 //   - the page loads with no console error, no page error and no request outside FOLDER
@@ -24,7 +25,8 @@ const args = process.argv.slice(2);
 const folder = path.resolve(args[0] || '');
 const option = (name) => { const i = args.indexOf(name); return i >= 0 ? args[i + 1] : undefined; };
 const screenshot = option('--screenshot');
-const chromium = option('--chromium') || '/usr/bin/chromium';
+const browserName = option('--browser') || 'chromium';
+const executable = option('--executable') || (browserName === 'firefox' ? '/usr/bin/firefox-esr' : '/usr/bin/chromium');
 
 function fail(message) {
   console.error(`FAIL: ${message}`);
@@ -32,7 +34,7 @@ function fail(message) {
 }
 const pass = (message) => console.log(`ok: ${message}`);
 if (!fs.existsSync(path.join(folder, 'report.html'))) fail(`${folder}/report.html does not exist`);
-if (!fs.existsSync(chromium)) fail(`${chromium} does not exist (Debian package chromium, installed by scripts/setup)`);
+if (!fs.existsSync(executable)) fail(`${executable} does not exist (Debian package ${browserName === 'firefox' ? 'firefox-esr' : 'chromium'})`);
 
 function parseCsv(text) {  // RFC 4180, as the project writes it
   const rows = [];
@@ -55,13 +57,17 @@ const table = (name) => {
 };
 
 const study = fs.existsSync(path.join(folder, 'study_summary.json'));
-const browser = await puppeteer.launch({
-  executablePath: chromium,
-  headless: true,
-  // --no-sandbox: CI runs as root, where Chromium's sandbox will not start. SwiftShader: WebGL on
-  // the CPU, as a machine without a GPU has it.
-  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--mute-audio', '--autoplay-policy=no-user-gesture-required'],
-});
+const browser = await puppeteer.launch(browserName === 'firefox'
+  // Headless Firefox 153 creates no WebGL context without a display: run it under xvfb-run
+  // (Debian package xvfb), where it draws with Mesa's llvmpipe.
+  ? { browser: 'firefox', executablePath: executable, headless: !process.env.DISPLAY, extraPrefsFirefox: { 'webgl.force-enabled': true } }
+  : {
+    executablePath: executable,
+    headless: true,
+    // --no-sandbox: CI runs as root, where Chromium's sandbox will not start. SwiftShader: WebGL
+    // on the CPU, as a machine without a GPU has it.
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--mute-audio'],
+  });
 const timer = setTimeout(() => { console.error('FAIL: the browser test did not finish in 240 s'); browser.process()?.kill('SIGKILL'); process.exit(1); }, 240000);
 try {
   const page = await browser.newPage();
@@ -193,7 +199,7 @@ try {
   if (screenshot) {
     await page.evaluate(() => window.a4dReport.seek(window.a4dReport.duration * 0.4));
     await new Promise((resolve) => setTimeout(resolve, 500));
-    await page.screenshot({ path: screenshot, fullPage: !!option("--full-page") || args.includes("--full-page") });
+    await page.screenshot({ path: screenshot, fullPage: args.includes('--full-page') });
     pass(`screenshot: ${screenshot}`);
   }
 } finally {

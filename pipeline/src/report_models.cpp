@@ -1,6 +1,7 @@
 #include "attention4d/pipeline/report_models.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/core/parallel_for.hpp"
 
 namespace a4d {
 
@@ -87,12 +89,16 @@ std::string glb_bytes(Glb& glb) {
     return out;
 }
 
-// Each image at most kDisplayTextureSide a side; JPEG where it is opaque.
+// Each image at most kDisplayTextureSide a side; JPEG where it is opaque. Images spread over the
+// cores (decoding the baked pages is most of a report's writing).
 int shrink_textures(Glb& glb, const std::string& path) {
-    int resized = 0;
     if (!glb.json.contains("images")) return 0;
-    for (nlohmann::json& image : glb.json["images"]) {
-        if (!image.contains("bufferView")) continue;
+    nlohmann::json& images = glb.json["images"];
+    std::atomic<int> resized{0};
+    std::vector<std::string> mime_types(images.size());
+    parallel_for(images.size(), [&](std::size_t i) {
+        const nlohmann::json& image = images[i];
+        if (!image.contains("bufferView")) return;
         std::string& bytes = glb.views.at(image["bufferView"].get<std::size_t>());
         cv::Mat pixels = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
         if (pixels.empty()) throw Error(path + ": an image OpenCV cannot decode");
@@ -114,13 +120,15 @@ int shrink_textures(Glb& glb, const std::string& path) {
         std::vector<std::uint8_t> encoded;
         if (opaque && pixels.depth() == CV_8U) {
             cv::imencode(".jpg", pixels, encoded, {cv::IMWRITE_JPEG_QUALITY, 90});
-            image["mimeType"] = "image/jpeg";
+            mime_types[i] = "image/jpeg";
         } else {
             cv::imencode(".png", pixels, encoded);
-            image["mimeType"] = "image/png";
+            mime_types[i] = "image/png";
         }
         bytes.assign(encoded.begin(), encoded.end());
-    }
+    });
+    for (std::size_t i = 0; i < images.size(); ++i)
+        if (!mime_types[i].empty()) images[i]["mimeType"] = mime_types[i];
     return resized;
 }
 

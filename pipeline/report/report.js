@@ -202,31 +202,50 @@ function numbers() {
   sortableTable($('aoi-table'), header, rows, { columns });
   $('numbers-title').textContent = isRun ? 'AOIs and objects (aoi_metrics.csv)' : 'AOIs and objects over participants (aoi_metrics_summary.csv)';
 
-  // Dwell and time to first fixation per row, as bars (the study: the "all" rows' means).
-  const dwellName = isRun ? 'total_fixation_duration_ms' : 'total_fixation_duration_ms_mean';
-  const ttffName = isRun ? 'time_to_first_fixation_ms' : 'time_to_first_fixation_ms_mean';
+  // One metric per row as bars, chosen above the chart (the study: the "all" rows' means).
+  const suffix = isRun ? '' : '_mean';
+  const metrics = [
+    { name: 'dwell', column: 'total_fixation_duration_ms', unit: 's', scale: 1e-3 },
+    { name: 'time to first fixation', column: 'time_to_first_fixation_ms', unit: 's', scale: 1e-3 },
+    { name: 'fixation count', column: 'fixation_count', unit: 'fixations', scale: 1 },
+    { name: 'visits', column: 'visits', unit: 'visits', scale: 1 },
+    { name: 'time seen', column: 'percent_time_seen', unit: '% of the recording', scale: 1 },
+  ].filter((m) => col(m.column + suffix) >= 0);
   const chosen = rows.filter((f) => isRun || f[col('group_by')] === 'all');
   const names = chosen.map((f) => (f[aoiColumn] === '*' ? f[objectColumn] : `${f[objectColumn]} / ${f[aoiColumn]}`));
-  const toSeconds = (f, name) => (f[col(name)] === '' ? null : Number(f[col(name)]) / 1000);
+  const colours = chosen.map((f) => labelColour(labelIndexOf(f[objectColumn], f[aoiColumn])));
   const x = names.map((_, i) => i);
-  const width = $('dwell-chart').clientWidth || 900;
-  const chart = new uPlot({
-    width, height: 260,
-    title: isRun ? 'Dwell and time to first fixation' : 'Dwell and time to first fixation, mean over participants',
-    scales: { x: { time: false, range: [-0.6, Math.max(names.length - 0.4, 0.6)] }, y: { range: (u, min, max) => [0, Math.max(max, 0.1) * 1.05] } },
-    axes: [
-      { splits: () => x, values: (u, splits) => splits.map((i) => names[i] ?? ''), rotate: names.length > 8 ? -30 : 0, size: names.length > 8 ? 90 : 40, gap: 4 },
-      { label: 'seconds' },
-    ],
-    series: [
-      {},
-      { label: 'dwell (s)', fill: '#4e79a7', stroke: '#4e79a7', paths: uPlot.paths.bars({ size: [0.4, 40], align: -1 }), points: { show: false } },
-      { label: 'time to first fixation (s)', fill: '#f28e2b', stroke: '#f28e2b', paths: uPlot.paths.bars({ size: [0.4, 40], align: 1 }), points: { show: false } },
-    ],
-    legend: { show: true },
-    cursor: { drag: { x: false, y: false } },
-  }, [x, chosen.map((f) => toSeconds(f, dwellName)), chosen.map((f) => toSeconds(f, ttffName))], $('dwell-chart'));
-  report.dwellChart = chart;
+  const select = document.createElement('select');
+  select.id = 'bar-metric';
+  select.innerHTML = metrics.map((m, i) => `<option value="${i}">${m.name}${isRun ? '' : ' (mean over participants)'}</option>`).join('');
+  const holder = document.createElement('div');
+  $('dwell-chart').replaceChildren(document.createTextNode('bars: '), select, holder);
+  let chart = null;
+  function bars() {
+    const m = metrics[Number(select.value)];
+    const values = chosen.map((f) => (f[col(m.column + suffix)] === '' ? null : Number(f[col(m.column + suffix)]) * m.scale));
+    if (chart) chart.destroy();
+    chart = new uPlot({
+      width: $('dwell-chart').clientWidth || 900, height: 260,
+      scales: { x: { time: false, range: [-0.6, Math.max(names.length - 0.4, 0.6)] }, y: { range: (u, min, max) => [0, Math.max(max, 1e-3) * 1.08] } },
+      axes: [
+        { splits: () => x, values: (u, splits) => splits.map((i) => names[i] ?? ''), rotate: names.length > 8 ? -30 : 0, size: names.length > 8 ? 90 : 40, gap: 4 },
+        { label: m.unit },
+      ],
+      series: [{}, { label: `${m.name} (${m.unit})`, fill: '#4e79a7', stroke: '#4e79a7', paths: uPlot.paths.bars({ size: [0.6, 60] }), points: { show: false } }],
+      legend: { show: true },
+      cursor: { drag: { x: false, y: false } },
+      // Each bar's label colour, as a strip under it.
+      hooks: { draw: [(u) => {
+        const h = 5 * devicePixelRatio, y = u.bbox.top + u.bbox.height - h;
+        const w = Math.max(u.valToPos(0.3, 'x', true) - u.valToPos(0, 'x', true), 2);
+        colours.forEach((c, i) => { u.ctx.fillStyle = c; u.ctx.fillRect(u.valToPos(i, 'x', true) - w, y, 2 * w, h); });
+      }] },
+    }, [x, values], holder);
+    report.barChart = { metric: m.column + suffix, values };
+  }
+  select.addEventListener('change', bars);
+  bars();
 }
 
 function recordingsTable() {

@@ -7,7 +7,8 @@
 //   - the page loads with no console error, no page error and no request outside FOLDER
 //     (file:// inside it, data: and blob: URLs only);
 //   - the 3D canvas is not blank: pixels read back differ from the background;
-//   - the AOI table's figures are aoi_metrics.csv's (aoi_metrics_summary.csv's for a study), cell for cell;
+//   - the AOI table's figures are aoi_metrics.csv's (aoi_metrics_summary.csv's for a study), cell
+//     for cell, and the bars of every metric the file's figures;
 //   - a run: clicking the timeline at a time moves the video's currentTime and the camera frustum
 //     to that time (the frustum where tracking.csv has the camera then); clicking the 3D view,
 //     seen from the wearer, where gaze_hits.csv has a hit names that hit's object;
@@ -121,6 +122,26 @@ try {
     if (cells[r][name] !== row[c]) fail(`AOI table row ${r} column ${name}: the page shows '${cells[r][name]}', the file has '${row[c]}'`);
   }));
   pass(`AOI table equals the file: ${csv.rows.length} rows × ${csv.header.length} columns`);
+
+  // The bars of each metric are the file's figures (a study: its "all" rows).
+  const shown = csv.rows.filter((row) => !study || row[csv.col('group_by')] === 'all');
+  const metrics = await page.evaluate(() => [...document.querySelectorAll('#bar-metric option')].map((o) => o.value));
+  for (const value of metrics) {
+    const bars = await page.evaluate((v) => {
+      const select = document.getElementById('bar-metric');
+      select.value = v;
+      select.dispatchEvent(new Event('change'));
+      return window.a4dReport.barChart;
+    }, value);
+    const scale = bars.metric.endsWith('_ms') || bars.metric.includes('_ms_') ? 1e-3 : 1;
+    shown.forEach((row, i) => {
+      const text = row[csv.col(bars.metric)];
+      const expected = text === '' ? null : Number(text) * scale;
+      if (expected === null ? bars.values[i] !== null : Math.abs(bars.values[i] - expected) > 1e-9 * Math.max(1, Math.abs(expected)))
+        fail(`bar ${i} of ${bars.metric}: the page draws ${bars.values[i]}, the file has '${text}'`);
+    });
+  }
+  pass(`bar charts of ${metrics.length} metrics draw the file's figures`);
 
   if (study) {
     const summary = JSON.parse(fs.readFileSync(path.join(folder, 'study_summary.json'), 'utf8'));

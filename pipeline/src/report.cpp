@@ -35,11 +35,13 @@ std::string html_text(const std::string& text) {
 }
 
 // The page from its template, then written whole or not at all (a temporary file renamed).
-void write_page(const std::string& out, ReportData data, const std::string& title) {
+void write_page(const std::string& out, ReportData data, const std::string& title, const DisplayModels* ready = nullptr) {
     // The models as a browser gets them (report_models.hpp), and what the copies left out.
     std::string models;
     for (std::size_t i = 0; i < data.models.size(); ++i) {
-        const DisplayModel shown = display_model(data.models[i].glb);
+        const std::string& file = data.models[i].glb;
+        const auto made = ready ? ready->find(file) : DisplayModels::const_iterator();
+        const DisplayModel shown = ready && made != ready->end() ? made->second : display_model(file);
         nlohmann::json& entry = data.page["models"][i];
         entry["triangles"] = shown.triangles;
         entry["shown_triangles"] = shown.shown_triangles;
@@ -68,9 +70,15 @@ void write_page(const std::string& out, ReportData data, const std::string& titl
 
 }  // namespace
 
-void write_run_report(const std::string& out, const nlohmann::json& summary) {
+DisplayModels run_display_models(const std::string& out) {
+    DisplayModels models;
+    for (const ReportModel& model : run_report_models(out)) models.emplace(model.glb, display_model(model.glb));
+    return models;
+}
+
+void write_run_report(const std::string& out, const nlohmann::json& summary, const DisplayModels* ready) {
     const std::string recording = summary.value("recording", std::string());
-    write_page(out, run_report_data(out, summary), "attention4d: " + (recording.empty() ? out : fs::path(recording).filename().string()));
+    write_page(out, run_report_data(out, summary), "attention4d: " + (recording.empty() ? out : fs::path(recording).filename().string()), ready);
 }
 
 void write_study_report(const std::string& out, const nlohmann::json& study_summary) {

@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/report_data.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -218,6 +219,29 @@ nlohmann::json files_json(const std::string& out, const std::vector<std::string>
 
 }  // namespace
 
+std::vector<ReportModel> run_report_models(const std::string& out, std::vector<std::string>* not_shown) {
+    const std::string map_glb = out + "/attention/map_attention.glb";
+    if (!fs::exists(map_glb)) throw Error(map_glb + ": missing (report.html draws the map from it)");
+    std::vector<ReportModel> models{{"map", map_glb}};
+    std::vector<fs::path> files;
+    std::error_code error;
+    for (const auto& entry : fs::directory_iterator(out + "/attention", error)) files.push_back(entry.path());
+    std::sort(files.begin(), files.end());  // the page the same whatever order the folder lists
+    for (const fs::path& path : files) {
+        const std::string file = path.filename().string();
+        const std::string suffix = "_attention.glb";
+        if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        const std::string name = file.substr(0, file.size() - suffix.size());
+        if (name == "map") continue;
+        if (fs::exists(out + "/objects/" + object_file_stem(name) + ".tum")) {
+            models.push_back({name, path.string()});
+        } else if (not_shown) {
+            not_shown->push_back(name);
+        }
+    }
+    return models;
+}
+
 ReportData run_report_data(const std::string& out, const nlohmann::json& summary) {
     ReportData report;
     nlohmann::json& page = report.page;
@@ -230,29 +254,17 @@ ReportData run_report_data(const std::string& out, const nlohmann::json& summary
     page["labels"] = labels_json(labels);
     page["aoi_metrics_csv"] = whole_file(out + "/aoi_metrics.csv", "AOI metrics table");
 
-    const std::string map_glb = out + "/attention/map_attention.glb";
-    if (!fs::exists(map_glb)) throw Error(map_glb + ": missing (report.html draws the map from it)");
     nlohmann::json models = nlohmann::json::array();
-    models.push_back({{"name", "map"}});
-    report.models.push_back({"map", map_glb});
-    // Every object with a baked model and a trajectory, posed along it.
     std::vector<std::string> not_shown;
-    std::error_code error;
-    for (const auto& entry : fs::directory_iterator(out + "/attention", error)) {
-        const std::string file = entry.path().filename().string();
-        const std::string suffix = "_attention.glb";
-        if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-        const std::string name = file.substr(0, file.size() - suffix.size());
-        if (name == "map") continue;
-        const std::string stem = out + "/objects/" + object_file_stem(name);
-        if (!fs::exists(stem + ".tum")) {
-            not_shown.push_back(name);
-            continue;
+    report.models = run_report_models(out, &not_shown);
+    for (const ReportModel& m : report.models) {
+        nlohmann::json model = {{"name", m.name}};
+        if (m.name != "map") {  // objects, posed along their trajectories; a person's body by its joints
+            const std::string stem = out + "/objects/" + object_file_stem(m.name);
+            model["trajectory"] = trajectory_json(read_tum(stem + ".tum"));
+            if (fs::exists(stem + "_joints.jsonl")) model["joints"] = joints_json(stem + "_joints.jsonl");
         }
-        nlohmann::json model = {{"name", name}, {"trajectory", trajectory_json(read_tum(stem + ".tum"))}};
-        if (fs::exists(stem + "_joints.jsonl")) model["joints"] = joints_json(stem + "_joints.jsonl");
         models.push_back(model);
-        report.models.push_back({name, entry.path().string()});
     }
     page["models"] = models;
     page["objects_not_shown"] = not_shown;  // baked, but with no trajectory to place them by

@@ -122,6 +122,17 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     stage_span.emplace(&run.trace, "attention outputs");
     write_attention(scene, frames, gaze.attention, o, run);
     stage_span.reset();
+    // The report's copies of the models just baked, while the overlay is still being written.
+    DisplayModels display_models;
+    std::string display_models_failure;
+    if (o.report) {
+        TraceScope span(&run.trace, "report models");
+        try {
+            display_models = run_display_models(o.out);
+        } catch (const Error& e) {
+            display_models_failure = e.what();
+        }
+    }
     if (overlay.valid()) overlay.get();
 
     // The books: every sample that went in came out with a status.
@@ -175,7 +186,8 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     // nothing but itself, and says so in the summary.
     if (o.report) {
         try {
-            write_run_report(o.out, out);
+            if (!display_models_failure.empty()) throw Error(display_models_failure);
+            write_run_report(o.out, out, &display_models);
         } catch (const Error& e) {
             run.notes.push_back(std::string("report.html was not written: ") + e.what());
             out["warnings"] = run.notes;

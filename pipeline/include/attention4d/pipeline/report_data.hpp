@@ -20,6 +20,10 @@ struct ReportData {
     std::vector<ReportModel> models;   // in page["models"]'s order
 };
 
+// The models a run's report draws: attention/map_attention.glb, then (by name) every object's
+// NAME_attention.glb that has a trajectory in objects/; the others' names into `not_shown`.
+std::vector<ReportModel> run_report_models(const std::string& out, std::vector<std::string>* not_shown = nullptr);
+
 // An a4d process output folder; `summary`: its summary.json's object. Throws a4d::Error naming
 // a file that is missing (gaze_hits.csv, tracking.csv, aoi_metrics.csv, fixations.csv,
 // attention/map_attention.glb) or cannot be read.

@@ -14,6 +14,7 @@ converts arguments and results). What a researcher needs:
     study_run(study, out), study_aggregate(study, out), read_study(out)
                                             a study of many participants (a4d study) and its
                                             group tables
+    write_report(out)                       report.html again (a4d report)
 
 Errors of the library (a bad file: its name and line; a bad option) raise attention4d.Error.
 docs/python.md has an example and the details.
@@ -26,11 +27,12 @@ import pandas as pd
 
 from . import _attention4d
 from ._attention4d import Error, id_colours
-from .study import StudyResults, read_study, study_aggregate, study_run
+from .study import StudyResults, read_study, study_aggregate, study_run, write_report
 from .tables import read_aoi_metrics, read_fixations, read_gaze_hits, read_trajectory
 
 __all__ = ["Error", "Renderer", "StudyResults", "Summary", "evaluate", "gaze_hits", "id_colours", "inspect", "process", "read_aoi_metrics",
-           "read_fixations", "read_gaze_hits", "read_study", "read_trajectory", "render", "study_aggregate", "study_run", "synth"]
+           "read_fixations", "read_gaze_hits", "read_study", "read_trajectory", "render", "study_aggregate", "study_run", "synth",
+           "write_report"]
 
 
 class Summary(dict):

@@ -22,6 +22,12 @@ def study_run(study, out, only=None, force=False, aggregate=True, quiet=True):
     return _attention4d.study_run(os.fspath(study), os.fspath(out), only or "", bool(force), bool(aggregate), bool(quiet))
 
 
+def write_report(out):
+    """report.html again from an output folder of process() or study_run() (a4d report OUT):
+    the results as one page a browser opens from disk (docs/report.md). Returns its path."""
+    return _attention4d.write_report(os.fspath(out))
+
+
 def study_aggregate(study, out, quiet=True):
     """Runs `a4d study aggregate STUDY --out OUT`: the group outputs from the recordings' outputs
     in OUT. Returns a dict: recordings, aggregated, participants, not_aggregated."""

@@ -1,7 +1,8 @@
 // study_run() and study_aggregate(): a study in-process (a4d study run / aggregate), in the
-// background so that Ctrl-C stops it as on the command line.
+// background so that Ctrl-C stops it as on the command line; write_report(): a4d report.
 #include <string>
 
+#include "attention4d/pipeline/report.hpp"
 #include "attention4d/pipeline/study_aggregate.hpp"
 #include "attention4d/pipeline/study_run.hpp"
 #include "background_run.hpp"
@@ -63,6 +64,8 @@ void bind_study(py::module_& m) {
           "Runs a4d study run; returns each recording's state.");
     m.def("study_aggregate", &study_aggregate, py::arg("study"), py::arg("out"), py::arg("quiet"),
           "Runs a4d study aggregate; returns what was aggregated.");
+    m.def("write_report", [](const std::string& out) { return write_report(out); }, py::arg("out"),
+          "Writes report.html from an output folder of a4d process or a4d study (a4d report); returns its path.");
 }
 
 }  // namespace a4d::python

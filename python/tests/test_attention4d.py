@@ -69,6 +69,9 @@ def test_a_run_round_trips_through_dataframes(static_walk, tmp_path):
     assert summary.gaze_samples == made["gaze_samples"] == summary["gaze_rows"]
     assert summary.frames == made["frames"] and summary.tracked_frames == made["frames"]
     assert not (tmp_path / "out" / "overlay.mp4").exists()  # no_overlay=True: the flag went through
+    page = (tmp_path / "out" / "report.html").read_bytes()
+    assert attention4d.write_report(tmp_path / "out") == os.fspath(tmp_path / "out" / "report.html")
+    assert (tmp_path / "out" / "report.html").read_bytes() == page  # the page process() wrote
     assert {stage for stage, _, _ in reports} >= {"frames", "gaze"}
     last_frames = [r for r in reports if r[0] == "frames"][-1]
     assert last_frames[1] == last_frames[2] == made["frames"]

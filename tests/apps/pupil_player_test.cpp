@@ -1,6 +1,7 @@
 // `a4d process` on Pupil Player exports, end to end: the real export runs through (the demo map is
 // not the place it was recorded, so it is not expected to track) with every gaze sample a row and
-// every frame at its world_timestamps.csv time; a synthetic Tobii recording rewritten as a Pupil
+// every frame at its world_timestamps.csv time, its report.html opening in Chromium with the real
+// footage's overlay; a synthetic Tobii recording rewritten as a Pupil
 // Player export (the same video, the same gaze, its calibration given with --camera) gives the
 // same trajectory and the same hits as the original; damaged exports end in a clear error.
 #include <cmath>
@@ -68,6 +69,12 @@ TEST(PupilPlayerProcess, TheRealExportRunsThroughWithEveryRowAndFrameTime) {
     int frames = 0;
     for (cv::Mat frame; overlay.read(frame);) ++frames;
     EXPECT_EQ(frames, 58);
+    // report.html of real footage in Chromium: the real camera's overlay plays and seeks, no
+    // frustum anywhere (no frame tracked), no hit to click.
+    std::string browser;
+    EXPECT_EQ(test::check_report_in_browser(out, browser), 0) << browser;
+    EXPECT_NE(browser.find("no frustum (no frame was tracked)"), std::string::npos) << browser;
+    EXPECT_NE(browser.find("video at "), std::string::npos) << browser;
 }
 
 TEST(PupilPlayerProcess, DamagedExportsEndInAClearError) {

@@ -9,9 +9,10 @@
 //   - the 3D canvas is not blank: pixels read back differ from the background;
 //   - the AOI table's figures are aoi_metrics.csv's (aoi_metrics_summary.csv's for a study), cell
 //     for cell, and the bars of every metric the file's figures;
-//   - a run: clicking the timeline at a time moves the video's currentTime and the camera frustum
-//     to that time (the frustum where tracking.csv has the camera then); clicking the 3D view,
-//     seen from the wearer, where gaze_hits.csv has a hit names that hit's object;
+//   - a run: clicking the timeline at a time moves the video's currentTime (where there is an
+//     overlay) and the camera frustum to that time (the frustum where tracking.csv has the camera
+//     then; none where no frame was tracked); clicking the 3D view, seen from the wearer, where
+//     gaze_hits.csv has hits names their objects (where it has any);
 //   - a study: one row per recording, each finished one linking its own report.html.
 // Prints the time from navigation to the page being ready (a figure, never a pass/fail check).
 import fs from 'node:fs';
@@ -162,26 +163,35 @@ try {
     const tracking = table('tracking.csv');
     const tracked = tracking.rows.filter((f) => f[tracking.col('status')] === 'tracked');
     const poseOf = (f) => [0, 1, 2].map((k) => Number(f[tracking.col('tx') + k]));
-    const target = Number(tracked[Math.floor(tracked.length * 0.6)][tracking.col('time_s')]);
+    const video = fs.existsSync(path.join(folder, 'overlay.mp4'));
+    // A tracked time, or where no frame was tracked (footage of another place), the middle frame.
+    const frames = tracked.length ? tracked : tracking.rows;
+    const target = Number(frames[Math.floor(frames.length * 0.6)][tracking.col('time_s')]);
     const before = await page.evaluate(() => window.a4dReport.frustumApex());
     const point = await page.evaluate((t) => window.a4dReport.timelinePagePoint(t), target);
     await page.mouse.click(point.x, point.y);
-    await page.waitForFunction(() => window.a4dReport.video && !window.a4dReport.video.seeking && window.a4dReport.video.readyState >= 2, { timeout: 30000 });
-    const after = await page.evaluate(() => ({ time: window.a4dReport.time(), video: window.a4dReport.video.currentTime, apex: window.a4dReport.frustumApex() }));
+    if (video) await page.waitForFunction(() => window.a4dReport.video && !window.a4dReport.video.seeking && window.a4dReport.video.readyState >= 2, { timeout: 30000 });
+    const after = await page.evaluate(() => ({ time: window.a4dReport.time(), video: window.a4dReport.video ? window.a4dReport.video.currentTime : null, apex: window.a4dReport.frustumApex() }));
     if (Math.abs(after.time - target) > 0.05) fail(`clicking the timeline at ${target} s moved the report to ${after.time} s`);
-    if (Math.abs(after.video - after.time) > 0.002) fail(`the video is at ${after.video} s, the report at ${after.time} s`);
-    if (!after.apex) fail(`no frustum at ${after.time} s, a tracked time`);
-    // The camera where tracking.csv has it then (between its two frames around that time).
-    const times = tracked.map((f) => Number(f[tracking.col('time_s')]));
-    let i = times.findIndex((t) => t > after.time);
-    if (i <= 0) i = times.length - 1;
-    const s = Math.min(Math.max((after.time - times[i - 1]) / (times[i] - times[i - 1]), 0), 1);
-    const a = poseOf(tracked[i - 1]), b = poseOf(tracked[i]);
-    const expected = a.map((v, k) => v + (b[k] - v) * s);
-    const off = Math.hypot(...expected.map((v, k) => v - after.apex[k]));
-    if (off > 0.002) fail(`the frustum is ${off} m from the camera's tracked position at ${after.time} s`);
-    if (before && Math.hypot(...before.map((v, k) => v - after.apex[k])) < 1e-3) fail('the frustum did not move');
-    pass(`timeline click at ${target.toFixed(3)} s: report at ${after.time.toFixed(3)} s, video at ${after.video.toFixed(3)} s, frustum ${(1000 * off).toFixed(2)} mm from the tracked camera`);
+    if (video && Math.abs(after.video - after.time) > 0.002) fail(`the video is at ${after.video} s, the report at ${after.time} s`);
+    const videoText = video ? `video at ${after.video.toFixed(3)} s` : 'no overlay.mp4';
+    if (tracked.length) {
+      if (!after.apex) fail(`no frustum at ${after.time} s, a tracked time`);
+      // The camera where tracking.csv has it then (between its two frames around that time).
+      const times = tracked.map((f) => Number(f[tracking.col('time_s')]));
+      let i = times.findIndex((t) => t > after.time);
+      if (i <= 0) i = times.length - 1;
+      const s = Math.min(Math.max((after.time - times[i - 1]) / (times[i] - times[i - 1]), 0), 1);
+      const a = poseOf(tracked[i - 1]), b = poseOf(tracked[i]);
+      const expected = a.map((v, k) => v + (b[k] - v) * s);
+      const off = Math.hypot(...expected.map((v, k) => v - after.apex[k]));
+      if (off > 0.002) fail(`the frustum is ${off} m from the camera's tracked position at ${after.time} s`);
+      if (before && Math.hypot(...before.map((v, k) => v - after.apex[k])) < 1e-3) fail('the frustum did not move');
+      pass(`timeline click at ${target.toFixed(3)} s: report at ${after.time.toFixed(3)} s, ${videoText}, frustum ${(1000 * off).toFixed(2)} mm from the tracked camera`);
+    } else {
+      if (after.apex) fail(`a frustum at ${after.time} s, though tracking.csv has no tracked frame`);
+      pass(`timeline click at ${target.toFixed(3)} s: report at ${after.time.toFixed(3)} s, ${videoText}, no frustum (no frame was tracked)`);
+    }
 
     // Click where gaze_hits.csv has hits, seen from the wearer: the page names their objects.
     const hits = table('gaze_hits.csv');
@@ -200,12 +210,13 @@ try {
       const of = candidates.filter((f) => h(f, 'object') === object);
       for (const k of [0.2, 0.5, 0.8]) chosen.push(of[Math.floor(of.length * k)]);
     }
-    if (chosen.length === 0) fail('gaze_hits.csv has no hit to click');
+    const anyHit = rows.some((f) => h(f, 'status') === 'hit');
+    if (chosen.length === 0 && anyHit) fail('gaze_hits.csv has hits, but none in a run of five tracked ones to click');
     await page.evaluate(() => window.a4dReport.viewFromWearer(true));
     for (const f of chosen) {
       const t = Number(h(f, 'time_s'));
       await page.evaluate((time) => window.a4dReport.seek(time), t);
-      await page.waitForFunction(() => !window.a4dReport.video.seeking, { timeout: 30000 });
+      if (video) await page.waitForFunction(() => !window.a4dReport.video.seeking, { timeout: 30000 });
       const world = ['world_x_m', 'world_y_m', 'world_z_m'].map((name) => Number(h(f, name)));
       const pixel = await page.evaluate((p) => window.a4dReport.projectToPage(p), world);
       await page.mouse.click(pixel.x, pixel.y);
@@ -213,7 +224,8 @@ try {
       if (picked.object !== h(f, 'object')) fail(`at ${t} s the click on gaze_hits.csv's hit (${h(f, 'object')}) named '${picked.object}' (${picked.text})`);
       if (!picked.text.includes(h(f, 'object'))) fail(`the card says '${picked.text}', not naming ${h(f, 'object')}`);
     }
-    pass(`clicks on ${chosen.length} gaze hits (${objects.join(', ')}) named their objects`);
+    if (chosen.length) pass(`clicks on ${chosen.length} gaze hits (${objects.join(', ')}) named their objects`);
+    else pass('no gaze hit to click: gaze_hits.csv has none');
     await page.evaluate(() => window.a4dReport.viewFromWearer(false));
   }
   if (problems.length) fail(problems.join('; '));

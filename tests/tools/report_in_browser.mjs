@@ -223,8 +223,10 @@ try {
       const picked = await page.evaluate(() => ({ ...window.a4dReport.picked, text: document.getElementById('picked').textContent }));
       if (picked.object !== h(f, 'object')) fail(`at ${t} s the click on gaze_hits.csv's hit (${h(f, 'object')}) named '${picked.object}' (${picked.text})`);
       if (!picked.text.includes(h(f, 'object'))) fail(`the card says '${picked.text}', not naming ${h(f, 'object')}`);
+      // On the map (it does not move) the AOI too: the nearest hit on the clicked part is this one.
+      if (h(f, 'object') === 'map' && picked.aoi !== h(f, 'aoi')) fail(`at ${t} s the click on the map named AOI '${picked.aoi}', gaze_hits.csv has '${h(f, 'aoi')}'`);
     }
-    if (chosen.length) pass(`clicks on ${chosen.length} gaze hits (${objects.join(', ')}) named their objects`);
+    if (chosen.length) pass(`clicks on ${chosen.length} gaze hits (${objects.join(', ')}) named their objects (and on the map their AOIs)`);
     else pass('no gaze hit to click: gaze_hits.csv has none');
     await page.evaluate(() => window.a4dReport.viewFromWearer(false));
   }

@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/video_file_writer.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -47,7 +48,8 @@ struct VideoFileWriter::OpenCv {
     cv::VideoWriter video;
 };
 
-VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf)
+VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf,
+                                 const std::string& preset)
     : path_(path), width_(width), height_(height) {
     if (codec == VideoCodec::mpeg4) {
         if (b_frames != 0) throw Error(path + ": B-frames are for H.264 (OpenCV's MPEG-4 writer has none)");
@@ -61,6 +63,9 @@ VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int 
         throw Error(path + ": H.264 in yuv420p (what players take) needs an even width and height, got " + std::to_string(width) + "x" +
                     std::to_string(height));
     if (crf < 0 || crf > 51) throw Error(path + ": libx264's crf must be 0 to 51, got " + std::to_string(crf));
+    const char* const presets[] = {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"};
+    if (std::find(std::begin(presets), std::end(presets), preset) == std::end(presets))
+        throw Error(path + ": '" + preset + "' is not one of libx264's presets (ultrafast … veryslow)");
     if (!on_path("ffmpeg"))
         throw Error(path + ": --codec h264 needs the ffmpeg command-line tool (Debian package ffmpeg, installed by scripts/setup), "
                            "and there is no ffmpeg on PATH; or write --codec mpeg4");
@@ -69,7 +74,7 @@ VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int 
     std::ostringstream command;
     command.precision(17);
     command << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s " << width << 'x' << height << " -r " << fps
-            << " -i - -an -c:v libx264 -preset veryfast -crf " << crf << " -bf " << b_frames
+            << " -i - -an -c:v libx264 -preset " << preset << " -crf " << crf << " -bf " << b_frames
             << " -pix_fmt yuv420p -movflags +faststart "
             << shell_quoted(path);
     // A failing ffmpeg closes the pipe: the next write must return an error, not kill a4d.

@@ -22,10 +22,12 @@ std::string to_string(VideoCodec codec);
 
 class VideoFileWriter {
 public:
-    // `crf`: libx264's constant rate factor (15: visually lossless; 23: its default); H.264 only.
+    // `crf`: libx264's constant rate factor (15: visually lossless; 23: its default); `preset`: its
+    // speed (ultrafast … veryslow; each step faster costs bytes, not quality); H.264 only.
     // H.264 needs an even width and height (yuv420p). Throws a4d::Error naming the file, or naming
     // ffmpeg where H.264 needs it and it is absent.
-    VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf = 15);
+    VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf = 15,
+                    const std::string& preset = "veryfast");
     ~VideoFileWriter();
     VideoFileWriter(const VideoFileWriter&) = delete;
     VideoFileWriter& operator=(const VideoFileWriter&) = delete;

@@ -292,9 +292,15 @@ function timeline() {
     rows.push({ name: 'pose source', runs: runsOf(s.t, s.pose_source.map((k) => SOURCE_COLOURS[s.pose_source_names[k]] || '#999'), duration) });
     const f = data.frames;
     rows.push({ name: 'tracking', runs: runsOf(f.t, f.status.map((k) => STATUS_COLOURS[f.status_names[k]] || '#999'), duration) });
+    // The recording's events (sync port, annotations) as marks, their names in the legend.
+    if (data.events && data.events.t.length) rows.push({ name: 'events', runs: data.events.t.map((t) => [t, t, '#1d2430']) });
     const seen = (names, colours) => names.filter((n) => colours[n]).map((n) => `<span>${swatch(colours[n])}${n.replace('_', ' ')}</span>`).join('');
     legend = `<b>pose source</b> ${seen(s.pose_source_names, SOURCE_COLOURS)} <b>tracking</b> ${seen(f.status_names, STATUS_COLOURS)} ` +
       `<b>gaze</b> ${seen(s.status_names.filter((n) => n !== 'hit'), SAMPLE_COLOURS)} <span>a colour per object / AOI (legend above)</span>`;
+    if (data.events && data.events.t.length) {
+      const names = [...new Set(data.events.name)];
+      legend += ` <b>events</b> <span>${data.events.t.length}: ${names.slice(0, 8).map((n) => n.replace(/[&<>]/g, '')).join(', ')}${names.length > 8 ? ', …' : ''}</span>`;
+    }
   } else if (data.fixations) {
     const byRecording = new Map();
     data.fixations.recording.forEach((r, i) => {
@@ -328,7 +334,7 @@ function timeline() {
         const x0 = u.valToPos(a, 'x', true), x1 = u.valToPos(b, 'x', true);
         if (x1 < u.bbox.left || x0 > u.bbox.left + u.bbox.width) continue;
         ctx.fillStyle = colour;
-        ctx.fillRect(x0, y0, Math.max(x1 - x0, 1), y1 - y0);
+        ctx.fillRect(x0, y0, Math.max(x1 - x0, devicePixelRatio * 2), y1 - y0);
       }
     });
     const x = isRun ? u.valToPos(now, 'x', true) : -1;  // a study's rows have no common "now"

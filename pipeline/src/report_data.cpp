@@ -150,6 +150,18 @@ nlohmann::json fixations_of(const std::string& path, std::vector<std::pair<std::
     return result;
 }
 
+// events.csv (sync port, annotations): times and a name each ("type name value").
+nlohmann::json events_of(const std::string& path) {
+    Table table(path, "events table");
+    const std::size_t time = table.column("time_s"), type = table.column("type"), name = table.column("name"), value = table.column("value");
+    nlohmann::json t = nlohmann::json::array(), names = nlohmann::json::array();
+    for (std::vector<std::string> f; table.next(f);) {
+        t.push_back(table.number(f[time]));
+        names.push_back(f[type] + (f[name] != f[type] ? " " + f[name] : "") + (f[value].empty() ? "" : " " + f[value]));
+    }
+    return {{"t", t}, {"name", names}};
+}
+
 nlohmann::json labels_json(const std::vector<std::pair<std::string, std::string>>& labels) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& [object, aoi] : labels) list.push_back({{"object", object}, {"aoi", aoi}});
@@ -253,6 +265,7 @@ ReportData run_report_data(const std::string& out, const nlohmann::json& summary
     page["fixations"] = fixations_of(out + "/fixations.csv", labels, false);
     page["labels"] = labels_json(labels);
     page["aoi_metrics_csv"] = whole_file(out + "/aoi_metrics.csv", "AOI metrics table");
+    page["events"] = fs::exists(out + "/events.csv") ? events_of(out + "/events.csv") : nlohmann::json();
 
     nlohmann::json models = nlohmann::json::array();
     std::vector<std::string> not_shown;

@@ -47,13 +47,17 @@ std::vector<std::vector<std::string>> rows_of(const std::string& path) {
 class ReportCommand : public ::testing::Test {
 protected:
     // One recording for every test: 4 s of the field scenario (a tag board carried about) with
-    // the project's figure walking, processed once.
+    // the project's figure walking, and sync-port events, processed once.
     static void SetUpTestSuite() {
         root_ = new std::string(test::temporary_folder("report"));
         out_ = new std::string(*root_ + "/out");
         std::string output;
         ASSERT_EQ(test::run_a4d("synth --scenario field --duration 4 --size 640x360 --person figure --quiet --out '" + *root_ + "/rec'", output), 0)
             << output;
+        test::write_gzip_file(*root_ + "/rec/eventdata.gz", R"({"type":"syncport","timestamp":0.5,"data":{"direction":"in","value":1}}
+{"type":"syncport","timestamp":1.5,"data":{"direction":"in","value":0}}
+{"type":"event","timestamp":2.25,"data":{"tag":"stimulus","object":{"id":3}}}
+)");
         ASSERT_EQ(test::run_a4d("process --recording '" + *root_ + "/rec' --map '" + *root_ + "/rec/map.glb' --objects '" + *root_ +
                                     "/rec/objects.json' --initial-pose \"$(cat '" + *root_ + "/rec/truth/initial_pose.txt')\" --quiet --out '" +
                                     *out_ + "'",
@@ -131,6 +135,12 @@ TEST_F(ReportCommand, ThePageHoldsTheFilesItCameFrom) {
     ASSERT_TRUE(person->contains("joints"));
     EXPECT_GE((*person)["joints"]["names"].size(), 10u);
     EXPECT_EQ(data["video"]["plays_in_browsers"], true) << "overlay.mp4 is H.264";
+    // The events on the timeline, as events.csv has them.
+    const auto events = rows_of(*out_ + "/events.csv");
+    ASSERT_EQ(events.size(), 4u);
+    ASSERT_EQ(data["events"]["t"].size(), 3u);
+    for (std::size_t r = 1; r < events.size(); ++r) EXPECT_DOUBLE_EQ(data["events"]["t"][r - 1].get<double>(), std::stod(events[r][0]));
+    EXPECT_EQ(data["events"]["name"][0], "syncport in 1");
 }
 
 TEST_F(ReportCommand, AgainFromTheFolderIsTheSamePage) {

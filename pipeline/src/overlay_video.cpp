@@ -62,13 +62,17 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
     if (!input.isOpened()) throw Error(video + ": cannot open the scene video (FFmpeg)");
     const double fps = input.get(cv::CAP_PROP_FPS) > 0 ? input.get(cv::CAP_PROP_FPS) : 25.0;
     const PinholeIntrinsics& k = camera.intrinsics;
-    // H.264 (crf 23, libx264's default quality): what browsers play, report.html among them.
-    // Preset superfast: a third less of the cores than veryfast (720p: 2.6 against 3.9 CPU-s for
-    // 300 frames; MPEG-4 Part 2 took 1.0), which the attention outputs beside it need, for about
-    // twice veryfast's bytes, as many as MPEG-4 Part 2's.
-    // yuv420p needs an even size: an odd side gets one black row or column.
+    // H.264 where ffmpeg is there: what browsers play, report.html among them (MPEG-4 Part 2
+    // plays in none). libx264's default quality (crf 23) at preset ultrafast on one thread: the
+    // attention outputs run beside it on the same cores (720p, 300 frames: 1.4 CPU-s against
+    // veryfast's 3.9 and MPEG-4 Part 2's 1.0), for MPEG-4 Part 2's bytes. yuv420p needs an even
+    // size: an odd side gets one black row or column.
     const int even_width = static_cast<int>(k.width + k.width % 2), even_height = static_cast<int>(k.height + k.height % 2);
-    VideoFileWriter output(path, VideoCodec::h264, 0, fps, even_width, even_height, 23, "superfast");
+    H264Settings h264;
+    h264.crf = 23;
+    h264.preset = "ultrafast";
+    h264.threads = 1;
+    VideoFileWriter output(path, ffmpeg_available() ? VideoCodec::h264 : VideoCodec::mpeg4, fps, even_width, even_height, h264);
     // Where each pixel of the (distorted) video lies in the undistorted render: once.
     const std::vector<std::int32_t> source = render_pixel_of_video_pixels(camera, render_intrinsics);
     std::map<double, Eigen::Isometry3d> pose_at_frame;

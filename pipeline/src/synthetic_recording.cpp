@@ -223,7 +223,9 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     // The video: each frame exposed over the blur time around its timestamp, through the lens.
     const LensRendering lens(camera);
     const int b_frames = o.b_frames >= 0 ? o.b_frames : o.codec == VideoCodec::h264 ? 3 : 0;
-    VideoFileWriter video(o.out + "/scenevideo.mp4", o.codec, b_frames, o.fps, static_cast<int>(o.width), static_cast<int>(o.height));
+    H264Settings h264;
+    h264.b_frames = b_frames;
+    VideoFileWriter video(o.out + "/scenevideo.mp4", o.codec, o.fps, static_cast<int>(o.width), static_cast<int>(o.height), h264);
     std::mt19937 rng(o.seed);
     const double exposure_s = o.motion_blur_ms * 1e-3;
     int most_sub_frames = 0;

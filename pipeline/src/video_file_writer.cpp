@@ -48,9 +48,12 @@ struct VideoFileWriter::OpenCv {
     cv::VideoWriter video;
 };
 
-VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf,
-                                 const std::string& preset)
+bool ffmpeg_available() { return on_path("ffmpeg"); }
+
+VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, double fps, int width, int height, const H264Settings& h264)
     : path_(path), width_(width), height_(height) {
+    const int b_frames = h264.b_frames, crf = h264.crf;
+    const std::string& preset = h264.preset;
     if (codec == VideoCodec::mpeg4) {
         if (b_frames != 0) throw Error(path + ": B-frames are for H.264 (OpenCV's MPEG-4 writer has none)");
         opencv_ = std::make_unique<OpenCv>();
@@ -66,15 +69,16 @@ VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, int 
     const char* const presets[] = {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"};
     if (std::find(std::begin(presets), std::end(presets), preset) == std::end(presets))
         throw Error(path + ": '" + preset + "' is not one of libx264's presets (ultrafast … veryslow)");
-    if (!on_path("ffmpeg"))
-        throw Error(path + ": --codec h264 needs the ffmpeg command-line tool (Debian package ffmpeg, installed by scripts/setup), "
-                           "and there is no ffmpeg on PATH; or write --codec mpeg4");
+    if (h264.threads < 0) throw Error(path + ": libx264's threads must be 0 (its own choice) or more, got " + std::to_string(h264.threads));
+    if (!ffmpeg_available())
+        throw Error(path + ": H.264 needs the ffmpeg command-line tool (Debian package ffmpeg, installed by scripts/setup), "
+                           "and there is no ffmpeg on PATH; or write MPEG-4 Part 2 (a4d synth --codec mpeg4)");
     // Constant frame rate, timestamps frame index / fps. At crf 15 visually lossless: the codec's
     // block structure, chroma subsampling and frame reordering, little more.
     std::ostringstream command;
     command.precision(17);
     command << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s " << width << 'x' << height << " -r " << fps
-            << " -i - -an -c:v libx264 -preset " << preset << " -crf " << crf << " -bf " << b_frames
+            << " -i - -an -c:v libx264 -threads " << h264.threads << " -preset " << preset << " -crf " << crf << " -bf " << b_frames
             << " -pix_fmt yuv420p -movflags +faststart "
             << shell_quoted(path);
     // A failing ffmpeg closes the pipe: the next write must return an error, not kill a4d.

@@ -15,6 +15,7 @@
 #include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/pipeline/overlay_video.hpp"
 #include "attention4d/pipeline/report.hpp"
+#include "attention4d/pipeline/video_file_writer.hpp"
 
 namespace a4d {
 
@@ -110,6 +111,9 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     // The overlay video beside the attention outputs: its decoder and encoder are one core's
     // work each and its renders are lavapipe's; the attention outputs are the CPU's alone.
     if (o.overlay && summary.interrupted) run.notes.push_back("interrupted: overlay.mp4 was not written");
+    if (o.overlay && !summary.interrupted && !ffmpeg_available())
+        run.notes.push_back("overlay.mp4 is MPEG-4 Part 2, which browsers (and report.html) do not play: the ffmpeg command-line tool, "
+                            "which H.264 goes through, is not on PATH");
     std::future<void> overlay;
     if (o.overlay && !summary.interrupted) {
         overlay = std::async(std::launch::async, [&] {

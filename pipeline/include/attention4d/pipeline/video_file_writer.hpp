@@ -20,14 +20,22 @@ enum class VideoCodec { h264, mpeg4 };
 VideoCodec video_codec(const std::string& name);  // "h264" or "mpeg4"; else a4d::Error naming the option
 std::string to_string(VideoCodec codec);
 
+// Whether the ffmpeg command-line tool, which H.264 goes through, is on PATH.
+bool ffmpeg_available();
+
+// How libx264 encodes (H.264 only).
+struct H264Settings {
+    int b_frames = 0;                 // 0 to 16
+    int crf = 15;                     // constant rate factor: 15 visually lossless, 23 its default
+    std::string preset = "veryfast";  // ultrafast … veryslow: each step faster costs bytes, not quality
+    int threads = 0;                  // 0: libx264's own choice (1.5 a core)
+};
+
 class VideoFileWriter {
 public:
-    // `crf`: libx264's constant rate factor (15: visually lossless; 23: its default); `preset`: its
-    // speed (ultrafast … veryslow; each step faster costs bytes, not quality); H.264 only.
     // H.264 needs an even width and height (yuv420p). Throws a4d::Error naming the file, or naming
     // ffmpeg where H.264 needs it and it is absent.
-    VideoFileWriter(const std::string& path, VideoCodec codec, int b_frames, double fps, int width, int height, int crf = 15,
-                    const std::string& preset = "veryfast");
+    VideoFileWriter(const std::string& path, VideoCodec codec, double fps, int width, int height, const H264Settings& h264 = {});
     ~VideoFileWriter();
     VideoFileWriter(const VideoFileWriter&) = delete;
     VideoFileWriter& operator=(const VideoFileWriter&) = delete;

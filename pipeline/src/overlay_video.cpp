@@ -63,15 +63,18 @@ void write_overlay_video(const std::string& video, const std::vector<double>& fr
     const double fps = input.get(cv::CAP_PROP_FPS) > 0 ? input.get(cv::CAP_PROP_FPS) : 25.0;
     const PinholeIntrinsics& k = camera.intrinsics;
     // H.264 where ffmpeg is there: what browsers play, report.html among them (MPEG-4 Part 2
-    // plays in none). libx264's default quality (crf 23) at preset ultrafast on one thread: the
-    // attention outputs run beside it on the same cores (720p, 300 frames: 1.4 CPU-s against
-    // veryfast's 3.9 and MPEG-4 Part 2's 1.0), for MPEG-4 Part 2's bytes. yuv420p needs an even
-    // size: an odd side gets one black row or column.
+    // plays in none). libx264's default quality (crf 23) at preset ultrafast, for MPEG-4 Part 2's
+    // bytes: the attention outputs run beside it on the same cores (720p, 300 frames: 1.4 CPU-s
+    // against veryfast's 3.9 and MPEG-4 Part 2's 1.0). Frames converted here and two encoder
+    // threads: on the 1080p bench walk, overlay 4.97 s against 6.41 s with one thread, 6.12 s
+    // with ffmpeg converting, MPEG-4 Part 2's 4.22 s. yuv420p needs an even size: an odd side
+    // gets one black row or column.
     const int even_width = static_cast<int>(k.width + k.width % 2), even_height = static_cast<int>(k.height + k.height % 2);
     H264Settings h264;
     h264.crf = 23;
     h264.preset = "ultrafast";
-    h264.threads = 1;
+    h264.threads = 2;
+    h264.convert_here = true;
     VideoFileWriter output(path, ffmpeg_available() ? VideoCodec::h264 : VideoCodec::mpeg4, fps, even_width, even_height, h264);
     // Where each pixel of the (distorted) video lies in the undistorted render: once.
     const std::vector<std::int32_t> source = render_pixel_of_video_pixels(camera, render_intrinsics);

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "attention4d/core/error.hpp"
@@ -51,7 +52,7 @@ struct VideoFileWriter::OpenCv {
 bool ffmpeg_available() { return on_path("ffmpeg"); }
 
 VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, double fps, int width, int height, const H264Settings& h264)
-    : path_(path), width_(width), height_(height) {
+    : path_(path), width_(width), height_(height), convert_here_(h264.convert_here) {
     const int b_frames = h264.b_frames, crf = h264.crf;
     const std::string& preset = h264.preset;
     if (codec == VideoCodec::mpeg4) {
@@ -77,7 +78,8 @@ VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, doub
     // block structure, chroma subsampling and frame reordering, little more.
     std::ostringstream command;
     command.precision(17);
-    command << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt bgr24 -s " << width << 'x' << height << " -r " << fps
+    command << "ffmpeg -hide_banner -loglevel error -y -f rawvideo -pix_fmt " << (convert_here_ ? "yuv420p" : "bgr24") << " -s " << width << 'x'
+            << height << " -r " << fps
             << " -i - -an -c:v libx264 -threads " << h264.threads << " -preset " << preset << " -crf " << crf << " -bf " << b_frames
             << " -pix_fmt yuv420p -movflags +faststart "
             << shell_quoted(path);
@@ -85,6 +87,8 @@ VideoFileWriter::VideoFileWriter(const std::string& path, VideoCodec codec, doub
     std::signal(SIGPIPE, SIG_IGN);
     ffmpeg_ = popen(command.str().c_str(), "w");
     if (!ffmpeg_) throw Error(path + ": could not start ffmpeg");
+    // A frame in a few large writes: with stdio's 4 KB buffer a 1080p frame took 1,500 of them.
+    std::setvbuf(ffmpeg_, nullptr, _IOFBF, std::size_t(1) << 20);
 }
 
 VideoFileWriter::~VideoFileWriter() {
@@ -97,10 +101,19 @@ void VideoFileWriter::write(const cv::Mat& bgr) {
         opencv_->video.write(bgr);
         return;
     }
-    for (int v = 0; v < bgr.rows; ++v) {
-        if (std::fwrite(bgr.ptr(v), 3, std::size_t(bgr.cols), ffmpeg_) != std::size_t(bgr.cols))
-            throw Error(path_ + ": ffmpeg stopped taking frames (its message above)");
+    const auto put = [&](const void* data, std::size_t bytes) {
+        if (std::fwrite(data, 1, bytes, ffmpeg_) != bytes) throw Error(path_ + ": ffmpeg stopped taking frames (its message above)");
+    };
+    if (convert_here_) {
+        cv::cvtColor(bgr, yuv_, cv::COLOR_BGR2YUV_I420);
+        put(yuv_.data, yuv_.total());
+        return;
     }
+    if (bgr.isContinuous()) {
+        put(bgr.data, bgr.total() * 3);
+        return;
+    }
+    for (int v = 0; v < bgr.rows; ++v) put(bgr.ptr(v), std::size_t(bgr.cols) * 3);
 }
 
 void VideoFileWriter::finish() {

@@ -4,11 +4,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
 #include <sys/wait.h>
 #include <zlib.h>
+
+#include <gtest/gtest.h>
 
 #include "attention4d/core/error.hpp"
 
@@ -58,10 +61,40 @@ bool data_required() {
     return ci && std::string(ci) == "true";
 }
 
+namespace {
+
+// The test process's temporary folders, removed when it ends with every test passed (a failing
+// test's files stay for a look, and the message naming them is in its log). Without this each run
+// of the suite left a few GB in /tmp.
+class TemporaryFolders {
+public:
+    ~TemporaryFolders() {
+        if (::testing::UnitTest::GetInstance()->Failed() || std::getenv("A4D_KEEP_TEST_FILES")) return;
+        for (const std::filesystem::path& folder : folders_) {
+            std::error_code ignored;
+            std::filesystem::remove_all(folder, ignored);
+        }
+    }
+    void add(const std::filesystem::path& folder) {
+        const std::lock_guard lock(mutex_);
+        folders_.push_back(folder);
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::filesystem::path> folders_;
+};
+
+}  // namespace
+
 std::string temporary_folder(const std::string& name) {
+    // gtest's UnitTest exists before this registry, so it outlives it.
+    (void)::testing::UnitTest::GetInstance();
+    static TemporaryFolders folders;
     const auto path = std::filesystem::temp_directory_path() / ("a4d_test_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
+    folders.add(path);
     return path.string();
 }
 

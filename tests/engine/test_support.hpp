@@ -62,7 +62,8 @@ bool data_required();
     }                                                                                                       \
     const std::string out_path = *out_path##_dir + "/" + (relative_path)
 
-// A fresh, empty temporary folder for one test.
+// A fresh, empty temporary folder for one test, removed when the test process ends with every
+// test passed (A4D_KEEP_TEST_FILES=1 keeps it either way).
 std::string temporary_folder(const std::string& name);
 
 // Writes `text` to a file (test inputs: JSON, JSON lines).

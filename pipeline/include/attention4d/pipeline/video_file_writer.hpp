@@ -29,6 +29,10 @@ struct H264Settings {
     int crf = 15;                     // constant rate factor: 15 visually lossless, 23 its default
     std::string preset = "veryfast";  // ultrafast … veryslow: each step faster costs bytes, not quality
     int threads = 0;                  // 0: libx264's own choice (1.5 a core)
+    // Frames converted to yuv420p here (OpenCV: BT.601, limited range, as ffmpeg's default; 2×2
+    // chroma means, where ffmpeg filters) and piped at half the bytes: the overlay's way, a third
+    // cheaper at 1080p. false: BGR piped, ffmpeg converts (the synth's videos, kept as they were).
+    bool convert_here = false;
 };
 
 class VideoFileWriter {
@@ -49,6 +53,8 @@ private:
     int width_, height_;
     std::unique_ptr<OpenCv> opencv_;
     std::FILE* ffmpeg_ = nullptr;
+    bool convert_here_ = false;
+    cv::Mat yuv_;  // the frame converted, when convert_here
 };
 
 }  // namespace a4d

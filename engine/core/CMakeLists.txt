@@ -10,6 +10,7 @@ a4d_module(core
     src/json_file.cpp
     src/lens_distortion.cpp
     src/row_file.cpp
+    src/table_reader.cpp
     src/table_text.cpp
     src/usable_cores.cpp
     src/worker_team.cpp

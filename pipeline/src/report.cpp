@@ -41,7 +41,9 @@ void write_page(const std::string& out, ReportData data, const std::string& titl
     for (std::size_t i = 0; i < data.models.size(); ++i) {
         const std::string& file = data.models[i].glb;
         const auto made = ready ? ready->find(file) : DisplayModels::const_iterator();
-        const DisplayModel shown = ready && made != ready->end() ? made->second : display_model(file);
+        DisplayModel made_now;  // the copies made before are used where they are, not copied
+        if (!ready || made == ready->end()) made_now = display_model(file);
+        const DisplayModel& shown = ready && made != ready->end() ? made->second : made_now;
         nlohmann::json& entry = data.page["models"][i];
         entry["triangles"] = shown.triangles;
         entry["shown_triangles"] = shown.shown_triangles;

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "attention4d/core/error.hpp"
-#include "attention4d/core/table_text.hpp"
+#include "attention4d/core/table_reader.hpp"
 #include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 
@@ -30,42 +30,6 @@ std::string whole_file(const std::string& path, const std::string& what) {
     return text.str();
 }
 
-// A table we wrote, by column name: the header, then each record's fields.
-class Table {
-public:
-    Table(const std::string& path, const std::string& what) : path_(path), in_(path, std::ios::binary) {
-        if (!in_) throw Error(path + ": cannot open the " + what + " (report.html needs it)");
-        if (!read_csv_record(in_, header_)) throw Error(path + ": empty (no header line)");
-    }
-    std::size_t column(const std::string& name) const {
-        for (std::size_t i = 0; i < header_.size(); ++i)
-            if (header_[i] == name) return i;
-        throw Error(path_ + ": no column '" + name + "'");
-    }
-    bool next(std::vector<std::string>& fields) {
-        if (!read_csv_record(in_, fields)) return false;
-        ++line_;
-        if (fields.size() < header_.size()) throw Error(path_ + ": line " + std::to_string(line_ + 1) + " has fewer fields than the header");
-        return true;
-    }
-    double number(const std::string& text) const {
-        if (text.empty()) return std::nan("");
-        try {
-            std::size_t used = 0;
-            const double value = std::stod(text, &used);
-            if (used == text.size()) return value;
-        } catch (const std::exception&) {
-        }
-        throw Error(path_ + ": line " + std::to_string(line_ + 1) + ": '" + text + "' is not a number");
-    }
-
-private:
-    std::string path_;
-    std::ifstream in_;
-    std::vector<std::string> header_;
-    std::uint64_t line_ = 0;
-};
-
 // Index of a name in a growing list.
 int index_of(std::vector<std::string>& names, const std::string& name) {
     for (std::size_t i = 0; i < names.size(); ++i)
@@ -75,7 +39,7 @@ int index_of(std::vector<std::string>& names, const std::string& name) {
 }
 
 nlohmann::json frames_of(const std::string& out) {
-    Table table(out + "/tracking.csv", "tracking table");
+    TableReader table(out + "/tracking.csv", "tracking table (report.html needs it)");
     const std::size_t time = table.column("time_s"), status = table.column("status"), nid = table.column("final_nid");
     const std::size_t tx = table.column("tx");
     std::vector<std::string> statuses;
@@ -97,7 +61,7 @@ nlohmann::json frames_of(const std::string& out) {
 
 // gaze_hits.csv as columns; hits also by label (object / AOI) and world point.
 nlohmann::json samples_of(const std::string& out, std::vector<std::pair<std::string, std::string>>& labels) {
-    Table table(out + "/gaze_hits.csv", "gaze table");
+    TableReader table(out + "/gaze_hits.csv", "gaze table (report.html needs it)");
     const std::size_t time = table.column("time_s"), status = table.column("status"), source = table.column("pose_source");
     const std::size_t object = table.column("object"), aoi = table.column("aoi"), part = table.column("part");
     const std::size_t x = table.column("world_x_m");
@@ -127,7 +91,7 @@ nlohmann::json samples_of(const std::string& out, std::vector<std::pair<std::str
 }
 
 nlohmann::json fixations_of(const std::string& path, std::vector<std::pair<std::string, std::string>>& labels, bool with_recording) {
-    Table table(path, "fixation table");
+    TableReader table(path, "fixation table (report.html needs it)");
     const std::size_t start = table.column("start_s"), end = table.column("end_s"), status = table.column("status");
     const std::size_t object = table.column("object"), aoi = table.column("aoi");
     const std::size_t participant = with_recording ? table.column("participant") : 0, recording = with_recording ? table.column("recording") : 0;
@@ -152,7 +116,7 @@ nlohmann::json fixations_of(const std::string& path, std::vector<std::pair<std::
 
 // events.csv (sync port, annotations): times and a name each ("type name value").
 nlohmann::json events_of(const std::string& path) {
-    Table table(path, "events table");
+    TableReader table(path, "events table (report.html needs it)");
     const std::size_t time = table.column("time_s"), type = table.column("type"), name = table.column("name"), value = table.column("value");
     nlohmann::json t = nlohmann::json::array(), names = nlohmann::json::array();
     for (std::vector<std::string> f; table.next(f);) {

@@ -17,6 +17,7 @@
 #include "attention4d/core/error.hpp"
 #include "attention4d/core/json_file.hpp"
 #include "attention4d/core/row_file.hpp"
+#include "attention4d/core/table_reader.hpp"
 #include "attention4d/core/table_text.hpp"
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/gaze/attention_export.hpp"
@@ -75,16 +76,9 @@ struct Table {
 };
 
 Table read_table(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open the table (the recording's outputs are incomplete)");
-    Table table;
-    if (!read_csv_record(in, table.header)) throw Error(path + ": empty file (a header line was expected)");
-    for (std::vector<std::string> fields; read_csv_record(in, fields);) {
-        if (fields.size() != table.header.size()) {
-            throw Error(path + ": a row has " + std::to_string(fields.size()) + " fields, the header " + std::to_string(table.header.size()));
-        }
-        table.rows.push_back(fields);
-    }
+    TableReader reader(path, "table (the recording's outputs are incomplete)");
+    Table table{reader.header(), {}};
+    for (std::vector<std::string> fields; reader.next(fields);) table.rows.push_back(fields);
     return table;
 }
 

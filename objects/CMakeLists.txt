@@ -13,6 +13,7 @@ a4d_module(objects
     src/tag_board_model.cpp
     src/tag_pose.cpp
     src/transfer_curve.cpp
+    src/wearer_body.cpp
   COMPONENTS engine gaze recordings
   PUBLIC Eigen3::Eigen opencv_core
   PRIVATE apriltag::apriltag apriltag::apriltag-utils opencv_calib3d nlohmann_json::nlohmann_json)

@@ -5,6 +5,8 @@ a4d_module(pipeline
   SOURCES
     src/attention_files.cpp
     src/inspect.cpp
+    src/joint_clocks.cpp
+    src/joint_recording.cpp
     src/map_gaze.cpp
     src/mesh_file_loader.cpp
     src/neon_native_export.cpp
@@ -23,6 +25,7 @@ a4d_module(pipeline
     src/run_scene.cpp
     src/run_state.cpp
     src/scene_loading.cpp
+    src/social_metrics.cpp
     src/study_aggregate.cpp
     src/study_file.cpp
     src/study_job_record.cpp

@@ -96,11 +96,26 @@ struct UvAtlas {
     }
 };
 
+// The figure's mesh comes in three parts, each its own node, so that a hit names what it landed
+// on (AOIs from node names): the face (the head's front), the rest of the head with the neck, and
+// the body. Another wearer's face is what mutual gaze is about.
+struct MeshRegion {
+    const char* node;
+    std::vector<Vertex> vertices;
+    std::vector<VertexSkin> weights;
+    std::vector<std::uint32_t> indices;
+};
+enum RegionIndex { kFace = 0, kHead = 1, kBody = 2 };
+
+RegionIndex region_of(const SegmentSpec& segment, const Eigen::Vector3d& outward) {
+    if (segment.joint == "head" && outward.z() > 0.5) return kFace;  // the figure faces +z
+    return segment.joint == "head" || segment.joint == "neck" ? kHead : kBody;
+}
+
 // Appends one segment's faces: four sides with a ring of vertices at mid-length (the ends bend
-// with a neighbour, the middle follows its own joint only) and two end caps. Triangles wind
-// counter-clockwise seen from outside.
-void add_segment(const SegmentSpec& segment, const std::map<std::string, int>& joint_index, UvAtlas& atlas,
-                 std::vector<Vertex>& vertices, std::vector<VertexSkin>& weights, std::vector<std::uint32_t>& indices) {
+// with a neighbour, the middle follows its own joint only) and two end caps, each into its
+// region. Triangles wind counter-clockwise seen from outside.
+void add_segment(const SegmentSpec& segment, const std::map<std::string, int>& joint_index, UvAtlas& atlas, std::array<MeshRegion, 3>& regions) {
     const Eigen::Vector3d axis = (segment.end - segment.start).normalized();
     const Eigen::Vector3d across = Eigen::Vector3d::UnitX();  // every bone lies in a y–z plane
     const Eigen::Vector3d other = axis.cross(across);         // (axis, across, other) is right-handed
@@ -120,14 +135,15 @@ void add_segment(const SegmentSpec& segment, const std::map<std::string, int>& j
     };
     auto centre_at = [&](double along) { return segment.start + along * (segment.end - segment.start); };
     auto half_at = [&](double along) { return (segment.start_half + along * (segment.end_half - segment.start_half)).eval(); };
-    auto emit = [&](const Eigen::Vector3d& p, const Eigen::Vector2f& uv, double along) {
+    auto emit = [&](MeshRegion& region, const Eigen::Vector3d& p, const Eigen::Vector2f& uv, double along) {
+        std::vector<Vertex>& vertices = region.vertices;
         Vertex v{};
         for (int c = 0; c < 3; ++c) v.position[c] = static_cast<float>(p[c]);
         v.uv[0] = uv.x();
         v.uv[1] = uv.y();
         v.color = segment.color;
         vertices.push_back(v);
-        weights.push_back(skin_at(along));
+        region.weights.push_back(skin_at(along));
         return static_cast<std::uint32_t>(vertices.size() - 1);
     };
 
@@ -135,6 +151,7 @@ void add_segment(const SegmentSpec& segment, const std::map<std::string, int>& j
     const std::array<std::pair<Eigen::Vector3d, int>, 4> sides = {{{across, 0}, {other, 1}, {-across, 0}, {-other, 1}}};
     for (const auto& [normal, normal_component] : sides) {
         const Eigen::Vector3d lateral = axis.cross(normal);
+        MeshRegion& region = regions[region_of(segment, normal)];
         const int cell = atlas.next++;
         std::array<std::uint32_t, 6> ring_vertices{};
         for (std::size_t r = 0; r < rings.size(); ++r) {
@@ -142,13 +159,13 @@ void add_segment(const SegmentSpec& segment, const std::map<std::string, int>& j
             const double h_n = half[normal_component], h_t = half[1 - normal_component];
             const Eigen::Vector3d middle = centre_at(rings[r]) + h_n * normal;
             const float t = static_cast<float>(rings[r]);
-            ring_vertices[r * 2] = emit(middle - h_t * lateral, atlas.at(cell, 0, t), rings[r]);
-            ring_vertices[r * 2 + 1] = emit(middle + h_t * lateral, atlas.at(cell, 1, t), rings[r]);
+            ring_vertices[r * 2] = emit(region, middle - h_t * lateral, atlas.at(cell, 0, t), rings[r]);
+            ring_vertices[r * 2 + 1] = emit(region, middle + h_t * lateral, atlas.at(cell, 1, t), rings[r]);
         }
         for (std::size_t r = 0; r + 1 < rings.size(); ++r) {
             const std::uint32_t a = ring_vertices[r * 2], b = ring_vertices[r * 2 + 1];
             const std::uint32_t c = ring_vertices[r * 2 + 3], d = ring_vertices[r * 2 + 2];
-            indices.insert(indices.end(), {a, b, c, a, c, d});
+            region.indices.insert(region.indices.end(), {a, b, c, a, c, d});
         }
     }
     // Caps: the end faces along +axis, the start along −axis.
@@ -157,12 +174,13 @@ void add_segment(const SegmentSpec& segment, const std::map<std::string, int>& j
         const Eigen::Vector3d e1 = along == 1.0 ? Eigen::Vector3d(2 * half[0] * across) : Eigen::Vector3d(2 * half[1] * other);
         const Eigen::Vector3d e2 = along == 1.0 ? Eigen::Vector3d(2 * half[1] * other) : Eigen::Vector3d(2 * half[0] * across);
         const Eigen::Vector3d origin = centre_at(along) - 0.5 * e1 - 0.5 * e2;
+        MeshRegion& region = regions[region_of(segment, along == 1.0 ? axis : Eigen::Vector3d(-axis))];
         const int cell = atlas.next++;
-        const std::uint32_t a = emit(origin, atlas.at(cell, 0, 0), along);
-        const std::uint32_t b = emit(origin + e1, atlas.at(cell, 1, 0), along);
-        const std::uint32_t c = emit(origin + e1 + e2, atlas.at(cell, 1, 1), along);
-        const std::uint32_t d = emit(origin + e2, atlas.at(cell, 0, 1), along);
-        indices.insert(indices.end(), {a, b, c, a, c, d});
+        const std::uint32_t a = emit(region, origin, atlas.at(cell, 0, 0), along);
+        const std::uint32_t b = emit(region, origin + e1, atlas.at(cell, 1, 0), along);
+        const std::uint32_t c = emit(region, origin + e1 + e2, atlas.at(cell, 1, 1), along);
+        const std::uint32_t d = emit(region, origin + e2, atlas.at(cell, 0, 1), along);
+        region.indices.insert(region.indices.end(), {a, b, c, a, c, d});
     }
 }
 
@@ -256,16 +274,16 @@ SceneData make_walking_figure() {
     }
     b.scene.skins.push_back(std::move(skin));
 
-    std::vector<Vertex> vertices;
-    std::vector<VertexSkin> weights;
-    std::vector<std::uint32_t> indices;
+    std::array<MeshRegion, 3> regions{{{"face", {}, {}, {}}, {"head", {}, {}, {}}, {"body", {}, {}, {}}}};
     const std::vector<SegmentSpec> specs = segments();
     UvAtlas atlas{static_cast<int>(std::ceil(std::sqrt(6.0 * specs.size())))};
-    for (const SegmentSpec& segment : specs) add_segment(segment, joint_index, atlas, vertices, weights, indices);
+    for (const SegmentSpec& segment : specs) add_segment(segment, joint_index, atlas, regions);
     const int material = b.add_material("figure", -1);
-    const std::size_t part = b.add_part(vertices, indices, material, b.add_node("body"), true);
-    b.scene.parts[part].skin = 0;
-    b.scene.vertex_skins = std::move(weights);
+    for (MeshRegion& region : regions) {
+        const std::size_t part = b.add_part(region.vertices, region.indices, material, b.add_node(region.node), true);
+        b.scene.parts[part].skin = 0;
+        b.scene.vertex_skins.insert(b.scene.vertex_skins.end(), region.weights.begin(), region.weights.end());
+    }
     b.scene.animations.push_back(walk_clip(joint_index));
     return b.finish();
 }

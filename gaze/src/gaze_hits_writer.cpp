@@ -5,13 +5,14 @@
 
 namespace a4d {
 
-GazeHitsWriter::GazeHitsWriter(const std::string& path, Namer object_name, Namer category_name)
-    : out_(path, "time_s,gaze_x_px,gaze_y_px,status,pose_source,object_id,object,category,aoi,part,primitive,source_triangle,texel,"
-                 "world_x_m,world_y_m,world_z_m,model_x_m,model_y_m,model_z_m,distance_m,object_pose_source\n"),
-      object_name_(std::move(object_name)), category_name_(std::move(category_name)) {}
+GazeHitsWriter::GazeHitsWriter(const std::string& path, Namer object_name, Namer category_name, bool absent_wearers_column)
+    : out_(path, std::string("time_s,gaze_x_px,gaze_y_px,status,pose_source,object_id,object,category,aoi,part,primitive,source_triangle,texel,"
+                             "world_x_m,world_y_m,world_z_m,model_x_m,model_y_m,model_z_m,distance_m,object_pose_source") +
+                     (absent_wearers_column ? ",absent_wearers\n" : "\n")),
+      object_name_(std::move(object_name)), category_name_(std::move(category_name)), absent_wearers_column_(absent_wearers_column) {}
 
 void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source,
-                           const std::string& object_pose_source) {
+                           const std::string& object_pose_source, const std::string& absent_wearers) {
     std::string row = shortest_decimal(time) + ",";
     if (query.valid_gaze && query.pixel.allFinite()) {
         row += shortest_decimal(query.pixel.x()) + "," + shortest_decimal(query.pixel.y()) + ",";
@@ -33,6 +34,7 @@ void GazeHitsWriter::write(double time, const GazeQuery& query, const GazeHit& h
     } else {
         row += ",,,,,,,,,,,,,,,";
     }
+    if (absent_wearers_column_) row += "," + csv_field(absent_wearers);
     row += "\n";
     out_.append(row);
     ++rows_;

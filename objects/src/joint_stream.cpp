@@ -37,6 +37,17 @@ std::map<std::string, std::vector<JointSample>> read_joint_stream(const std::str
     return out;
 }
 
+std::string joint_stream_line(const std::string& object, const JointSample& sample) {
+    const auto quaternion = [](const Eigen::Quaterniond& q) { return nlohmann::json{q.x(), q.y(), q.z(), q.w()}; };
+    const Eigen::Vector3d p = sample.root.translation();
+    const Eigen::Quaterniond q(sample.root.linear());
+    nlohmann::json joints = nlohmann::json::object();
+    for (const auto& [name, rotation] : sample.rotations) joints[name] = quaternion(rotation);
+    nlohmann::json line = {{"t", sample.time}, {"object", object}, {"root", {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()}},
+                           {"frame", sample.camera_frame ? "camera" : "world"}, {"joints", joints}};
+    return line.dump();
+}
+
 JointTrack::JointTrack(std::vector<JointSample> samples, const SceneData& model, const CameraPoseAt& camera_pose_at, double max_gap,
                        const std::string& source)
     : model_(model), max_gap_(max_gap) {

@@ -133,7 +133,7 @@ std::vector<ObjectSpec> read_objects_file(const std::string& path) {
         ObjectSpec spec;
         spec.name = string_of(j, "name", where, true);
         where += " ('" + spec.name + "')";
-        check_keys(j, {"name", "model", "category", "visible", "aoi", "pose"}, where);
+        check_keys(j, {"name", "model", "category", "visible", "aoi", "node_aois", "wearer", "pose"}, where);
         if (!names.insert(spec.name).second) throw Error(where + ": the name is used twice");
         spec.model = (folder / string_of(j, "model", where, true)).string();
         if (!std::filesystem::exists(spec.model)) throw Error(where + ": model file " + spec.model + " does not exist");
@@ -155,6 +155,12 @@ std::vector<ObjectSpec> read_objects_file(const std::string& path) {
             spec.aoi_file = (folder / string_of(j, "aoi", where, true)).string();
             if (!std::filesystem::exists(spec.aoi_file)) throw Error(where + ": AOI file " + spec.aoi_file + " does not exist");
         }
+        for (const auto& [key, flag] : {std::pair<const char*, bool*>{"node_aois", &spec.aois_from_node_names}, {"wearer", &spec.wearer}}) {
+            if (!j.contains(key)) continue;
+            if (!j[key].is_boolean()) throw Error(where + ": \"" + key + "\" must be true or false");
+            *flag = j[key].get<bool>();
+        }
+        if (spec.aois_from_node_names && !spec.aoi_file.empty()) throw Error(where + ": give \"aoi\" or \"node_aois\", not both");
         if (!j.contains("pose")) throw Error(where + ": \"pose\" (its pose source) is missing");
         spec.pose = read_pose_source(j["pose"], folder, spec.name, where + ".pose");
         out.push_back(std::move(spec));

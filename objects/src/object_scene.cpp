@@ -308,6 +308,7 @@ DrawList ObjectScene::draws_at(double time) const {
 
 void ObjectScene::apply_aois(GazeCaster& lookup) const {
     for (const Object& object : objects_) {
+        if (object.spec.aois_from_node_names) lookup.set_aois(object.model, aois_from_node_names(*object.data));
         if (object.aois.empty()) continue;
         const auto named = object.aois.find(object.spec.name);
         if (named != object.aois.end()) {

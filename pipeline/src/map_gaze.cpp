@@ -46,8 +46,11 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
     FovealWeighting weighting;
     weighting.sigma_deg = o.foveal_sigma_deg;
     FovealSplatter splatter(scene.renderer(), weighting);
+    std::vector<const ObjectScene::Object*> wearers;  // the other wearers of a joint recording
+    for (const ObjectScene::Object& object : scene.objects().objects())
+        if (object.spec.wearer) wearers.push_back(&object);
     GazeHitsWriter rows(
-        o.out + "/gaze_hits.csv", [&](std::uint32_t id) { return scene.object_name(id); }, category_name);
+        o.out + "/gaze_hits.csv", [&](std::uint32_t id) { return scene.object_name(id); }, category_name, !wearers.empty());
     // The whole stream is read first (a sample is some 50 bytes: an hour at 200 Hz is 36 MB), so
     // that the progress total is the recording's own count, not a rate times a duration.
     // Bad input in the gaze stream: malformed lines become rows of their own (status malformed),
@@ -122,7 +125,10 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
                 const auto located = object ? scene.objects().located_at(*object, batch[i].time) : std::nullopt;
                 if (located) object_pose = to_string(located->origin);
             }
-            rows.write(batch[i].time, queries[i], hits[i], to_string(sources[i]), object_pose);
+            std::string absent;
+            for (const ObjectScene::Object* wearer : wearers)
+                if (!scene.objects().pose_at(*wearer, batch[i].time)) absent += (absent.empty() ? "" : ";") + wearer->spec.name;
+            rows.write(batch[i].time, queries[i], hits[i], to_string(sources[i]), object_pose, absent);
             ++out.rows_by_status[to_string(hits[i].status)];
             OverlaySample shown;
             shown.time = batch[i].time;

@@ -56,6 +56,8 @@ void add_process_options(CLI::App& command, ProcessArguments& a) {
                        ".intrinsics; replaces the recording's (a Pupil Player export has none)");
     command.add_option("--map", o->map, "the map: a glTF, OBJ or PLY file, or \"demo\" for the bundled room");
     command.add_option("--objects", o->objects, "objects.json (objects and people in the scene)");
+    command.add_option("--wearers", o->wearers,
+                       "the other wearers of a joint recording, in objects.json's format (what a4d study writes; docs/study.md)");
     command.add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format); without one, the map's named nodes are its AOIs");
     command.add_flag("!--no-map-node-aois", o->map_aoi_from_names, "without --map-aoi, give the map no AOIs (rather than one per named node)");
     command.add_option("--initial-pose", a.initial_pose,

@@ -1,5 +1,8 @@
 #include "attention4d/pipeline/report_libraries.hpp"
 
+#include <string>
+#include <vector>
+
 #include "attention4d/core/error.hpp"
 
 // The embedded files (pipeline/CMakeLists.txt names them).

@@ -38,6 +38,7 @@ nlohmann::json run_settings(const ProcessOptions& o) {
     settings["camera_file"] = o.camera_file;
     settings["map"] = o.map;
     settings["objects"] = o.objects;
+    if (!o.wearers.empty()) settings["wearers"] = o.wearers;
     settings["localizer"] = o.localizer;
     settings["tracking_width"] = o.tracking_width;  // as given (0: the localizer's default)
     settings["use_imu"] = o.use_imu;

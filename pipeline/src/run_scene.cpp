@@ -2,12 +2,14 @@
 
 #include <future>
 
+#include "attention4d/core/error.hpp"
+
 #include "attention4d/engine/lod_cache.hpp"
 #include "attention4d/pipeline/scene_loading.hpp"
 
 namespace a4d {
 
-RunScene::RunScene(const std::string& map, const std::string& objects, ChromeTrace* trace) {
+RunScene::RunScene(const std::string& map, const std::string& objects, ChromeTrace* trace, const std::string& wearers) {
     // The map is read, its images decoded and its large parts simplified (or their simplified
     // nodes read from the cache) while the device starts and its pipelines compile.
     std::future<std::pair<std::shared_ptr<const SceneData>, CachedLods>> loading = std::async(std::launch::async, [&] {
@@ -28,8 +30,13 @@ RunScene::RunScene(const std::string& map, const std::string& objects, ChromeTra
     map_lods_from_cache_ = lods.from_cache;
     map_model_ = renderer_->add_model(map_, std::move(lods.lods));
     objects_ = std::make_unique<ObjectScene>(*renderer_, map_model_);
-    if (!objects.empty()) {
-        for (const ObjectSpec& spec : read_objects_file(objects)) names_[objects_->add(spec)] = spec.name;
+    for (const std::string& file : {objects, wearers}) {
+        if (file.empty()) continue;
+        for (const ObjectSpec& spec : read_objects_file(file)) {
+            for (const auto& [id, name] : names_)
+                if (name == spec.name) throw Error(file + ": object '" + spec.name + "' is named twice in the scene (" + objects + ")");
+            names_[objects_->add(spec)] = spec.name;
+        }
     }
 }
 

@@ -147,6 +147,75 @@ bool is_selected(const StudyRecording& recording, const std::string& only) {
     return recording.participant == only.substr(0, slash) && (name.empty() || recording.name == name);
 }
 
+// "joint_recordings": each names its wearers' recordings as "PARTICIPANT/RECORDING".
+std::vector<JointRecording> read_joint_recordings(const nlohmann::json& file, const std::string& path, const fs::path& folder,
+                                                  const std::vector<StudyRecording>& recordings) {
+    std::vector<JointRecording> out;
+    if (!file.contains("joint_recordings")) return out;
+    if (!file["joint_recordings"].is_array()) throw Error(path + ": \"joint_recordings\" must be an array");
+    std::set<std::string> ids;
+    for (std::size_t j = 0; j < file["joint_recordings"].size(); ++j) {
+        const nlohmann::json& entry = file["joint_recordings"][j];
+        std::string where = path + ": joint_recordings[" + std::to_string(j) + "]";
+        check_keys(entry, where, {"id", "sync_event", "joint_attention_lag_s", "wearers"});
+        JointRecording joint;
+        joint.id = text_value(entry, "id", where, true);
+        where += " (\"" + joint.id + "\")";
+        check_id(joint.id, where);
+        if (!ids.insert(joint.id).second) throw Error(where + ": joint recording \"" + joint.id + "\" is listed twice");
+        joint.sync_event = text_value(entry, "sync_event", where, false);
+        if (entry.contains("joint_attention_lag_s")) {
+            const nlohmann::json& lag = entry["joint_attention_lag_s"];
+            if (!lag.is_number() || !(lag.get<double>() >= 0) || lag.get<double>() > 60) {
+                throw Error(where + ": \"joint_attention_lag_s\" must be seconds between 0 and 60");
+            }
+            joint.joint_attention_lag_s = lag.get<double>();
+        }
+        if (!entry.contains("wearers") || !entry["wearers"].is_array() || entry["wearers"].size() < 2) {
+            throw Error(where + ": \"wearers\" must be an array of two or more");
+        }
+        std::set<std::string> names;
+        std::set<std::size_t> used;
+        for (std::size_t w = 0; w < entry["wearers"].size(); ++w) {
+            const nlohmann::json& given = entry["wearers"][w];
+            std::string at = where + ": wearers[" + std::to_string(w) + "]";
+            check_keys(given, at, {"recording", "name", "model", "aoi", "head_joint", "eyes", "offset_s"});
+            JointWearer wearer;
+            const std::string key = text_value(given, "recording", at, true);
+            const auto found = std::find_if(recordings.begin(), recordings.end(), [&](const StudyRecording& r) { return r.key() == key; });
+            if (found == recordings.end()) throw Error(at + ": no recording \"" + key + "\" in the study (name it PARTICIPANT/RECORDING)");
+            wearer.recording = static_cast<std::size_t>(found - recordings.begin());
+            if (!used.insert(wearer.recording).second) throw Error(at + ": recording \"" + key + "\" is already a wearer of this joint recording");
+            wearer.name = given.contains("name") ? text_value(given, "name", at, true) : found->participant;
+            at += " (\"" + wearer.name + "\")";
+            if (!names.insert(wearer.name).second) throw Error(at + ": two wearers are named \"" + wearer.name + "\"");
+            wearer.model = resolved(folder, text_value(given, "model", at, false));
+            wearer.aoi = resolved(folder, text_value(given, "aoi", at, false));
+            for (const auto& [name, file_path] : {std::pair<const char*, const std::string*>{"model", &wearer.model}, {"aoi", &wearer.aoi}}) {
+                if (!file_path->empty() && !fs::is_regular_file(*file_path)) throw Error(at + ": \"" + name + "\": " + *file_path + " does not exist");
+            }
+            if (given.contains("head_joint")) wearer.head_joint = text_value(given, "head_joint", at, true);
+            if (given.contains("eyes")) {
+                const nlohmann::json& eyes = given["eyes"];
+                if (!eyes.is_array() || eyes.size() != 3 || !std::all_of(eyes.begin(), eyes.end(), [](const auto& v) { return v.is_number(); })) {
+                    throw Error(at + ": \"eyes\" must be [x, y, z]: the scene camera on the model in its rest pose, metres");
+                }
+                wearer.eyes = Eigen::Vector3d(eyes[0].get<double>(), eyes[1].get<double>(), eyes[2].get<double>());
+            }
+            if (given.contains("offset_s")) {
+                if (!given["offset_s"].is_number()) throw Error(at + ": \"offset_s\" must be seconds");
+                wearer.offset_s = given["offset_s"].get<double>();
+            }
+            if (joint.sync_event.empty() && w > 0 && !wearer.offset_s) {
+                throw Error(at + ": without \"sync_event\", every wearer after the first needs \"offset_s\" (how their clock meets the first's)");
+            }
+            joint.wearers.push_back(std::move(wearer));
+        }
+        out.push_back(std::move(joint));
+    }
+    return out;
+}
+
 }  // namespace
 
 Study read_study_file(const std::string& path, bool check_recordings, const std::string& only) {
@@ -154,7 +223,7 @@ Study read_study_file(const std::string& path, bool check_recordings, const std:
     Study study;
     study.file = path;
     const fs::path folder = fs::absolute(path).parent_path();
-    check_keys(file, path, {"name", "map", "objects", "map_aoi", "options", "resources", "participants"});
+    check_keys(file, path, {"name", "map", "objects", "map_aoi", "options", "resources", "participants", "joint_recordings"});
     study.name = file.contains("name") ? text_value(file, "name", path, false) : fs::path(path).stem().string();
     study.map = resolved(folder, text_value(file, "map", path, true));
     study.objects = resolved(folder, text_value(file, "objects", path, false));
@@ -231,6 +300,7 @@ Study read_study_file(const std::string& path, bool check_recordings, const std:
         }
     }
     study.label_keys.assign(label_keys.begin(), label_keys.end());
+    study.joint_recordings = read_joint_recordings(file, path, folder, study.recordings);
     return study;
 }
 

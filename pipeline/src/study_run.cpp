@@ -180,6 +180,16 @@ StudyRunResult run_study(const Study& study, const StudyRunOptions& options) {
         if (result.jobs.back().state == "failed") ++result.failed;
         if (result.jobs.back().state == "interrupted" || (options.stop && options.stop->load())) result.interrupted = true;
     }
+    if (options.only.empty() && !result.interrupted) {
+        for (const JointRecording& joint : study.joint_recordings) {
+            result.joint.push_back(run_joint_recording(study, joint, options.out, options.force, options.quiet, options.stop));
+            if (result.joint.back().state == "failed") ++result.failed;
+            if (result.joint.back().state == "interrupted") {
+                result.interrupted = true;
+                break;
+            }
+        }
+    }
     if (options.aggregate && options.only.empty() && !result.interrupted) {
         aggregate_study(study, options.out, options.quiet);
         result.aggregated = true;
@@ -191,6 +201,8 @@ StudyRunResult run_study(const Study& study, const StudyRunOptions& options) {
                     result.interrupted ? ", interrupted" : "");
         for (const StudyJobResult& job : result.jobs)
             if (job.state == "failed") std::printf("  %s failed: %s\n", job.recording->key().c_str(), job.error.c_str());
+        for (const JointRunResult& joint : result.joint)
+            if (joint.state == "failed") std::printf("  joint recording %s failed: %s\n", joint.id.c_str(), joint.error.c_str());
     }
     return result;
 }

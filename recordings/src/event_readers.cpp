@@ -42,6 +42,10 @@ RecordingEvent tobii_event(const std::string& line, const GzipLines& lines) {
         if (!std::isfinite(*event.value)) throw fail("a syncport value that is not finite");
     } else if (!data.is_null() && !(data.is_object() && data.empty())) {
         event.detail = data.dump();
+        // An API event (sent to the glasses by a study's software) is named by its tag.
+        if (data.is_object() && data.contains("tag") && data["tag"].is_string() && !data["tag"].get<std::string>().empty()) {
+            event.name = data["tag"].get<std::string>();
+        }
     }
     return event;
 }

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -73,8 +75,8 @@ TEST(WalkingFigure, IsHumanSizedWithItsFeetOnTheFloorFacingZ) {
 TEST(WalkingFigure, EveryVertexWeightSetSumsToOne) {
     const SceneData figure = make_walking_figure();
     ASSERT_EQ(figure.vertex_skins.size(), figure.vertices.size());
-    ASSERT_EQ(figure.parts.size(), 1u);
-    EXPECT_EQ(figure.parts[0].skin, 0);
+    ASSERT_EQ(figure.parts.size(), 3u);
+    for (const Part& part : figure.parts) EXPECT_EQ(part.skin, 0);
     int blended = 0;
     double worst = 0;
     for (const VertexSkin& skin : figure.vertex_skins) {
@@ -94,6 +96,27 @@ TEST(WalkingFigure, EveryVertexWeightSetSumsToOne) {
     std::printf("weights: worst |sum - 1| = %.3g; %d of %zu vertices blend two joints\n", worst, blended, figure.vertices.size());
     EXPECT_LT(worst, 1e-6);
     EXPECT_GT(blended, 100) << "knees, elbows, hips and ankles blend their two joints";
+}
+
+// A wearer's figure: a hit on it names the face, the rest of the head or the body (its nodes'
+// names), the face being the head's front (+z) side, where kFigureEyes sits 2 cm in front of.
+TEST(WalkingFigure, ItsFaceHeadAndBodyAreNodesOfTheirOwn) {
+    const SceneData figure = make_walking_figure();
+    std::map<std::string, const Part*> by_node;
+    for (const Part& part : figure.parts) by_node[figure.nodes[static_cast<std::size_t>(part.node)].name] = &part;
+    ASSERT_EQ(by_node.size(), 3u);
+    ASSERT_TRUE(by_node.count("face") && by_node.count("head") && by_node.count("body"));
+    const Part& face = *by_node["face"];
+    EXPECT_EQ(face.index_count, 12u) << "the head box's front side: two rows of two triangles";
+    for (std::uint32_t v = 0; v < face.vertex_count; ++v) {
+        const Vertex& vertex = figure.vertices[static_cast<std::size_t>(face.vertex_offset) + v];
+        EXPECT_GT(vertex.position[2], 0.085f);
+        EXPECT_LT(vertex.position[2], kFigureEyes[2] - 0.015);
+        EXPECT_GE(vertex.position[1], 1.55f - 1e-6f);
+        EXPECT_LE(vertex.position[1], 1.75f + 1e-6f);
+    }
+    EXPECT_GT(kFigureEyes[1], 1.55);
+    EXPECT_LT(kFigureEyes[1], 1.75);
 }
 
 TEST(WalkingFigure, ItsWalkSwingsTheFeetAndLoops) {

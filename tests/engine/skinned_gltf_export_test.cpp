@@ -76,13 +76,15 @@ TEST(GltfSkinExport, TheWalkingFigureRoundTripsPoseForPose) {
     EXPECT_TRUE(copy.warnings.empty()) << copy.warnings.front();
     expect_same_skinned_model(figure, copy, "walking figure");
     // The joints keep their names and hierarchy (a joint stream addresses them by name), and
-    // the body its node's name (its AOI label).
+    // the face, head and body their nodes' names (their AOI labels).
     ASSERT_EQ(copy.nodes.size(), figure.nodes.size());
     for (std::size_t n = 0; n < figure.nodes.size(); ++n) {
         EXPECT_EQ(copy.nodes[n].name, figure.nodes[n].name);
         EXPECT_EQ(copy.nodes[n].parent, figure.nodes[n].parent);
     }
-    EXPECT_EQ(copy.nodes[static_cast<std::size_t>(copy.parts[0].node)].name, "body");
+    ASSERT_EQ(copy.parts.size(), 3u);
+    EXPECT_EQ(copy.nodes[static_cast<std::size_t>(copy.parts[0].node)].name, "face");
+    EXPECT_EQ(copy.nodes[static_cast<std::size_t>(copy.parts[2].node)].name, "body");
     EXPECT_EQ(copy.vertex_skins.size(), copy.vertices.size());
 }
 

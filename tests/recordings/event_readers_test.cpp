@@ -55,6 +55,7 @@ not json
     ASSERT_EQ(events.size(), 2u);
     EXPECT_EQ(events[0].name, "in");
     EXPECT_EQ(events[1].type, "event");
+    EXPECT_EQ(events[1].name, "trial 1") << "an API event is named by its tag (a joint recording's sync_event matches it)";
     EXPECT_EQ(events[1].detail, R"({"object":{"n":3},"tag":"trial 1"})");
     EXPECT_FALSE(events[1].value.has_value());
     ASSERT_EQ(malformed.size(), 3u);

@@ -30,7 +30,12 @@ SceneData make_demo_room();
 // upper_arm, lower_arm, upper_leg, lower_leg, foot), one skin, a mesh of 300 triangles in
 // vertex colours (shirt, trousers, skin, shoes) over one UV atlas, knees, elbows, hips and
 // ankles blended half-and-half between their two joints, and one looping clip "Walk" (1.1 s;
-// rotations, and the hips' translation for their bob). The mesh is its own node, "body".
+// rotations, and the hips' translation for their bob). The mesh is three parts, each its own
+// node: "face" (the head's front), "head" (the rest of the head and the neck) and "body".
 SceneData make_walking_figure();
+
+// Where a wearer's scene camera sits on the figure in its rest pose (model frame): between the
+// eyes, 2 cm in front of the face, as glasses hold it.
+inline constexpr double kFigureEyes[3] = {0.0, 1.66, 0.115};
 
 }  // namespace a4d

@@ -8,6 +8,9 @@
 //   world_x_m … world_z_m, model_x_m … model_z_m, distance_m   the exact hit point
 //   object_pose_source                how the hit object's pose was known then (objects/pose_origin.hpp:
 //                                     measured, interpolated, held, predicted, stream, fixed, …; empty unless hit)
+//   absent_wearers                    with the other wearers of a joint recording in the scene: those
+//                                     with no pose at the sample's time (their own tracking lost),
+//                                     ';'-separated — the sample could not have hit them
 // Rows are whole lines written in order (a RowFile), so a run that stops — an error, a signal, a
 // full disk — leaves a valid table.
 #pragma once
@@ -27,12 +30,12 @@ public:
     using Namer = std::function<std::string(std::uint32_t)>;
 
     // Throws a4d::Error naming the file when it cannot be created.
-    GazeHitsWriter(const std::string& path, Namer object_name = {}, Namer category_name = {});
+    GazeHitsWriter(const std::string& path, Namer object_name = {}, Namer category_name = {}, bool absent_wearers_column = false);
 
     // One row; `object_pose_source` is written for hits only. Throws a4d::Error naming the file when the disk refuses it (rows are written in
     // chunks: the error may come a few rows later, or at flush()).
     void write(double time, const GazeQuery& query, const GazeHit& hit, const std::string& pose_source,
-               const std::string& object_pose_source = "");
+               const std::string& object_pose_source = "", const std::string& absent_wearers = "");
     void flush();
 
     std::uint64_t rows() const { return rows_; }
@@ -42,6 +45,7 @@ private:
     RowFile out_;
     Namer object_name_, category_name_;
     std::uint64_t rows_ = 0;
+    bool absent_wearers_column_ = false;
 };
 
 }  // namespace a4d

@@ -29,6 +29,9 @@ struct JointSample {
 // By object name, each sorted by time. Throws a4d::Error naming the file and line.
 std::map<std::string, std::vector<JointSample>> read_joint_stream(const std::string& path);
 
+// One line of a joint stream for `object` (no newline), as read_joint_stream reads it back.
+std::string joint_stream_line(const std::string& object, const JointSample& sample);
+
 // One person's body over time, interpolated (root linearly and spherically, joints spherically)
 // between samples no further apart than `max_gap`, never extrapolated.
 class JointTrack {

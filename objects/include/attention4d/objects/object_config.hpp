@@ -19,7 +19,11 @@
 //     {"name": "walker", "model": "CesiumMan.glb", "category": "human",
 //      "pose": {"source": "animation", "clip": "Walk", "world_from_object": [...], "start_s": 0, "speed": 1, "loop": true}},
 //     {"name": "person", "model": "person.glb", "category": "human",
-//      "pose": {"source": "joints", "file": "body.jsonl", "object": "person", "max_gap_s": 0.2}}]}
+//      "pose": {"source": "joints", "file": "body.jsonl", "object": "person", "max_gap_s": 0.2}},
+//     {"name": "P02", "model": "figure.glb", "category": "human", "node_aois": true, "wearer": true,
+//      "pose": {"source": "joints", "file": "P02_joints.jsonl"}}]}
+// `node_aois`: the model's named nodes are its AOIs (as the map's are without --map-aoi);
+// `wearer`: another wearer of a joint recording — gaze_hits.csv says per sample when they are absent.
 //
 // Paths are relative to the objects file. Poses are TUM order: translation, then quaternion x y z w.
 #pragma once
@@ -70,6 +74,8 @@ struct ObjectSpec {
     std::uint8_t category = 2;  // the category target's value (Category::object, human, or a user label's)
     std::optional<std::pair<double, double>> visible;  // [from, to] seconds; none: always
     std::string aoi_file;       // resolved; empty: none
+    bool aois_from_node_names = false;  // without aoi_file: the model's named nodes are its AOIs
+    bool wearer = false;        // another wearer of a joint recording (gaze_hits.csv's absent_wearers)
     PoseSourceSpec pose;
 };
 

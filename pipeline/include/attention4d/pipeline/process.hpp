@@ -24,6 +24,9 @@ namespace a4d {
 
 struct ProcessOptions {
     std::string recording, map, objects, out;
+    // The other wearers of a joint recording, as objects (objects.json's format, each "wearer":
+    // true): added to the scene for the gaze; the frames were tracked without them.
+    std::string wearers;
     std::string map_aoi;  // AOI file for the map (its entry "map", else its only entry)
     // Without map_aoi: the map's named nodes (glTF nodes, OBJ objects and groups) are its AOIs,
     // as users name them in their scanning and modelling tools.

@@ -18,8 +18,9 @@ namespace a4d {
 class RunScene {
 public:
     // `map`: a glTF file or "demo" (scene_loading.hpp); `objects`: an objects.json, or "" for
-    // none. Throws a4d::Error naming the file that cannot be read. Spans go to `trace`.
-    RunScene(const std::string& map, const std::string& objects, ChromeTrace* trace);
+    // none; `wearers`: a second one, of a joint recording's other wearers ("": none). Throws
+    // a4d::Error naming the file that cannot be read. Spans go to `trace`.
+    RunScene(const std::string& map, const std::string& objects, ChromeTrace* trace, const std::string& wearers = "");
     RunScene(const RunScene&) = delete;
     RunScene& operator=(const RunScene&) = delete;
 

@@ -3,9 +3,13 @@
 // one `a4d process` run whose options are the shared ones with its own on top.
 #pragma once
 
+#include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include <nlohmann/json.hpp>
 
@@ -35,6 +39,26 @@ struct StudyRecording {
     std::string key() const { return participant + "/" + name; }
 };
 
+// One wearer of a joint recording: their recording, and the model that stands for them in the
+// other wearers' worlds (objects/wearer_body.hpp).
+struct JointWearer {
+    std::size_t recording = 0;  // index into Study::recordings
+    std::string name;           // the object the others' hits name (default: the participant's id)
+    std::string model;          // glTF, resolved; empty: the bundled figure
+    std::string aoi;            // the model's AOI file, resolved; empty: its node names
+    std::string head_joint = "head";
+    std::optional<Eigen::Vector3d> eyes;  // the camera on the model in its rest pose; none: the figure's
+    std::optional<double> offset_s;       // the joint clock is the recording's clock + this
+};
+
+// Recordings of the same place and time, one per wearer (docs/study.md#joint-recordings).
+struct JointRecording {
+    std::string id;
+    std::string sync_event;  // an event every wearer's recording has at the same instant; "": none
+    double joint_attention_lag_s = 1.0;
+    std::vector<JointWearer> wearers;
+};
+
 struct Study {
     std::string file;  // the study file
     std::string name;
@@ -42,6 +66,7 @@ struct Study {
     std::vector<std::string> participants;   // in the file's order
     std::vector<std::string> label_keys;     // every label key of any recording, sorted
     std::vector<StudyRecording> recordings;  // in the file's order, participant by participant
+    std::vector<JointRecording> joint_recordings;
 };
 
 // Reads and checks the study file: every key known, ids unique, every recording's options parsed

@@ -1,5 +1,6 @@
 // `a4d study run`: every recording of a study through `a4d process`, one after another, into
-// OUT/recordings/PARTICIPANT/RECORDING/, then the group outputs (study_aggregate.hpp).
+// OUT/recordings/PARTICIPANT/RECORDING/, then each joint recording's second pass into
+// OUT/joint/ID/ (joint_recording.hpp), then the group outputs (study_aggregate.hpp).
 // A recording finished before with the same inputs and settings is not done again; one that
 // stopped part-way (a kill, Ctrl-C, an error) continues with --resume's machinery; one that fails
 // does not stop the others.
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "attention4d/pipeline/joint_recording.hpp"
 #include "attention4d/pipeline/study_file.hpp"
 
 namespace a4d {
@@ -33,6 +35,7 @@ struct StudyJobResult {
 
 struct StudyRunResult {
     std::vector<StudyJobResult> jobs;
+    std::vector<JointRunResult> joint;  // the joint recordings' second passes (a whole study's run only)
     bool interrupted = false;
     std::size_t failed = 0;
     bool aggregated = false;

@@ -36,6 +36,7 @@ a4d_module(pipeline
     src/synth_map_gap.cpp
     src/synth_photographs.cpp
     src/synth_scenarios.cpp
+    src/synth_two_wearers.cpp
     src/video_file_writer.cpp
     src/synthetic_recording.cpp
     src/top_view_plot.cpp

@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/synth_gaze_script.hpp"
 
+#include <algorithm>
 #include <numbers>
 #include <string>
 
@@ -20,6 +21,7 @@ SynthGazeScript::SynthGazeScript(GazeHitLookup& lookup, const ObjectScene& scene
 
 Eigen::Vector3d SynthGazeScript::world_point(const Held& held, double t) const {
     if (held.object == 0) return held.local;
+    if (held.object == kOtherHead) return scenario_.other_head(t) * held.local;
     const ObjectScene::Object* object = scene_.find(held.object);
     const auto pose = object ? scene_.pose_at(*object, t) : std::nullopt;
     // The synth writes every object's poses over the whole recording: a gap is a bug here.
@@ -29,7 +31,7 @@ Eigen::Vector3d SynthGazeScript::world_point(const Held& held, double t) const {
 
 SynthGazeSample SynthGazeScript::at(double t) {
     const Pose head = scenario_.head(t);
-    if (t >= fixation_end_ || !target_) start_fixation(t, head);
+    if (t >= fixation_end_ || !target_ || intent_at(t) != fixation_intent_) start_fixation(t, head);
     SynthGazeSample s;
     s.time = t;
     const Eigen::Vector3d target = world_point(*target_, t);
@@ -116,8 +118,37 @@ std::optional<SynthGazeScript::Held> SynthGazeScript::point_in_view(double t, co
     return std::nullopt;
 }
 
+const GazeIntent* SynthGazeScript::intent_at(double t) const {
+    for (const GazeIntent& intent : scenario_.gaze_plan)
+        if (t >= intent.from && t < intent.to) return &intent;
+    return nullptr;
+}
+
+// A point of the other wearer's face, held in their camera's frame: the face is 2 cm behind the
+// camera (kFigureEyes), ±3.5 cm across and ±5 cm up and down round the eyes.
+std::optional<SynthGazeScript::Held> SynthGazeScript::point_on_face(double t, const Pose& head) {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+        const Held held{kOtherHead, Eigen::Vector3d(uniform(-0.035, 0.035), uniform(-0.05, 0.05), -0.02)};
+        if (in_view(head, world_point(held, t))) return held;
+    }
+    return std::nullopt;
+}
+
+// A point of the poster (the demo room's, on the north wall), away from its edges.
+std::optional<SynthGazeScript::Held> SynthGazeScript::point_on_poster(double t, const Pose& head) {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+        const Held held{0, Eigen::Vector3d(uniform(1.4, 2.4), uniform(1.05, 1.75), 5.985)};
+        if (in_view(head, world_point(held, t))) return held;
+    }
+    return std::nullopt;
+}
+
 void SynthGazeScript::start_fixation(double t, const Pose& head) {
-    std::optional<Held> next = scenario_.gaze_on_board ? point_on_board(t, head) : std::nullopt;
+    fixation_intent_ = intent_at(t);
+    std::optional<Held> next;
+    if (fixation_intent_ && fixation_intent_->target == GazeTarget::other_face) next = point_on_face(t, head);
+    if (fixation_intent_ && fixation_intent_->target == GazeTarget::poster) next = point_on_poster(t, head);
+    if (!next && scenario_.gaze_on_board) next = point_on_board(t, head);
     if (!next) next = point_in_view(t, head);
     if (!next) throw Error("a4d synth: nothing in view to look at at t = " + std::to_string(t) + " s");
     previous_ = target_;
@@ -125,6 +156,7 @@ void SynthGazeScript::start_fixation(double t, const Pose& head) {
     saccade_start_ = t;
     saccade_end_ = previous_ ? t + 0.04 : t;
     fixation_end_ = saccade_end_ + uniform(0.2, 0.7);
+    if (fixation_intent_) fixation_end_ = std::min(fixation_end_, std::max(fixation_intent_->to, saccade_end_));
 }
 
 }  // namespace a4d

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "attention4d/core/error.hpp"
 
@@ -152,15 +153,106 @@ Pose followed_board(double t) {
     return board_facing(centre, on_loop(angle, 1.6), 0.26 * std::sin(2 * pi * t / 5.0), 0.1 * std::sin(2 * pi * t / 7.0));
 }
 
+// Two wearers on one clock (the world's; A's recording starts at 0). Heads are given as a heading
+// (yaw about +y from +z, pitch up) towards aims that change: each change a quintic blend of the
+// two headings (C2, as the IMU needs), the short way round.
+struct Heading {
+    double yaw = 0, pitch = 0;
+};
+Heading heading_to(const Eigen::Vector3d& eye, const Eigen::Vector3d& aim) {
+    const Eigen::Vector3d d = (aim - eye).normalized();
+    return {std::atan2(d.x(), d.z()), std::asin(std::clamp(d.y(), -1.0, 1.0))};
+}
+double smooth_step(double from, double to, double t) {
+    const double u = std::clamp((t - from) / (to - from), 0.0, 1.0);
+    return u * u * u * (10 - 15 * u + 6 * u * u);
+}
+Heading blended(const Heading& a, const Heading& b, double share) {
+    double dyaw = std::remainder(b.yaw - a.yaw, 2 * pi);
+    return {a.yaw + share * dyaw, a.pitch + share * (b.pitch - a.pitch)};
+}
+Pose looking(const Eigen::Vector3d& eye, const Heading& h) {
+    const Eigen::Vector3d d(std::sin(h.yaw) * std::cos(h.pitch), std::sin(h.pitch), std::cos(h.yaw) * std::cos(h.pitch));
+    return look_at(eye, eye + d, kDown);
+}
+// Aims, each from its time on, blended in over `blend` seconds.
+struct Aim {
+    double from, blend;
+    std::function<Eigen::Vector3d(double)> at;
+};
+Pose aiming(const Eigen::Vector3d& eye, const std::vector<Aim>& aims, double t) {
+    Heading h = heading_to(eye, aims.front().at(t));
+    for (std::size_t k = 1; k < aims.size(); ++k) h = blended(h, heading_to(eye, aims[k].at(t)), smooth_step(aims[k].from, aims[k].from + aims[k].blend, t));
+    return looking(eye, h);
+}
+
+const Eigen::Vector3d kPosterCentre(1.9, 1.4, 5.99);
+const Eigen::Vector3d kTableCentre(2.0, 0.8, 2.9);
+constexpr double kBStart = 0.36;  // B pressed record this long after A
+constexpr double kSyncAt = 0.8;   // the instant both mark "sync" (A's clock)
+
+// A walks north along the west side of the table, 2.6 m in 4 s from 1 s, looking ahead; turns to
+// B's face from 4.6 s; to the poster from 9.0 s; to the table from 12.6 s.
+Eigen::Vector3d a_eye(double t) { return {0.9, 1.6, 1.0 + 2.6 * smooth_step(1.0, 5.0, t)}; }
+// B stands north of the table swaying by millimetres; looks at the table, A's face from 5.0 s, the
+// poster behind them from 8.0 s (a 140° turn over 1.6 s), the table again from 12.2 s.
+Eigen::Vector3d b_eye(double t) {
+    const MotionFade m(t - 0.5);
+    return Eigen::Vector3d(2.0, 1.62, 4.7) + m.ramp * Eigen::Vector3d(0.005 * std::sin(2 * pi * 0.23 * t), 0.003 * std::sin(2 * pi * 0.31 * t), 0);
+}
+Pose a_head(double t) {
+    static const std::vector<Aim> aims = {
+        {0, 0, [](double u) { return Eigen::Vector3d(a_eye(u) + Eigen::Vector3d(0.5 * smooth_step(1.0, 3.0, u), -0.2, 2.5)); }},
+        {4.6, 0.8, b_eye},
+        {9.0, 1.0, [](double) { return kPosterCentre; }},
+        {12.6, 0.8, [](double) { return kTableCentre; }}};
+    return aiming(a_eye(t), aims, t);
+}
+Pose b_head(double t) {
+    static const std::vector<Aim> aims = {
+        {0, 0, [](double u) { return Eigen::Vector3d(1.6 + MotionFade(u - 0.5).ramp * 0.3 * std::sin(0.4 * u), 1.0, 2.5); }},
+        {5.0, 0.6, a_eye},
+        {8.0, 1.6, [](double) { return kPosterCentre; }},
+        {12.2, 0.8, [](double) { return kTableCentre; }}};
+    return aiming(b_eye(t), aims, t);
+}
+
+// One wearer's recording: the world clock shifted to theirs.
+SynthScenario wearer_scenario(const std::string& other, std::function<Pose(double)> own, std::function<Pose(double)> others, double start,
+                              std::vector<GazeIntent> plan) {
+    SynthScenario s;
+    s.name = "two-wearers";
+    s.head = [own, start](double t) { return own(t + start); };
+    s.other_head = [others, start](double t) { return others(t + start); };
+    s.other_name = other;
+    for (GazeIntent& intent : plan) intent.from -= start, intent.to -= start;
+    s.gaze_plan = std::move(plan);
+    s.events = {{kSyncAt - start, "sync"}};
+    return s;
+}
+
 }  // namespace
 
+TwoWearerScenarios two_wearer_scenarios() {
+    TwoWearerScenarios w;
+    w.b_start_s = kBStart;
+    // The eyes: A on B's face 5.2–8.6 s, on the poster from 9.6 s (0.6 s after B); B on A's face
+    // 5.6–8.0 s, on the poster 9.0–12.0 s.
+    w.a = wearer_scenario("B", a_head, b_head, 0.0,
+                          {{5.2, 8.6, GazeTarget::other_face}, {9.6, 12.4, GazeTarget::poster}});
+    w.b = wearer_scenario("A", b_head, a_head, kBStart,
+                          {{5.6, 8.0, GazeTarget::other_face}, {9.0, 12.0, GazeTarget::poster}});
+    return w;
+}
+
 const std::vector<std::string>& synth_scenario_names() {
-    static const std::vector<std::string> names{"static-walk", "dynamic-still-1.0", "dynamic-still-1.5", "dynamic-still-2.0",
-                                                "dynamic-still-2.5", "dynamic-follow", "walk", "demo", "tracking-loss", "field"};
+    static const std::vector<std::string> names{"static-walk", "dynamic-still-1.0", "dynamic-still-1.5", "dynamic-still-2.0", "dynamic-still-2.5",
+                                                "dynamic-follow", "walk", "demo", "tracking-loss", "field", "two-wearers"};
     return names;
 }
 
 SynthScenario synth_scenario(const std::string& name) {
+    if (name == "two-wearers") return two_wearer_scenarios().a;
     for (double distance : {1.0, 1.5, 2.0, 2.5}) {
         SynthScenario s = dynamic_still(distance);
         s.person_root = person_walking;

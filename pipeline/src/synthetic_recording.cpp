@@ -24,6 +24,9 @@
 #include "attention4d/objects/object_config.hpp"
 #include "attention4d/objects/object_scene.hpp"
 #include "attention4d/objects/tag_board_model.hpp"
+#include "attention4d/objects/wearer_body.hpp"
+#include "attention4d/core/table_text.hpp"
+#include "attention4d/gaze/aoi_labels.hpp"
 #include "attention4d/recordings/tobii_writer.hpp"
 #include "attention4d/recordings/tum_trajectory.hpp"
 #include "attention4d/pipeline/synth_camera.hpp"
@@ -142,6 +145,20 @@ double write_world(const SynthScenario& scenario, const SynthOptions& o, const S
                                  {"pose", {{"source", "joints"}, {"file", "../person_joints.jsonl"}, {"max_gap_s", 0.05}}}});
         write_tum(root, o.out + "/truth/person.tum");
     }
+    if (scenario.other_head) {
+        // The other wearer of a joint recording: the bundled figure, its head on their scene
+        // camera (as a4d study's joint pass poses them). Not in objects.json: a4d study adds them.
+        const SceneData figure = make_walking_figure();
+        write_glb(figure, o.out + "/wearer.glb");
+        std::ofstream stream(o.out + "/truth/" + scenario.other_name + "_joints.jsonl");
+        for (const StampedPose& at : sampled_path(scenario.other_head, o.duration_s))
+            stream << joint_stream_line(scenario.other_name, wearer_body(at.time, at.pose, figure, WearerFigure{}, -kGravity)) << '\n';
+        stream.close();
+        if (!stream) throw Error(o.out + "/truth/" + scenario.other_name + "_joints.jsonl: could not write");
+        truth_objects.push_back({{"name", scenario.other_name}, {"model", "../wearer.glb"}, {"category", "human"}, {"node_aois", true}, {"wearer", true},
+                                 {"pose", {{"source", "joints"}, {"file", scenario.other_name + "_joints.jsonl"}, {"max_gap_s", 0.05}}}});
+        write_tum(sampled_path(scenario.other_head, o.duration_s), o.out + "/truth/" + scenario.other_name + "_camera.tum");
+    }
     write_text(o.out + "/objects.json", json{{"objects", process_objects}}.dump(2) + "\n");
     write_text(o.out + "/truth/objects.json", json{{"objects", truth_objects}}.dump(2) + "\n");
     return board.layout.tag_size;
@@ -164,6 +181,7 @@ double image_motion_px(const SynthScenario& scenario, bool with_person, const Ca
     };
     if (scenario.board == SynthBoard::carried && scenario.board_pose) seen_moving(scenario.board_pose);
     if (with_person && scenario.person_root) seen_moving(scenario.person_root);
+    if (scenario.other_head) seen_moving(scenario.other_head);
     return motion;
 }
 
@@ -185,7 +203,11 @@ ImuSample imu_on_path(const std::function<Eigen::Isometry3d(double)>& world_from
 }
 
 SynthSummary write_synthetic_recording(const SynthOptions& o) {
-    SynthScenario scenario = synth_scenario(o.scenario);
+    if (o.scenario == "two-wearers") return write_two_wearer_recordings(o);
+    return write_scenario_recording(synth_scenario(o.scenario), o);
+}
+
+SynthSummary write_scenario_recording(SynthScenario scenario, const SynthOptions& o) {
     // synth.json lists the stretches the recording has: not those its duration cuts off.
     for (auto* stretches : {&scenario.dark, &scenario.fast_turns})
         std::erase_if(*stretches, [&](const std::pair<double, double>& s) { return s.first >= o.duration_s; });
@@ -209,7 +231,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     // moved: the video and the gaze truth are of it.
     auto context = Context::create();
     OffscreenRenderer renderer(*context);
-    const ModelHandle map = renderer.add_model(std::make_shared<SceneData>(load_gltf(o.out + "/truth/world.glb")));
+    const auto world = std::make_shared<SceneData>(load_gltf(o.out + "/truth/world.glb"));
+    const ModelHandle map = renderer.add_model(world);
     ObjectScene scene(renderer, map);
     std::map<std::uint32_t, std::string> names{{0, "map"}};
     std::uint32_t board = 0, person = 0;
@@ -263,8 +286,11 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     video.finish();
     write_tum(truth, o.out + "/truth/camera.tum");
 
-    // Gaze; the exact gaze point and the floor (the written pixel with the true poses) of each.
+    // Gaze; the exact gaze point and the floor (the written pixel with the true poses) of each,
+    // with the AOIs a4d process gives them by default (the map's and the figure's node names).
     GazeHitLookup lookup(renderer, camera);
+    scene.apply_aois(lookup);
+    lookup.set_aois(map, aois_from_node_names(*world));
     SynthGazeNoise noise{o.gaze_noise_deg, o.gaze_bias_deg, o.seed};
     SynthGazeScript script(lookup, scene, scenario, board, person, camera, noise);
     std::vector<SynthGazeSample> samples;
@@ -275,7 +301,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
     }
     std::ofstream gaze_truth(o.out + "/truth/gaze.csv");
     gaze_truth << "time_s,phase,truth_x_px,truth_y_px,written_x_px,written_y_px,target_x_m,target_y_m,target_z_m,"
-                  "status,object,gaze_x_m,gaze_y_m,gaze_z_m,floor_status,floor_object,floor_x_m,floor_y_m,floor_z_m\n";
+                  "status,object,gaze_x_m,gaze_y_m,gaze_z_m,floor_status,floor_object,floor_x_m,floor_y_m,floor_z_m,aoi,floor_aoi\n";
     gaze_truth.precision(10);
     Trajectory camera_at_gaze;
     const auto hit_fields = [&](const GazeHit& hit) {
@@ -314,7 +340,8 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
             else gaze_truth << ",,";
             if (s.target) gaze_truth << s.target->x() << ',' << s.target->y() << ',' << s.target->z() << ',';
             else gaze_truth << ",,,";
-            gaze_truth << hit_fields(exact_hits[k]) << ',' << hit_fields(floor_hits[k]) << '\n';
+            gaze_truth << hit_fields(exact_hits[k]) << ',' << hit_fields(floor_hits[k]) << ',' << csv_field(exact_hits[k].aoi) << ','
+                       << csv_field(floor_hits[k].aoi) << '\n';
         }
     }
     gaze_truth.close();
@@ -333,6 +360,7 @@ SynthSummary write_synthetic_recording(const SynthOptions& o) {
         writer.add_imu(s);
         ++summary.imu_samples;
     }
+    for (const auto& [time, tag] : scenario.events) writer.add_event(time, tag);
     writer.finish(o.duration_s);
 
     summary.initial_pose = tum_pose_text(scenario.head(0));

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <zlib.h>
@@ -42,6 +43,7 @@ private:
 
 struct TobiiRecordingWriter::Streams {
     GzipLineWriter gaze, imu;
+    std::optional<GzipLineWriter> events;  // eventdata.gz, when there are any
 };
 
 TobiiRecordingWriter::TobiiRecordingWriter(const std::string& folder, const CalibratedCamera& camera, const Eigen::Isometry3d& camera_from_glasses)
@@ -84,9 +86,16 @@ void TobiiRecordingWriter::add_imu(const ImuSample& s) {
     streams_->imu.write(line, length);
 }
 
+void TobiiRecordingWriter::add_event(double time, const std::string& tag) {
+    if (!streams_->events) streams_->events.emplace(folder_ + "/eventdata.gz");
+    const std::string line = nlohmann::json{{"type", "event"}, {"timestamp", time}, {"data", {{"tag", tag}, {"object", nlohmann::json::object()}}}}.dump() + "\n";
+    streams_->events->write(line.data(), static_cast<int>(line.size()));
+}
+
 void TobiiRecordingWriter::finish(double duration_s) {
     streams_->gaze.close();
     streams_->imu.close();
+    if (streams_->events) streams_->events->close();
     const PinholeIntrinsics& k = camera_.intrinsics;
     const std::vector<double>& d = camera_.distortion;
     const auto coefficient = [&](std::size_t i) { return d.empty() ? 0.0 : d[i]; };

@@ -1,7 +1,9 @@
 // The synthetic wearer's eyes: fixations of 0.2–0.7 s, 40 ms saccades between them, a blink of
 // 0.1–0.2 s every 3–6 s. A fixation holds a point of the world — on the board in the Table I
 // scenarios (as the paper's subjects looked at its targets), else a point of whatever is in the
-// middle of the view, the person now and then — and follows it when it moves (smooth pursuit).
+// middle of the view, the person now and then; or what the scenario's gaze plan names: another
+// wearer's face, the poster — and follows it when it moves (smooth pursuit). A fixation ends
+// where the plan changes.
 // The written gaze pixel carries angular noise and a constant calibration bias; the truth keeps
 // the exact one.
 #pragma once
@@ -43,9 +45,14 @@ public:
 private:
     // A fixated point: in the world (object 0) or on an object, carried with it.
     struct Held {
-        std::uint32_t object = 0;
+        std::uint32_t object = 0;  // kOtherHead: in the other wearer's camera frame
         Eigen::Vector3d local = Eigen::Vector3d::Zero();
     };
+    static constexpr std::uint32_t kOtherHead = 0xFFFFFFFFu;
+    // The plan's target at t, and the stretch it holds for (in_view where the plan says nothing).
+    const GazeIntent* intent_at(double t) const;
+    std::optional<Held> point_on_face(double t, const Pose& head);
+    std::optional<Held> point_on_poster(double t, const Pose& head);
     Eigen::Vector3d world_point(const Held& held, double t) const;
     double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
     Eigen::Vector3d perturbed(const Eigen::Vector3d& ray);
@@ -64,6 +71,7 @@ private:
     std::optional<Held> target_, previous_;
     double fixation_end_ = 0, saccade_start_ = 0, saccade_end_ = 0;
     double next_blink_ = 0, blink_length_ = 0.15;
+    const GazeIntent* fixation_intent_ = nullptr;
 };
 
 }  // namespace a4d

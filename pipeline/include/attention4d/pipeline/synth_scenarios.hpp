@@ -12,6 +12,9 @@
 //   field                the follow with two quick looks away (60° and back in 1 s from 4 s, 50°
 //                        in 0.8 s from 7 s: up to ~200°/s) and a person about; with --photos
 //                        and --person, what `a4d bench process` calls the field case; 8 s or more
+//   two-wearers          two recordings in one world (two_wearer_scenarios()): A walks up to B,
+//                        they look at each other, then B turns to the poster and A follows; 13 s
+//                        or more
 // Every head path starts still for a second (the IMU filter's start) and fades into motion with
 // a quintic ramp: it must be smooth to its second derivative, since the IMU is that derivative.
 #pragma once
@@ -27,6 +30,14 @@ namespace a4d {
 
 enum class SynthBoard { none, in_map, carried };
 
+// What the eyes look at over a stretch [from, to) of the recording (a scenario's gaze plan):
+// whatever is in view, the other wearer's face, or the poster on the north wall.
+enum class GazeTarget { in_view, other_face, poster };
+struct GazeIntent {
+    double from = 0, to = 0;
+    GazeTarget target = GazeTarget::in_view;
+};
+
 struct SynthScenario {
     std::string name;
     std::function<Pose(double)> head;        // camera → world at a time (y up, floor at y = 0)
@@ -38,9 +49,24 @@ struct SynthScenario {
     // Stretches [from, to) of the video that are black — a hand over the lens; the head, the IMU
     // and the gaze go on — and of a fast head turn (for synth.json; the head path has it).
     std::vector<std::pair<double, double>> dark, fast_turns;
+    // Another wearer in the world (two-wearers): their scene camera → world, on this recording's
+    // clock, and their name; they appear as the bundled figure (objects/wearer_body.hpp).
+    std::function<Pose(double)> other_head;
+    std::string other_name;
+    std::vector<GazeIntent> gaze_plan;  // where it says nothing: whatever is in view (or the board)
+    std::vector<std::pair<double, std::string>> events;  // Tobii API events: time, tag
 };
 
-// Throws a4d::Error listing the known names.
+// The two-wearers scenario: each wearer's recording as its own scenario on its own clock. B's
+// recording starts `b_start_s` after A's (the joint clock is A's); both mark the event "sync" at
+// the same instant.
+struct TwoWearerScenarios {
+    SynthScenario a, b;
+    double b_start_s = 0;
+};
+TwoWearerScenarios two_wearer_scenarios();
+
+// Throws a4d::Error listing the known names. "two-wearers": wearer A's recording.
 SynthScenario synth_scenario(const std::string& name);
 const std::vector<std::string>& synth_scenario_names();
 

@@ -30,6 +30,7 @@
 #include <Eigen/Geometry>
 
 #include "attention4d/core/imu_sample.hpp"
+#include "attention4d/pipeline/synth_scenarios.hpp"
 #include "attention4d/pipeline/video_file_writer.hpp"
 
 namespace a4d {
@@ -65,7 +66,18 @@ struct SynthSummary {
 };
 
 // Throws a4d::Error naming what cannot be done (unknown scenario, unwritable folder, no video encoder).
+// "two-wearers": write_two_wearer_recordings().
 SynthSummary write_synthetic_recording(const SynthOptions& options);
+
+// One recording of a scenario (options.scenario is not looked at).
+SynthSummary write_scenario_recording(SynthScenario scenario, const SynthOptions& options);
+
+// The two-wearers scenario (synth_scenarios.hpp): OUT/A and OUT/B, each a recording as above with
+// the other wearer in its world (truth/objects.json); OUT/study.json, a study of the two with
+// their joint recording "pair" (synced by the event "sync"); OUT/truth/: joint.json (the clocks),
+// social_episodes.csv and social_metrics.csv of the exact gaze (truth), and in truth/floor/ those of
+// the written gaze with the true poses. The summary is A's.
+SynthSummary write_two_wearer_recordings(const SynthOptions& options);
 
 // What a noise-free IMU rigidly attached to a moving camera reads at time t: the specific force
 // R^T (a − g) and the body rate, in the IMU frame (`imu_from_camera`: X_imu = T · X_cam), by

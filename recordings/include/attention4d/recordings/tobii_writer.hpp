@@ -27,6 +27,9 @@ public:
     void add_gaze(double time, const std::optional<Eigen::Vector2d>& pixel);
     // An IMU sample in the glasses frame, SI units (written in deg/s and m/s²).
     void add_imu(const ImuSample& sample);
+    // An API event, as a study's software sends the glasses one (eventdata.gz: type "event",
+    // data.tag).
+    void add_event(double time, const std::string& tag);
     // Closes the streams and writes recording.g3 with the counts and `duration_s`.
     void finish(double duration_s);
 

@@ -6,6 +6,7 @@ a4d_module(pipeline
     src/attention_files.cpp
     src/inspect.cpp
     src/joint_clocks.cpp
+    src/joint_evaluation.cpp
     src/joint_recording.cpp
     src/map_gaze.cpp
     src/mesh_file_loader.cpp

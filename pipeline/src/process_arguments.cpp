@@ -28,8 +28,11 @@ void apply_options(CLI::App& command, const nlohmann::json& options, const std::
         }
         if (key == "config") throw Error(where + ": options cannot name a config file");
         if (option->count() > 0) continue;  // given on the command line
-        const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
+        std::string text = value.is_string() ? value.get<std::string>() : value.dump();
         try {
+            // A flag's value as the command line would give it: true for "--no-imu" sets what
+            // the flag's own default says (use_imu false), not the word "true".
+            if (option->get_expected_min() == 0) text = option->get_flag_value(key, text);
             option->add_result(text);
             option->run_callback();
         } catch (const CLI::ParseError& e) {

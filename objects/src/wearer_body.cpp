@@ -1,8 +1,10 @@
 #include "attention4d/objects/wearer_body.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "attention4d/core/error.hpp"
+#include "attention4d/engine/skinning.hpp"
 
 namespace a4d {
 
@@ -33,14 +35,28 @@ Eigen::Matrix3d upright_facing(const Eigen::Matrix3d& world_from_camera, const E
 
 JointSample wearer_body(double time, const Eigen::Isometry3d& world_from_camera, const SceneData& model, const WearerFigure& figure,
                         const Eigen::Vector3d& up) {
-    const Node* head = nullptr;
-    for (const Node& node : model.nodes)
-        if (node.name == figure.head_joint) head = &node;
-    if (!head) throw Error(model.source + ": no node named '" + figure.head_joint + "' (the wearer's head joint)");
-    const Node* parent = head->parent >= 0 ? &model.nodes[static_cast<std::size_t>(head->parent)] : nullptr;
-    const Eigen::Matrix3d head_rest = head->model_from_node.topLeftCorner<3, 3>();
-    const Eigen::Matrix3d parent_rest = parent ? Eigen::Matrix3d(parent->model_from_node.topLeftCorner<3, 3>()) : Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d head_position = head->model_from_node.topRightCorner<3, 1>();
+    // The joint of that name (a mesh's node may share it: the figure's "head" part is its AOI).
+    int head = -1;
+    for (const Skin& skin : model.skins)
+        for (const int joint : skin.joints)
+            if (head < 0 && model.nodes[static_cast<std::size_t>(joint)].name == figure.head_joint) head = joint;
+    if (head < 0) throw Error(model.source + ": no joint named '" + figure.head_joint + "' (the wearer's head joint)");
+    // The rest pose's model-frame transforms of the head and its parent, from the nodes' own.
+    const std::vector<Eigen::Matrix4d> locals = rest_locals(model);
+    const auto rest_global = [&](int node) {
+        Eigen::Matrix4d global = Eigen::Matrix4d::Identity();
+        for (; node >= 0; node = model.nodes[static_cast<std::size_t>(node)].parent) global = locals[static_cast<std::size_t>(node)] * global;
+        return global;
+    };
+    const Eigen::Matrix4d head_global = rest_global(head);
+    const Eigen::Matrix4d parent_global = rest_global(model.nodes[static_cast<std::size_t>(head)].parent);
+    const auto rotation_of = [](const Eigen::Matrix4d& m) {
+        Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+        for (int c = 0; c < 3; ++c) r.col(c).normalize();  // without the scale
+        return r;
+    };
+    const Eigen::Matrix3d head_rest = rotation_of(head_global), parent_rest = rotation_of(parent_global);
+    const Eigen::Vector3d head_position = head_global.topRightCorner<3, 1>();
 
     const Eigen::Matrix3d world_from_head_axes = world_from_camera.linear() * camera_from_model_axes();
     const Eigen::Matrix3d body = upright_facing(world_from_camera.linear(), up);

@@ -22,3 +22,5 @@ add_test(NAME StudyOnSlurm.SnakemakeAndArrayEqualTheLocalRun
 set_tests_properties(StudyOnSlurm.SnakemakeAndArrayEqualTheLocalRun PROPERTIES TIMEOUT 900 COST 100 SKIP_RETURN_CODE 77)
 # report.html in Debian's Chromium (tests/tools/report_in_browser.mjs through puppeteer-core).
 a4d_test(report_test LONG TIMEOUT 600 LIBS attention4d::pipeline a4d_cli_runner nlohmann_json::nlohmann_json)
+# Two wearers in one world: a4d synth's two-wearers study through a4d study and a4d eval --joint.
+a4d_test(two_wearers_test LONG TIMEOUT 600 LIBS attention4d::pipeline a4d_cli_runner nlohmann_json::nlohmann_json)

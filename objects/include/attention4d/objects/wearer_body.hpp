@@ -27,7 +27,7 @@ struct WearerFigure {
 // (OpenCV axes: x right, y down, z forward) at `time`: root (model → world) upright against
 // `up`, facing the camera's heading; the head joint turned by the camera's pitch and roll about
 // that heading, so that the eyes land exactly at the camera. Throws a4d::Error naming the model
-// when it has no node named `figure.head_joint`.
+// when no joint of its skin is named `figure.head_joint`.
 JointSample wearer_body(double time, const Eigen::Isometry3d& world_from_camera, const SceneData& model, const WearerFigure& figure,
                         const Eigen::Vector3d& up);
 

@@ -59,10 +59,15 @@ function poseAt(track, t, maxGap) {
 
 const summary = data.summary || {};
 const isRun = data.kind === 'run';
+const isJoint = data.kind === 'joint';  // several wearers on one clock: their paths, scarfs and episodes
+const WEARER_COLOURS = ['#ffffff', '#ffd23f', '#7fd1ff', '#ff8fb1', '#b6f28e'];
+const EPISODE_COLOURS = { mutual_gaze: '#e15759', joint_attention: '#4e79a7' };
 const maxPoseGap = Math.max(2 * ((summary.settings && summary.settings.max_pose_gap_s) || 0.25), 0.1);
 let duration = 1;
 if (isRun) {
   duration = Math.max(summary.recording_duration_s || 0, data.frames.t.length ? data.frames.t[data.frames.t.length - 1] : 0, 1e-3);
+} else if (isJoint) {
+  duration = Math.max(1e-3, ...data.wearers.map((w) => (w.samples.t.length ? w.samples.t[w.samples.t.length - 1] : 0)));
 } else if (data.fixations) {
   duration = Math.max(1e-3, ...data.fixations.end.filter(Number.isFinite));
 }
@@ -72,7 +77,7 @@ function setTime(t, fromVideo = false) {
   now = Math.min(Math.max(t, 0), duration);
   const video = $('video');
   if (!fromVideo && isRun && data.video && video.readyState > 0) video.currentTime = now;
-  $('clock').textContent = isRun ? `${now.toFixed(3)} s` : '';
+  $('clock').textContent = isRun || isJoint ? `${now.toFixed(3)} s` : '';
   for (const listener of listeners) listener(now);
 }
 report.seek = (t) => setTime(t);
@@ -85,11 +90,16 @@ function header() {
     $('title').textContent = `Recording ${summary.recording || ''}`;
     const rate = summary.tracking_success_rate !== undefined ? `${(100 * summary.tracking_success_rate).toFixed(1)} % of frames tracked` : '';
     $('subtitle').textContent = `${summary.format || ''} · ${(summary.recording_duration_s || 0).toFixed(1)} s · ${rate} · ${summary.gaze_samples || 0} gaze samples · state ${summary.state}`;
+  } else if (isJoint) {
+    const joint = summary.joint_recording || {};
+    $('title').textContent = `Joint recording ${joint.id || ''}`;
+    $('subtitle').textContent = `${data.wearers.length} wearers · ${summary.episodes || 0} episodes of mutual gaze and joint attention · clocks met by ${
+      joint.sync_event ? `the event "${joint.sync_event}"` : 'given offsets'}`;
   } else {
     $('title').textContent = `Study ${summary.study || ''}`;
     $('subtitle').textContent = `${summary.recordings_aggregated} of ${summary.recordings_total} recordings aggregated, ${summary.participants_aggregated} participants`;
   }
-  const warnings = isRun ? summary.warnings || [] : summary.not_aggregated || [];
+  const warnings = isRun || isJoint ? summary.warnings || [] : summary.not_aggregated || [];
   const items = [];
   const add = (name, value) => items.push(`<div><span>${name}</span> ${value}</div>`);
   const escape = (s) => String(s).replace(/[&<>]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;' })[c]);
@@ -103,15 +113,22 @@ function header() {
     add('attention', `${(summary.attention_attributed_s || 0).toFixed(2)} s on surfaces, ${(summary.attention_unattributed_s || 0).toFixed(2)} s on nothing`);
     if (summary.imu_samples) add('IMU', `${summary.imu_samples} samples, ${summary.filter_accepted} visual poses taken, ${summary.filter_rejected} rejected`);
     add('wall time', `${(summary.wall_time_s || 0).toFixed(1)} s, real-time factor ${(summary.real_time_factor || 0).toFixed(2)}`);
+  } else if (isJoint) {
+    for (const w of summary.wearers || []) {
+      add(escape(w.name), `${escape(w.recording)}: clock ${escape(w.clock)}, offset ${Number(w.offset_s).toFixed(4)} s, ${w.tracked_frames} tracked frames`);
+    }
+    const set = summary.settings || {};
+    add('episodes', `${summary.episodes || 0} (looks bridged over ${set.merge_gap_s} s, at least ${set.min_duration_s} s; joint attention within ${set.joint_attention_lag_s} s)`);
+    add('joint clock', `${Number(summary.joint_start_s || 0).toFixed(2)} – ${Number(summary.joint_end_s || 0).toFixed(2)} s, every wearer recording`);
   } else {
     add('recordings', `${summary.recordings_aggregated} of ${summary.recordings_total} aggregated`);
     add('participants', summary.participants_aggregated);
     add('wall time', `${(summary.wall_time_s || 0).toFixed(1)} s over all recordings`);
   }
   const list = warnings.length ? `<ul>${warnings.map((w) => `<li>${escape(w)}</li>`).join('')}</ul>` : ' none';
-  items.push(`<div class="warnings"><span>${isRun ? 'warnings' : 'not aggregated'}</span>${list}</div>`);
+  items.push(`<div class="warnings"><span>${isRun || isJoint ? 'warnings' : 'not aggregated'}</span>${list}</div>`);
   $('summary').innerHTML = items.join('');
-  $('run-title').textContent = isRun ? 'The run' : 'The study';
+  $('run-title').textContent = isRun ? 'The run' : isJoint ? 'The joint recording' : 'The study';
   $('files').innerHTML = data.files.map((f) => `<li><a href="${encodeURI(f.name)}">${escape(f.name)}</a> <span class="note">${(f.bytes / 1e6).toFixed(2)} MB</span></li>`).join('');
 }
 
@@ -190,7 +207,55 @@ function labelIndexOf(object, aoi) {
 
 function swatch(colour) { return `<span class="swatch" style="background:${colour}"></span>`; }
 
+// A joint recording's numbers: social_metrics.csv per ordered pair, bars of one of its metrics,
+// and every episode of social_episodes.csv.
+function socialNumbers() {
+  const [header = [], ...rows] = parseCsv(data.social_metrics_csv || '');
+  const col = (name) => header.indexOf(name);
+  const textColumns = ['joint_recording', 'looker', 'looked_at', 'kind', 'first', 'second', 'leader', 'object', 'aoi'];
+  sortableTable($('aoi-table'), header, rows, { columns: header.map((name, index) => ({ name, index, text: textColumns.includes(name) })) });
+  $('numbers-title').textContent = 'Looks at each other, mutual gaze, joint attention (social_metrics.csv, social_episodes.csv)';
+  const metrics = [
+    { name: 'time on the other\'s face', column: 'face_look_total_ms' },
+    { name: 'mutual gaze', column: 'mutual_gaze_total_ms' },
+    { name: 'joint attention', column: 'joint_attention_total_ms' },
+    { name: 'time to first face look', column: 'time_to_first_face_look_ms' },
+  ].filter((m) => col(m.column) >= 0);
+  const names = rows.map((f) => `${f[col('looker')]} → ${f[col('looked_at')]}`);
+  const x = names.map((_, i) => i);
+  const select = document.createElement('select');
+  select.id = 'bar-metric';
+  select.innerHTML = metrics.map((m, i) => `<option value="${i}">${m.name}</option>`).join('');
+  const holder = document.createElement('div');
+  const [episodeHeader = [], ...episodeRows] = parseCsv(data.social_episodes_csv || '');
+  const episodes = document.createElement('table');
+  episodes.id = 'episodes-table';
+  episodes.className = 'sortable';
+  $('dwell-chart').replaceChildren(document.createTextNode('bars: '), select, holder);
+  $('aoi-table').after(episodes);
+  sortableTable(episodes, episodeHeader, episodeRows, { columns: episodeHeader.map((name, index) => ({ name, index, text: textColumns.includes(name) })) });
+  let chart = null;
+  function bars() {
+    const m = metrics[Number(select.value)];
+    const values = rows.map((f) => (f[col(m.column)] === '' ? null : Number(f[col(m.column)]) / 1000));
+    if (chart) chart.destroy();
+    chart = new uPlot({
+      width: $('dwell-chart').clientWidth || 900, height: 240,
+      scales: { x: { time: false, range: [-0.6, Math.max(names.length - 0.4, 0.6)] }, y: { range: (u, min, max) => [0, Math.max(max, 1e-3) * 1.08] } },
+      axes: [{ splits: () => x, values: (u, splits) => splits.map((i) => names[i] ?? ''), gap: 4 }, { label: 's' }],
+      series: [{}, { label: `${m.name} (s)`, fill: '#4e79a7', stroke: '#4e79a7', paths: uPlot.paths.bars({ size: [0.6, 60] }), points: { show: false } }],
+      legend: { show: true },
+      cursor: { drag: { x: false, y: false } },
+    }, [x, values], holder);
+    report.barChart = { metric: m.column, values };
+  }
+  select.addEventListener('change', bars);
+  bars();
+  report.episodes = episodeRows.length;
+}
+
 function numbers() {
+  if (isJoint) return socialNumbers();
   const csv = parseCsv(isRun ? data.aoi_metrics_csv : data.aoi_metrics_summary_csv || '');
   if (csv.length === 0) { $('numbers').hidden = true; return; }
   const [header, ...rows] = csv;
@@ -251,6 +316,17 @@ function numbers() {
 function recordingsTable() {
   if (isRun) return;
   $('recordings-panel').hidden = false;
+  if (isJoint) {
+    $('recordings-title').textContent = 'Wearers';
+    const wearers = summary.wearers || [];
+    const rows = wearers.map((w, i) => [w.name, w.recording, w.clock, Number(w.offset_s).toFixed(4), w.tracked_frames, data.wearers[i] ? data.wearers[i].report || '' : '']);
+    const header = ['wearer', 'recording', 'clock', 'offset s', 'tracked frames', 'report'];
+    const columns = header.map((name, index) => ({ name, index, text: index < 3 || index === 5 }));
+    columns[0].html = (f, r) => `${swatch(WEARER_COLOURS[r % WEARER_COLOURS.length])}${f[0]}`;
+    columns[5].html = (f) => (f[5] ? `<a href="${encodeURI(f[5])}">their gaze with the others</a>` : '');
+    sortableTable($('recordings-table'), header, rows, { columns });
+    return;
+  }
   const entries = summary.recordings || [];
   const rows = entries.map((e, i) => [e.participant, e.recording, Object.entries(e.labels || {}).map(([k, v]) => `${k}=${v}`).join(' '), e.state,
     e.tracking_success_rate === undefined ? '' : (100 * e.tracking_success_rate).toFixed(1), e.gaze_samples ?? '', e.fixations ?? '',
@@ -301,6 +377,24 @@ function timeline() {
       const names = [...new Set(data.events.name)];
       legend += ` <b>events</b> <span>${data.events.t.length}: ${names.slice(0, 8).map((n) => n.replace(/[&<>]/g, '')).join(', ')}${names.length > 8 ? ', …' : ''}</span>`;
     }
+  } else if (isJoint) {
+    // Each wearer's gaze, one scarf under the other; then the episodes between them.
+    for (const w of data.wearers) {
+      const s = w.samples;
+      const colour = s.t.map((_, i) => {
+        const status = s.status_names[s.status[i]];
+        return status === 'hit' ? labelColour(s.label[i]) : SAMPLE_COLOURS[status] || '#999';
+      });
+      rows.push({ name: `${w.name} gaze on`, runs: runsOf(s.t, colour, duration).map(([a, b, c]) => [a, Math.min(b, a + Math.max(0.1, b - a)), c]) });
+    }
+    const [header = [], ...episodes] = parseCsv(data.social_episodes_csv || '');
+    const col = (name) => header.indexOf(name);
+    for (const kind of ['mutual_gaze', 'joint_attention']) {
+      rows.push({ name: kind.replace('_', ' '), runs: episodes.filter((f) => f[col('kind')] === kind)
+        .map((f) => [Number(f[col('start_s')]), Number(f[col('end_s')]), EPISODE_COLOURS[kind]]) });
+    }
+    legend = `<span>each wearer's gaze, a colour per object / AOI (legend above)</span> <b>episodes</b> ${
+      Object.entries(EPISODE_COLOURS).map(([k, c]) => `<span>${swatch(c)}${k.replace('_', ' ')}</span>`).join('')}`;
   } else if (data.fixations) {
     const byRecording = new Map();
     data.fixations.recording.forEach((r, i) => {
@@ -337,7 +431,7 @@ function timeline() {
         ctx.fillRect(x0, y0, Math.max(x1 - x0, devicePixelRatio * 2), y1 - y0);
       }
     });
-    const x = isRun ? u.valToPos(now, 'x', true) : -1;  // a study's rows have no common "now"
+    const x = isRun || isJoint ? u.valToPos(now, 'x', true) : -1;  // a study's rows have no common "now"
     ctx.strokeStyle = '#2f6fde';
     ctx.lineWidth = 2 * devicePixelRatio;
     ctx.beginPath();
@@ -425,7 +519,7 @@ async function world() {
       node.userData.part = association && association.meshes !== undefined ? association.meshes : -1;
       node.userData.model = info.name;
       node.userData.side = old.side;
-      node.userData.isMap = isRun && i === 0;
+      node.userData.isMap = (isRun || isJoint) && i === 0;
       pickable.push(node);
     });
     const bones = new Map();
@@ -454,33 +548,44 @@ async function world() {
   {
     let top = -Infinity;
     for (let i = 1; isRun && i < data.frames.pose.length; i += 7) top = Math.max(top, data.frames.pose[i]);
+    for (const w of isJoint ? data.wearers : []) for (let i = 1; i < w.path.pose.length; i += 7) top = Math.max(top, w.path.pose[i]);
     cut.constant = Number.isFinite(top) ? Math.min(top + 0.5, box.max.y - 0.01 * size) : box.max.y - 0.25 * (box.max.y - box.min.y);
   }
 
   // The head's path (broken where tracking was), the frustum, the gaze hits.
   const frames = isRun ? data.frames : null;
-  const track = isRun ? { t: frames.pose_t, pose: frames.pose } : { t: [], pose: [] };
-  if (track.t.length > 1) {
+  // The heads' paths: the run's wearer, or every wearer of a joint recording in their colour.
+  const tracks = isRun ? [{ t: frames.pose_t, pose: frames.pose }] : isJoint ? data.wearers.map((w) => w.path) : [];
+  const track = tracks.length ? tracks[0] : { t: [], pose: [] };
+  tracks.forEach((path, k) => {
+    if (path.t.length < 2) return;
     const points = [];
-    for (let i = 1; i < track.t.length; ++i) {
-      if (track.t[i] - track.t[i - 1] > maxPoseGap) continue;
-      points.push(...track.pose.slice(7 * (i - 1), 7 * (i - 1) + 3), ...track.pose.slice(7 * i, 7 * i + 3));
+    for (let i = 1; i < path.t.length; ++i) {
+      if (path.t[i] - path.t[i - 1] > maxPoseGap) continue;
+      points.push(...path.pose.slice(7 * (i - 1), 7 * (i - 1) + 3), ...path.pose.slice(7 * i, 7 * i + 3));
     }
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
-    scene.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: '#ffffff', transparent: true, opacity: 0.8 })));
-  }
+    scene.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: WEARER_COLOURS[k % WEARER_COLOURS.length], transparent: true, opacity: 0.8 })));
+  });
+  report.pathCount = tracks.filter((path) => path.t.length > 1).length;
   const cam = summary.camera || { width: 4, height: 3, fx: 3, fy: 3, cx: 2, cy: 1.5 };
-  const frustum = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: '#ffd23f' }));
+  const frustumLines = [];
   {
     const depth = 0.3, corner = (u, v) => [(u - cam.cx) / cam.fx * depth, (v - cam.cy) / cam.fy * depth, depth];
     const c = [corner(0, 0), corner(cam.width, 0), corner(cam.width, cam.height), corner(0, cam.height)];
-    const lines = [];
-    for (let k = 0; k < 4; ++k) lines.push(0, 0, 0, ...c[k], ...c[k], ...c[(k + 1) % 4]);
-    frustum.geometry.setAttribute('position', new THREE.Float32BufferAttribute(lines, 3));
+    for (let k = 0; k < 4; ++k) frustumLines.push(0, 0, 0, ...c[k], ...c[k], ...c[(k + 1) % 4]);
   }
-  frustum.visible = false;
-  scene.add(frustum);
+  const makeFrustum = (colour) => {
+    const lines = new THREE.LineSegments(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: colour }));
+    lines.geometry.setAttribute('position', new THREE.Float32BufferAttribute(frustumLines, 3));
+    lines.visible = false;
+    scene.add(lines);
+    return lines;
+  };
+  const frustum = makeFrustum('#ffd23f');
+  // A joint recording's other wearers: a frustum each, in their colour.
+  const otherFrusta = tracks.slice(1).map((_, k) => makeFrustum(WEARER_COLOURS[(k + 1) % WEARER_COLOURS.length]));
   let hitTimes = [];
   let hitPoints = null, gazeRay = null;
   if (isRun) {
@@ -515,13 +620,18 @@ async function world() {
   const openCvToThree = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(1, 0, 0), Math.PI);  // y down, z forward → y up, z back
   let wearer = null;
   function place(t) {
-    wearer = isRun ? poseAt(track, t, maxPoseGap) : null;
+    wearer = isRun || isJoint ? poseAt(track, t, maxPoseGap) : null;
     frustum.visible = !!wearer && !$('follow').checked;
     if (wearer) {
       frustum.position.copy(wearer.p);
       frustum.quaternion.copy(wearer.q);
     }
-    for (const m of models.slice(isRun ? 1 : 0)) {
+    otherFrusta.forEach((f, k) => {
+      const pose = poseAt(tracks[k + 1], t, maxPoseGap);
+      f.visible = !!pose;
+      if (pose) { f.position.copy(pose.p); f.quaternion.copy(pose.q); }
+    });
+    for (const m of models.slice(isRun || isJoint ? 1 : 0)) {
       if (!m.info.trajectory) continue;
       const pose = poseAt(m.info.trajectory, t, 0.5);
       m.root.visible = !!pose;
@@ -617,7 +727,8 @@ async function world() {
     return { x: box.left + (v.x + 1) / 2 * box.width, y: box.top + (1 - v.y) / 2 * box.height, inFront: v.z < 1 };
   };
   report.frustumApex = () => (frustum.visible || $('follow').checked) && wearer ? wearer.p.toArray() : null;
-  report.wearerAt = (t) => { const w = poseAt(track, t, maxPoseGap); return w ? w.p.toArray() : null; };
+  report.wearerAt = (t, k = 0) => { const w = tracks[k] ? poseAt(tracks[k], t, maxPoseGap) : null; return w ? w.p.toArray() : null; };
+  report.modelAt = (name) => { const m = models.find((x) => x.info.name === name); return m && m.root.visible ? m.root.position.toArray() : null; };
   report.viewFromWearer = (on) => { $('follow').checked = on; $('follow').dispatchEvent(new Event('change')); };
   report.framesDrawn = () => frameCount;
   report.canvas = canvas;
@@ -664,6 +775,12 @@ function showPicked(hit) {
     return row ? `${(Number(row[col(dwellName)]) / 1000).toFixed(2)} s` : 'none';
   };
   const partName = hit.object.name || `part ${part}`;
+  if (isJoint) {  // no AOI table here: each wearer's report has theirs
+    const seen = data.models.find((m) => m.name === model);
+    card.innerHTML = `<b data-role="object">${model}</b> · ${partName}${seen && seen.attention_of ? ` · attention of ${seen.attention_of} baked on it` : ''}`;
+    report.picked = { object: model, aoi: '', part, point: hit.point.toArray() };
+    return;
+  }
   card.innerHTML = `<b data-role="object">${model}</b> · ${partName}<br>` + (aoi ? `AOI <b data-role="aoi">${aoi}</b>: dwell ${dwellOf(aoi)} · ` : '') +
     `${model} in all: dwell ${dwellOf('*')}`;
   report.picked = { object: model, aoi, part, point: hit.point.toArray() };

@@ -14,6 +14,7 @@
 #include "attention4d/engine/procedural_scenes.hpp"
 #include "attention4d/objects/wearer_body.hpp"
 #include "attention4d/pipeline/joint_clocks.hpp"
+#include "attention4d/pipeline/report.hpp"
 #include "attention4d/pipeline/social_metrics.hpp"
 
 namespace fs = std::filesystem;
@@ -180,7 +181,7 @@ JointRunResult run_joint_recording(const Study& study, const JointRecording& joi
         settings.lag_s = joint.joint_attention_lag_s;
         const SocialMetrics metrics = social_metrics(gaze, settings);
         write_social_metrics(metrics, joint.id, folder);
-        write_json_file(summary_path, {{"state", "finished"},
+        nlohmann::json finished = {{"state", "finished"},
                                        {"joint_recording", description},
                                        {"inputs", inputs},
                                        {"wearers", wearers},
@@ -188,7 +189,17 @@ JointRunResult run_joint_recording(const Study& study, const JointRecording& joi
                                        {"joint_end_s", metrics.joint_end_s},
                                        {"episodes", metrics.episodes.size()},
                                        {"settings", {{"merge_gap_s", settings.merge_gap_s}, {"min_duration_s", settings.min_duration_s},
-                                                     {"joint_attention_lag_s", settings.lag_s}, {"face_aoi", settings.face_aoi}}}});
+                                                     {"joint_attention_lag_s", settings.lag_s}, {"face_aoi", settings.face_aoi}}}};
+        // The page of the joint recording; one that cannot be written is a warning, not a failure.
+        const bool report = recording_process_options(study.recordings[joint.wearers[0].recording], folder).report;
+        if (report) {
+            try {
+                write_joint_report(folder, finished);
+            } catch (const std::exception& e) {
+                finished["warnings"] = {std::string("report.html was not written: ") + e.what()};
+            }
+        }
+        write_json_file(summary_path, finished);
         result.state = "finished";
         if (!quiet) {
             std::printf("joint %s: finished: %zu episodes → %s/social_metrics.csv\n", joint.id.c_str(), metrics.episodes.size(), folder.c_str());

@@ -87,16 +87,25 @@ void write_study_report(const std::string& out, const nlohmann::json& study_summ
     write_page(out, study_report_data(out, study_summary), "attention4d study: " + study_summary.value("study", std::string("study")));
 }
 
+void write_joint_report(const std::string& folder, const nlohmann::json& joint_summary) {
+    write_page(folder, joint_report_data(folder, joint_summary),
+               "attention4d joint recording: " + joint_summary.value("joint_recording", nlohmann::json::object()).value("id", std::string("joint")));
+}
+
 std::string write_report(const std::string& out) {
     if (fs::exists(out + "/study_summary.json")) {
         write_study_report(out, read_json_file(out + "/study_summary.json", "study summary"));
+    } else if (fs::exists(out + "/joint_summary.json")) {
+        const nlohmann::json summary = read_json_file(out + "/joint_summary.json", "joint recording summary");
+        if (summary.value("state", "") != "finished") throw Error(out + "/joint_summary.json: the joint recording there is " + summary.value("state", "") + ": a report needs a finished one");
+        write_joint_report(out, summary);
     } else if (fs::exists(out + "/summary.json")) {
         const nlohmann::json summary = read_json_file(out + "/summary.json", "run summary");
         if (summary.value("state", "") == "running" || summary.value("state", "") == "failed")
             throw Error(out + "/summary.json: the run there is " + summary.value("state", "") + ": a report needs a finished or interrupted run");
         write_run_report(out, summary);
     } else {
-        throw Error(out + ": neither summary.json (a4d process) nor study_summary.json (a4d study) is there");
+        throw Error(out + ": neither summary.json (a4d process), study_summary.json (a4d study) nor joint_summary.json (a joint recording) is there");
     }
     return out + "/report.html";
 }

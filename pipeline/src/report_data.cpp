@@ -193,6 +193,12 @@ nlohmann::json files_json(const std::string& out, const std::vector<std::string>
     return files;
 }
 
+// Times of a table the page reads shifted onto a joint recording's clock.
+void shift_times(nlohmann::json& times, double offset) {
+    for (nlohmann::json& t : times)
+        if (t.is_number()) t = t.get<double>() + offset;
+}
+
 }  // namespace
 
 std::vector<ReportModel> run_report_models(const std::string& out, std::vector<std::string>* not_shown) {
@@ -280,6 +286,64 @@ ReportData study_report_data(const std::string& out, const nlohmann::json& study
     page["video"] = nullptr;
     page["files"] = files_json(out, {"aoi_metrics.csv", "aoi_metrics_summary.csv", "fixations.csv", "gaze_hits_files.csv", "study_summary.json",
                                      "attention/mean/attention.glb", "attention/sum/attention.glb"});
+    return report;
+}
+
+ReportData joint_report_data(const std::string& folder, const nlohmann::json& joint_summary) {
+    ReportData report;
+    nlohmann::json& page = report.page;
+    page["kind"] = "joint";
+    page["summary"] = joint_summary;
+    std::vector<std::pair<std::string, std::string>> labels;
+    std::vector<std::string> names;
+    std::map<std::string, double> offsets;
+    for (const nlohmann::json& w : joint_summary.at("wearers")) {
+        names.push_back(w.at("name").get<std::string>());
+        offsets[names.back()] = w.at("offset_s").get<double>();
+    }
+    if (names.empty()) throw Error(folder + "/joint_summary.json: no wearers");
+    // Each wearer: their path and what their gaze hit (with the others in the world), on the joint clock.
+    nlohmann::json wearers = nlohmann::json::array();
+    for (const std::string& name : names) {
+        const std::string run = folder + "/" + name;
+        nlohmann::json frames = frames_of(run), samples = samples_of(run, labels);
+        shift_times(frames["pose_t"], offsets[name]);
+        shift_times(samples["t"], offsets[name]);
+        wearers.push_back({{"name", name}, {"path", {{"t", frames["pose_t"]}, {"pose", frames["pose"]}}}, {"samples", samples},
+                           {"report", fs::exists(run + "/report.html") ? nlohmann::json(name + "/report.html") : nlohmann::json()}});
+    }
+    page["wearers"] = wearers;
+    page["labels"] = labels_json(labels);
+    // The map as the first wearer's run baked it; every wearer as a figure, from a run that had
+    // them in its world (another wearer's), posed along their own head on the joint clock.
+    report.models.push_back({"map", folder + "/" + names[0] + "/attention/map_attention.glb"});
+    if (!fs::exists(report.models.back().glb)) throw Error(report.models.back().glb + ": missing (report.html draws the map from it)");
+    nlohmann::json models = nlohmann::json::array({{{"name", "map"}, {"attention_of", names[0]}}});
+    for (const std::string& name : names) {
+        for (const std::string& other : names) {
+            if (other == name) continue;
+            const std::string stem = folder + "/" + other + "/objects/" + object_file_stem(name);
+            const std::string glb = folder + "/" + other + "/attention/" + name + "_attention.glb";
+            if (!fs::exists(stem + ".tum") || !fs::exists(glb)) continue;
+            nlohmann::json model = {{"name", name}, {"attention_of", other}, {"trajectory", trajectory_json(read_tum(stem + ".tum"))}};
+            shift_times(model["trajectory"]["t"], offsets[other]);
+            if (fs::exists(stem + "_joints.jsonl")) {
+                model["joints"] = joints_json(stem + "_joints.jsonl");
+                shift_times(model["joints"]["t"], offsets[other]);
+            }
+            models.push_back(model);
+            report.models.push_back({name, glb});
+            break;
+        }
+    }
+    page["models"] = models;
+    page["objects_not_shown"] = nlohmann::json::array();
+    page["social_metrics_csv"] = whole_file(folder + "/social_metrics.csv", "social metrics table");
+    page["social_episodes_csv"] = whole_file(folder + "/social_episodes.csv", "social episodes table");
+    page["video"] = nullptr;
+    std::vector<std::string> files = {"social_metrics.csv", "social_episodes.csv", "joint_summary.json"};
+    for (const std::string& name : names) files.push_back(name + "/report.html");
+    page["files"] = files_json(folder, files);
     return report;
 }
 

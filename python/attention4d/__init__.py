@@ -14,6 +14,8 @@ converts arguments and results). What a researcher needs:
     study_run(study, out), study_aggregate(study, out), read_study(out)
                                             a study of many participants (a4d study) and its
                                             group tables
+    read_joint(OUT/joint/ID)                a joint recording's wearers, social tables, and each
+                                            wearer's gaze and path on the joint clock
     write_report(out)                       report.html again (a4d report)
 
 Errors of the library (a bad file: its name and line; a bad option) raise attention4d.Error.
@@ -27,11 +29,11 @@ import pandas as pd
 
 from . import _attention4d
 from ._attention4d import Error, id_colours
-from .study import StudyResults, read_study, study_aggregate, study_run, write_report
+from .study import JointResults, StudyResults, read_joint, read_study, study_aggregate, study_run, write_report
 from .tables import read_aoi_metrics, read_fixations, read_gaze_hits, read_trajectory
 
-__all__ = ["Error", "Renderer", "StudyResults", "Summary", "evaluate", "gaze_hits", "id_colours", "inspect", "process", "read_aoi_metrics",
-           "read_fixations", "read_gaze_hits", "read_study", "read_trajectory", "render", "study_aggregate", "study_run", "synth",
+__all__ = ["Error", "JointResults", "Renderer", "StudyResults", "Summary", "evaluate", "gaze_hits", "id_colours", "inspect", "process", "read_aoi_metrics",
+           "read_fixations", "read_gaze_hits", "read_joint", "read_study", "read_trajectory", "render", "study_aggregate", "study_run", "synth",
            "write_report"]
 
 
@@ -154,7 +156,9 @@ def synth(out, scenario="walk", duration=10.0, size=(1920, 1080), seed=1, fps=25
           gaze_bias_deg=0.0, motion_blur_ms=8.0, person=None, codec="h264", b_frames=None, map_gap=False):
     """A synthetic recording with known truth, as `a4d synth` writes it (a Tobii Pro Glasses 3
     folder with map.glb, objects.json and truth/): scenario is one of static-walk,
-    dynamic-still-1.0 … 2.5, dynamic-follow, walk, demo, tracking-loss; person "figure" or a
+    dynamic-still-1.0 … 2.5, dynamic-follow, walk, demo, tracking-loss, field, two-wearers (two
+    recordings OUT/A and OUT/B of one world, OUT/study.json with their joint recording, the
+    returned figures A's); person "figure" or a
     skinned glTF walking in the scene; codec "h264" (with b_frames B-frames, 3 unless given) or
     "mpeg4"; map_gap: map.glb as a scan of the world (truth/world.glb). Returns the counts and the
     first frame's pose."""

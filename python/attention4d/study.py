@@ -7,7 +7,7 @@ import os
 import pandas as pd
 
 from . import _attention4d
-from .tables import _aoi_metric_dtypes, _fixation_dtypes, _gaze_hit_dtypes, _read
+from .tables import _aoi_metric_dtypes, _fixation_dtypes, _gaze_hit_dtypes, _read, read_trajectory
 
 
 def study_run(study, out, only=None, force=False, aggregate=True, quiet=True):
@@ -17,7 +17,9 @@ def study_run(study, out, only=None, force=False, aggregate=True, quiet=True):
     `only` is given or `aggregate` is False, the group outputs. Returns a dict: jobs (one per
     recording: participant, recording, state — finished, unchanged, failed, interrupted, not_run —
     error, resumed), failed, interrupted, aggregated. A failing recording does not raise: its
-    state says so. Ctrl-C ends the recording being processed as interrupted (resumable) and raises
+    state says so. joint_recordings: one per joint recording of the study file (id, state —
+    finished, unchanged, failed, interrupted — error), each wearer's gaze mapped with the others in
+    the world (read_joint). Ctrl-C ends the recording being processed as interrupted (resumable) and raises
     KeyboardInterrupt; a bad study file raises attention4d.Error naming the key and participant."""
     return _attention4d.study_run(os.fspath(study), os.fspath(out), only or "", bool(force), bool(aggregate), bool(quiet))
 
@@ -46,6 +48,7 @@ class StudyResults:
     gaze_hits_files      where each recording's gaze_hits.csv is, and its rows
     gaze_hits()          those files read and concatenated (can be large: one recording's
                          gaze_hits(participant, recording))
+    joint_recordings     {id: JointResults} of the joint recordings in OUT/joint/ (read_joint)
     """
 
     def __init__(self, out):
@@ -73,6 +76,9 @@ class StudyResults:
             row["warnings"] = len(entry.get("warnings", []))
             rows.append(row)
         self.recordings = pd.DataFrame(rows)
+        joint = os.path.join(self.out, "joint")
+        self.joint_recordings = {name: JointResults(os.path.join(joint, name)) for name in sorted(os.listdir(joint))
+                                 if os.path.isfile(os.path.join(joint, name, "joint_summary.json"))} if os.path.isdir(joint) else {}
 
     def gaze_hits(self, participant=None, recording=None):
         """gaze_hits.csv of the finished recordings (or of one participant, or one recording) in
@@ -94,6 +100,70 @@ class StudyResults:
     def __repr__(self):
         return (f"StudyResults({self.out!r}: {self.summary.get('recordings_aggregated', 0)} of "
                 f"{self.summary.get('recordings_total', 0)} recordings aggregated)")
+
+
+class JointResults:
+    """What read_joint() returns: a joint recording's outputs (OUT/joint/ID of a4d study).
+
+    summary          joint_summary.json as a dict (the wearers, their clocks, the settings)
+    wearers          one row per wearer: name, recording, offset_s (joint clock = theirs + it), clock
+                     (how it was found), tracked_frames
+    social_metrics   per ordered pair (looker, looked_at): face looks, mutual gaze, joint attention
+    social_episodes  every mutual gaze and joint attention episode: kind, first, second, leader,
+                     object, aoi, start_s, end_s (joint clock), duration_ms, lag_ms
+    gaze_hits(name)  that wearer's gaze_hits.csv with the others in the world, a joint_time_s
+                     column beside its own time_s
+    trajectory(name) that wearer's tracked head path, its time on the joint clock
+    """
+
+    def __init__(self, folder):
+        self.folder = os.fspath(folder)
+        path = os.path.join(self.folder, "joint_summary.json")
+        if not os.path.isfile(path):
+            raise _attention4d.Error(f"{path}: no such file (is it a joint recording's folder, OUT/joint/ID of a4d study?)")
+        with open(path, encoding="utf-8") as file:
+            self.summary = json.load(file)
+        if self.summary.get("state") != "finished":
+            raise _attention4d.Error(f"{path}: the joint recording is {self.summary.get('state')}: {self.summary.get('error', '')}")
+        self.wearers = pd.DataFrame([{key: w.get(key) for key in ("name", "recording", "offset_s", "clock", "tracked_frames")}
+                                     for w in self.summary["wearers"]])
+        counts = {name: "Int64" for name in ("face_looks", "mutual_gaze_episodes", "mutual_gaze_initiated", "joint_attention_episodes",
+                                             "joint_attention_led")}
+        times = {name: "float64" for name in ("face_look_total_ms", "face_look_mean_ms", "time_to_first_face_look_ms", "mutual_gaze_total_ms",
+                                              "joint_attention_total_ms")}
+        self.social_metrics = _read(os.path.join(self.folder, "social_metrics.csv"),
+                                    {"joint_recording": "string", "looker": "string", "looked_at": "string", **counts, **times})
+        self.social_episodes = _read(os.path.join(self.folder, "social_episodes.csv"),
+                                     {"joint_recording": "string", "kind": "string", "first": "string", "second": "string", "leader": "string",
+                                      "object": "string", "aoi": "string", "start_s": "float64", "end_s": "float64", "duration_ms": "float64",
+                                      "lag_ms": "float64"})
+
+    def _offset(self, name):
+        for w in self.summary["wearers"]:
+            if w["name"] == name:
+                return w["offset_s"]
+        raise _attention4d.Error(f"{self.folder}: no wearer {name!r} (its wearers: {', '.join(w['name'] for w in self.summary['wearers'])})")
+
+    def gaze_hits(self, name):
+        offset = self._offset(name)
+        table = _read(os.path.join(self.folder, name, "gaze_hits.csv"), _gaze_hit_dtypes())
+        table.insert(1, "joint_time_s", table["time_s"] + offset)
+        return table
+
+    def trajectory(self, name):
+        offset = self._offset(name)
+        table = read_trajectory(os.path.join(self.folder, name, "trajectory.tum"))
+        table["time_s"] = table["time_s"] + offset
+        return table
+
+    def __repr__(self):
+        return f"JointResults({self.folder!r}: {len(self.summary['wearers'])} wearers, {len(self.social_episodes)} episodes)"
+
+
+def read_joint(folder):
+    """A joint recording's outputs (a4d study's OUT/joint/ID) as a JointResults: its social
+    tables as DataFrames, each wearer's gaze and path on the joint clock (docs/study.md)."""
+    return JointResults(folder)
 
 
 def read_study(out):

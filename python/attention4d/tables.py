@@ -25,7 +25,7 @@ def _gaze_hit_dtypes():
             "status": _categorical(_attention4d.gaze_statuses()),
             "pose_source": _categorical(_attention4d.pose_sources()),
             "object_pose_source": _categorical(_attention4d.object_pose_sources()),
-            "object": "string", "aoi": "string", "category": "string"}
+            "object": "string", "aoi": "string", "category": "string", "absent_wearers": "string"}
 
 
 def _read(path, dtypes):

@@ -39,8 +39,17 @@ py::dict study_run(const std::string& study_file, const std::string& out, const 
         entry["resumed"] = job.resumed;
         jobs.append(entry);
     }
+    py::list joint;
+    for (const JointRunResult& run : result.joint) {
+        py::dict entry;
+        entry["id"] = run.id;
+        entry["state"] = run.state;
+        entry["error"] = run.error;
+        joint.append(entry);
+    }
     py::dict out_dict;
     out_dict["jobs"] = jobs;
+    out_dict["joint_recordings"] = joint;
     out_dict["failed"] = result.failed;
     out_dict["interrupted"] = result.interrupted;
     out_dict["aggregated"] = result.aggregated;

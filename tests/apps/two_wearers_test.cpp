@@ -91,6 +91,16 @@ TEST_F(TwoWearers, TheirGazeOnEachOtherAndTheirEpisodesMeetTheTruth) {
     EXPECT_NE(output.find("joint pair: finished before with the same wearers' runs: not redone"), std::string::npos) << output;
 }
 
+// The joint recording's report.html in Chromium: the pair's table and bars are the files', every
+// episode listed, both paths drawn, each wearer where their trajectory has them at a clicked time.
+TEST_F(TwoWearers, ItsReportShowsBothWearersOnOneClock) {
+    const std::string folder = *root_ + "/out/joint/pair";
+    ASSERT_TRUE(fs::exists(folder + "/report.html"));
+    std::string browser;
+    EXPECT_EQ(test::check_report_in_browser(folder, browser), 0) << browser;
+    std::printf("%s", browser.c_str());
+}
+
 // B's tracking lost for 1.5 s: B is absent from A's world then, and A's samples say so.
 TEST_F(TwoWearers, AWearerLostForAStretchIsAbsentAndTheSamplesSaySo) {
     const std::string out = *root_ + "/out_lost";

@@ -13,7 +13,11 @@
 //     overlay) and the camera frustum to that time (the frustum where tracking.csv has the camera
 //     then; none where no frame was tracked); clicking the 3D view, seen from the wearer, where
 //     gaze_hits.csv has hits names their objects (where it has any);
-//   - a study: one row per recording, each finished one linking its own report.html.
+//   - a study: one row per recording, each finished one linking its own report.html;
+//   - a joint recording (OUT/joint/ID): social_metrics.csv's figures in the table and the bars,
+//     one episode row per line of social_episodes.csv, one row per wearer linking their report,
+//     every wearer's path drawn, and a timeline click placing each wearer's frustum where their
+//     trajectory.tum has them at that time on the joint clock, and each wearer's figure.
 // Prints the time from navigation to the page being ready (a figure, never a pass/fail check).
 import fs from 'node:fs';
 import path from 'node:path';
@@ -59,6 +63,7 @@ const table = (name) => {
 };
 
 const study = fs.existsSync(path.join(folder, 'study_summary.json'));
+const joint = fs.existsSync(path.join(folder, 'joint_summary.json'));
 const browser = await puppeteer.launch(browserName === 'firefox'
   // Headless Firefox 153 creates no WebGL context without a display: run it under xvfb-run
   // (Debian package xvfb), where it draws with Mesa's llvmpipe.
@@ -114,7 +119,7 @@ try {
   pass(`3D canvas drawn: ${(100 * drawn.share).toFixed(1)} % of its pixels differ from the background (${drawn.models} models)`);
 
   // The AOI table holds the file's text, cell for cell.
-  const csv = table(study ? 'aoi_metrics_summary.csv' : 'aoi_metrics.csv');
+  const csv = table(study ? 'aoi_metrics_summary.csv' : joint ? 'social_metrics.csv' : 'aoi_metrics.csv');
   const cells = await page.evaluate(() => [...document.querySelectorAll('#aoi-table tbody tr')]
     .sort((a, b) => Number(a.dataset.row) - Number(b.dataset.row))
     .map((tr) => Object.fromEntries([...tr.querySelectorAll('td')].map((td) => [td.dataset.column, td.textContent]))));
@@ -144,7 +149,51 @@ try {
   }
   pass(`bar charts of ${metrics.length} metrics draw the file's figures`);
 
-  if (study) {
+  if (joint) {
+    const summary = JSON.parse(fs.readFileSync(path.join(folder, 'joint_summary.json'), 'utf8'));
+    const episodes = table('social_episodes.csv');
+    const episodeRows = await page.evaluate(() => document.querySelectorAll('#episodes-table tbody tr').length);
+    if (episodeRows !== episodes.rows.length) fail(`the episodes table has ${episodeRows} rows, social_episodes.csv ${episodes.rows.length}`);
+    const links = await page.evaluate(() => [...document.querySelectorAll('#recordings-table tbody tr')].map((tr) => {
+      const a = tr.querySelector('a');
+      return a ? a.getAttribute('href') : null;
+    }));
+    if (links.length !== summary.wearers.length) fail(`the wearers table has ${links.length} rows, the joint recording ${summary.wearers.length} wearers`);
+    for (const w of summary.wearers) {
+      const link = `${w.name}/report.html`;
+      if (!links.includes(encodeURI(link)) || !fs.existsSync(path.join(folder, link))) fail(`no link to ${link}, or no such file`);
+    }
+    const paths = await page.evaluate(() => window.a4dReport.pathCount);
+    if (paths !== summary.wearers.length) fail(`${paths} paths drawn, ${summary.wearers.length} wearers`);
+    pass(`${episodes.rows.length} episodes listed; ${links.length} wearers, each linked to their report; ${paths} paths drawn`);
+    // A time every wearer was tracked at: each frustum where that wearer's trajectory.tum has them.
+    const tracks = summary.wearers.map((w) => fs.readFileSync(path.join(folder, w.name, 'trajectory.tum'), 'utf8').trim().split('\n')
+      .filter((l) => !l.startsWith('#')).map((l) => l.trim().split(/\s+/).map(Number)).map((v) => [v[0] + w.offset_s, v[1], v[2], v[3]]));
+    const positionAt = (track, t) => {
+      const i = track.findIndex((v) => v[0] > t);
+      if (i <= 0 || track[i][0] - track[i - 1][0] > 0.2) return null;
+      const s = (t - track[i - 1][0]) / (track[i][0] - track[i - 1][0]);
+      return [1, 2, 3].map((k) => track[i - 1][k] + (track[i][k] - track[i - 1][k]) * s);
+    };
+    const start = Math.max(...tracks.map((tr) => tr[0][0])), end = Math.min(...tracks.map((tr) => tr[tr.length - 1][0]));
+    const target = start + 0.55 * (end - start);
+    const point = await page.evaluate((t) => window.a4dReport.timelinePagePoint(t), target);
+    await page.mouse.click(point.x, point.y);
+    const now = await page.evaluate(() => window.a4dReport.time());
+    if (Math.abs(now - target) > 0.05) fail(`clicking the timeline at ${target} s moved the report to ${now} s`);
+    let worst = 0;
+    for (let k = 0; k < tracks.length; ++k) {
+      const expected = positionAt(tracks[k], now);
+      const shownAt = await page.evaluate((t, i) => window.a4dReport.wearerAt(t, i), now, k);
+      if (!expected) continue;
+      if (!shownAt) fail(`no frustum of ${summary.wearers[k].name} at ${now} s, where their trajectory has them`);
+      worst = Math.max(worst, Math.hypot(...expected.map((v, c) => v - shownAt[c])));
+      const figure = await page.evaluate((name) => window.a4dReport.modelAt(name), summary.wearers[k].name);
+      if (!figure) fail(`${summary.wearers[k].name}'s figure is not shown at ${now} s, where they were tracked`);
+    }
+    if (worst > 0.002) fail(`a wearer's frustum is ${worst} m from their tracked position`);
+    pass(`timeline click at ${target.toFixed(3)} s: every wearer's frustum within ${(1000 * worst).toFixed(2)} mm of their trajectory, every figure shown`);
+  } else if (study) {
     const summary = JSON.parse(fs.readFileSync(path.join(folder, 'study_summary.json'), 'utf8'));
     const links = await page.evaluate(() => [...document.querySelectorAll('#recordings-table tbody tr')].map((tr) => {
       const a = tr.querySelector('a');

@@ -28,8 +28,11 @@ void write_run_report(const std::string& out, const nlohmann::json& summary, con
 // A study's report into its output folder; `study_summary`: its study_summary.json object.
 void write_study_report(const std::string& out, const nlohmann::json& study_summary);
 
-// `a4d report OUT`: the report of whatever `out` holds (study_summary.json: a study's; else
-// summary.json: a run's). Returns the report's path.
+// A joint recording's report into its folder (OUT/joint/ID); `joint_summary`: its joint_summary.json.
+void write_joint_report(const std::string& folder, const nlohmann::json& joint_summary);
+
+// `a4d report OUT`: the report of whatever `out` holds (study_summary.json: a study's;
+// joint_summary.json: a joint recording's; else summary.json: a run's). Returns the report's path.
 std::string write_report(const std::string& out);
 
 }  // namespace a4d

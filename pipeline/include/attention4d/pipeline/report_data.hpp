@@ -32,4 +32,7 @@ ReportData run_report_data(const std::string& out, const nlohmann::json& summary
 // An a4d study output folder; `study_summary`: its study_summary.json's object.
 ReportData study_report_data(const std::string& out, const nlohmann::json& study_summary);
 
+// A joint recording's folder (a4d study's OUT/joint/ID); `joint_summary`: its joint_summary.json.
+ReportData joint_report_data(const std::string& folder, const nlohmann::json& joint_summary);
+
 }  // namespace a4d

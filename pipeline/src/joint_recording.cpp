@@ -207,8 +207,13 @@ JointRunResult run_joint_recording(const Study& study, const JointRecording& joi
     } catch (const std::exception& e) {
         result.state = "failed";
         result.error = e.what();
+        // Said where a workflow engine looks for the job's output, whatever stopped it.
         std::error_code ignored;
-        if (fs::exists(folder, ignored)) write_json_file(folder + "/joint_summary.json", {{"state", "failed"}, {"error", result.error}});
+        fs::create_directories(folder, ignored);
+        try {
+            write_json_file(folder + "/joint_summary.json", {{"state", "failed"}, {"error", result.error}});
+        } catch (const std::exception&) {
+        }
         if (!quiet) std::printf("joint %s: failed: %s\n", joint.id.c_str(), result.error.c_str());
     }
     return result;

@@ -284,8 +284,11 @@ ReportData study_report_data(const std::string& out, const nlohmann::json& study
     page["models"] = models;
     page["objects_not_shown"] = nlohmann::json::array();
     page["video"] = nullptr;
-    page["files"] = files_json(out, {"aoi_metrics.csv", "aoi_metrics_summary.csv", "fixations.csv", "gaze_hits_files.csv", "study_summary.json",
-                                     "attention/mean/attention.glb", "attention/sum/attention.glb"});
+    std::vector<std::string> files = {"aoi_metrics.csv", "aoi_metrics_summary.csv", "fixations.csv", "gaze_hits_files.csv", "study_summary.json",
+                                      "attention/mean/attention.glb", "attention/sum/attention.glb"};
+    for (const nlohmann::json& joint : study_summary.value("joint_recordings", nlohmann::json::array()))  // their own pages
+        if (joint.value("report", nlohmann::json()).is_string()) files.push_back(joint["report"].get<std::string>());
+    page["files"] = files_json(out, files);
     return report;
 }
 

@@ -23,6 +23,7 @@
 #include "attention4d/gaze/attention_export.hpp"
 #include "attention4d/objects/object_config.hpp"
 #include "attention4d/pipeline/attention_files.hpp"
+#include "attention4d/pipeline/joint_recording.hpp"
 #include "attention4d/pipeline/object_tables.hpp"
 #include "attention4d/pipeline/report.hpp"
 #include "attention4d/pipeline/run_record.hpp"
@@ -435,6 +436,26 @@ StudyAggregate aggregate_study(const Study& study, const std::string& out, bool 
     summary["wall_time_s"] = wall_s;  // the recordings' runs, summed
     summary["notes"] = notes;
     summary["recordings"] = entries;
+    // The joint recordings as their last second pass left them (a4d study run or joint).
+    nlohmann::json joint = nlohmann::json::array();
+    for (const JointRecording& j : study.joint_recordings) {
+        const std::string folder = joint_out_folder(out, j);
+        nlohmann::json entry = {{"id", j.id}, {"folder", "joint/" + j.id}, {"state", "not_run"}};
+        try {
+            if (fs::exists(folder + "/joint_summary.json")) {
+                const nlohmann::json js = read_json_file(folder + "/joint_summary.json", "joint recording summary");
+                entry["state"] = js.value("state", "");
+                if (js.contains("error")) entry["error"] = js["error"];
+                if (js.contains("episodes")) entry["episodes"] = js["episodes"];
+            }
+        } catch (const Error& e) {
+            entry["state"] = "unreadable";
+            entry["error"] = e.what();
+        }
+        entry["report"] = fs::exists(folder + "/report.html") ? nlohmann::json("joint/" + j.id + "/report.html") : nlohmann::json();
+        joint.push_back(entry);
+    }
+    summary["joint_recordings"] = joint;
     write_json_file(out + "/study_summary.json", summary);
     // The group's report; one that cannot be written costs the aggregate nothing but itself.
     try {

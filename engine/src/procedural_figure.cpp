@@ -274,7 +274,7 @@ SceneData make_walking_figure() {
     }
     b.scene.skins.push_back(std::move(skin));
 
-    std::array<MeshRegion, 3> regions{{{"face", {}, {}, {}}, {"head", {}, {}, {}}, {"body", {}, {}, {}}}};
+    std::array<MeshRegion, 3> regions{{{"face", {}, {}, {}}, {"head_and_neck", {}, {}, {}}, {"body", {}, {}, {}}}};
     const std::vector<SegmentSpec> specs = segments();
     UvAtlas atlas{static_cast<int>(std::ceil(std::sqrt(6.0 * specs.size())))};
     for (const SegmentSpec& segment : specs) add_segment(segment, joint_index, atlas, regions);

@@ -51,6 +51,9 @@ std::string joint_stream_line(const std::string& object, const JointSample& samp
 JointTrack::JointTrack(std::vector<JointSample> samples, const SceneData& model, const CameraPoseAt& camera_pose_at, double max_gap,
                        const std::string& source)
     : model_(model), max_gap_(max_gap) {
+    // A joint by its name: the skins' joints first (a mesh's node may share a joint's name).
+    for (const Skin& skin : model.skins)
+        for (const int joint : skin.joints) node_of_.emplace(model.nodes[static_cast<std::size_t>(joint)].name, joint);
     for (std::size_t n = 0; n < model.nodes.size(); ++n) node_of_.emplace(model.nodes[n].name, static_cast<int>(n));
     for (JointSample& s : samples) {
         for (const auto& [name, rotation] : s.rotations) {

@@ -9,6 +9,12 @@
 
 namespace a4d {
 
+std::string pose_stream_line(const std::string& object, double time, const Eigen::Isometry3d& world_from_object) {
+    const Eigen::Quaterniond q(world_from_object.linear());
+    const Eigen::Vector3d p = world_from_object.translation();
+    return nlohmann::json{{"t", time}, {"object", object}, {"pose", {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()}}}.dump();
+}
+
 std::vector<PoseStreamSample> read_pose_stream(const std::string& path) {
     std::vector<PoseStreamSample> samples;
     json_fields::for_each_line(path, "pose stream", [&](const nlohmann::json& j, const std::string& where) {

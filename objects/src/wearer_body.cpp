@@ -35,7 +35,7 @@ Eigen::Matrix3d upright_facing(const Eigen::Matrix3d& world_from_camera, const E
 
 JointSample wearer_body(double time, const Eigen::Isometry3d& world_from_camera, const SceneData& model, const WearerFigure& figure,
                         const Eigen::Vector3d& up) {
-    // The joint of that name (a mesh's node may share it: the figure's "head" part is its AOI).
+    // The joint of that name (a mesh's node may share it in a user's model).
     int head = -1;
     for (const Skin& skin : model.skins)
         for (const int joint : skin.joints)

@@ -524,8 +524,12 @@ async function world() {
     });
     const bones = new Map();
     if (info.joints) {
+      // The skeletons' bones first: a mesh's node may share a joint's name.
+      const skeletonBones = new Map();
+      gltf.scene.traverse((node) => { if (node.isSkinnedMesh) for (const b of node.skeleton.bones) if (!skeletonBones.has(b.name)) skeletonBones.set(b.name, b); });
       for (const name of info.joints.names) {
-        const bone = gltf.scene.getObjectByName(THREE.PropertyBinding.sanitizeNodeName(name));
+        const sanitized = THREE.PropertyBinding.sanitizeNodeName(name);
+        const bone = skeletonBones.get(sanitized) || gltf.scene.getObjectByName(sanitized);
         if (bone) bones.set(name, bone);
       }
     }

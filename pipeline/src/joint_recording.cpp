@@ -1,5 +1,6 @@
 #include "attention4d/pipeline/joint_recording.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "attention4d/engine/gltf_loader.hpp"
 #include "attention4d/engine/gltf_writer.hpp"
 #include "attention4d/engine/procedural_scenes.hpp"
+#include "attention4d/objects/pose_stream.hpp"
 #include "attention4d/objects/wearer_body.hpp"
 #include "attention4d/pipeline/joint_clocks.hpp"
 #include "attention4d/pipeline/report.hpp"
@@ -23,12 +25,6 @@ using nlohmann::json;
 namespace a4d {
 
 namespace {
-
-json tum_pose(const Eigen::Isometry3d& pose) {
-    const Eigen::Quaterniond q(pose.linear());
-    const Eigen::Vector3d p = pose.translation();
-    return {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
-}
 
 // [path, bytes, modification time] of a file: what says a wearer's run is the one used before.
 json file_stamp(const std::string& path) {
@@ -54,6 +50,16 @@ json joint_description(const JointRecording& joint, const Study& study) {
 json write_other_wearer(const JointWearer& other, const WearerTrajectory& track, double other_offset, double looker_offset,
                         const std::string& model_path, const Eigen::Vector3d& up, const std::string& folder) {
     const SceneData model = load_gltf(model_path);
+    if (!model.skins.empty()) {
+        const bool has_head = std::any_of(model.skins.begin(), model.skins.end(), [&](const Skin& skin) {
+            return std::any_of(skin.joints.begin(), skin.joints.end(),
+                               [&](int joint) { return model.nodes[static_cast<std::size_t>(joint)].name == other.head_joint; });
+        });
+        if (!has_head) {
+            throw Error("wearer \"" + other.name + "\": " + model_path + " has no joint named '" + other.head_joint +
+                        "' (give the wearer's \"head_joint\" in the study file)");
+        }
+    }
     WearerFigure figure;
     figure.head_joint = other.head_joint;
     if (other.eyes) figure.eyes = *other.eyes;
@@ -65,7 +71,7 @@ json write_other_wearer(const JointWearer& other, const WearerTrajectory& track,
         if (skinned) {
             out << joint_stream_line(other.name, wearer_body(t, at.pose, model, figure, up)) << '\n';
         } else {
-            out << json{{"t", t}, {"object", other.name}, {"pose", tum_pose(wearer_head_pose(at.pose, figure))}}.dump() << '\n';
+            out << pose_stream_line(other.name, t, wearer_head_pose(at.pose, figure)) << '\n';
         }
     }
     out.close();

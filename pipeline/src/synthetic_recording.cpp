@@ -21,8 +21,10 @@
 #include "attention4d/engine/scene_merge.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "attention4d/gaze/gaze_hit.hpp"
+#include "attention4d/objects/joint_stream.hpp"
 #include "attention4d/objects/object_config.hpp"
 #include "attention4d/objects/object_scene.hpp"
+#include "attention4d/objects/pose_stream.hpp"
 #include "attention4d/objects/tag_board_model.hpp"
 #include "attention4d/objects/wearer_body.hpp"
 #include "attention4d/core/table_text.hpp"
@@ -89,14 +91,15 @@ void write_person_joints(const SceneData& model, const Trajectory& root, const s
     std::ofstream out(path);
     for (const StampedPose& at : root) {
         const std::vector<Eigen::Matrix4d> locals = animated_locals(model, 0, std::fmod(at.time, clip));
-        json joints = json::object();
+        JointSample body;
+        body.time = at.time;
+        body.root = at.pose;
         for (int node : turned) {
             Eigen::Matrix3d r = locals[static_cast<std::size_t>(node)].topLeftCorner<3, 3>();
             for (int c = 0; c < 3; ++c) r.col(c).normalize();  // T·R·S: the scale leaves with the columns' lengths
-            const Eigen::Quaterniond q(r);
-            joints[model.nodes[static_cast<std::size_t>(node)].name] = {q.x(), q.y(), q.z(), q.w()};
+            body.rotations[model.nodes[static_cast<std::size_t>(node)].name] = Eigen::Quaterniond(r);
         }
-        out << json{{"t", at.time}, {"object", "person"}, {"root", tum_pose(at.pose)}, {"joints", joints}}.dump() << '\n';
+        out << joint_stream_line("person", body) << '\n';
     }
     out.close();
     if (!out) throw Error(path + ": could not write");
@@ -127,7 +130,7 @@ double write_world(const SynthScenario& scenario, const SynthOptions& o, const S
                                  {"pose", {{"source", "stream"}, {"file", "board_poses.jsonl"}, {"max_gap_s", 0.05}}}});
         const Trajectory track = sampled_path(scenario.board_pose, o.duration_s);
         std::ofstream stream(o.out + "/truth/board_poses.jsonl");
-        for (const StampedPose& at : track) stream << json{{"t", at.time}, {"object", "board"}, {"pose", tum_pose(at.pose)}}.dump() << '\n';
+        for (const StampedPose& at : track) stream << pose_stream_line("board", at.time, at.pose) << '\n';
         stream.close();
         if (!stream) throw Error(o.out + "/truth/board_poses.jsonl: could not write");
         write_tum(track, o.out + "/truth/board.tum");

@@ -55,7 +55,7 @@ def test_read_joint_gives_the_tables_on_the_joint_clock(joint):
         assert "absent_wearers" in hits.columns and hits["absent_wearers"].dtype == pd.StringDtype()
         on_other = hits[hits["object"] == other]
         assert len(on_other) > 0 and set(on_other["category"]) == {"human"}
-        assert set(on_other["aoi"]) <= {"face", "head", "body"}
+        assert set(on_other["aoi"]) <= {"face", "head_and_neck", "body"}
         path = j.trajectory(name)
         np.testing.assert_allclose(path["time_s"].iloc[0], attention4d.read_trajectory(folder / name / "trajectory.tum")["time_s"].iloc[0] + offsets[name])
     with pytest.raises(attention4d.Error, match="no wearer 'C'"):

@@ -262,7 +262,7 @@ TEST_F(ProcessCommand, ARecordingWithKnownTruthComesOutRight) {
 
     // The events as they came, the damaged one named.
     const std::string events = test::read_text_file(out + "/events.csv");
-    EXPECT_EQ(events, "time_s,type,name,value,detail\n0.25,syncport,in,1,\n0.75,syncport,in,0,\n2.5,event,event,,\"{\"\"tag\"\":\"\"trial, 1\"\"}\"\n");
+    EXPECT_EQ(events, "time_s,type,name,value,detail\n0.25,syncport,in,1,\n0.75,syncport,in,0,\n2.5,event,\"trial, 1\",,\"{\"\"tag\"\":\"\"trial, 1\"\"}\"\n");
     const nlohmann::json events_summary = read_summary(out);
     EXPECT_EQ(events_summary["events"].get<int>(), 3);
     EXPECT_NE(events_summary["warnings"].dump().find("eventdata.gz:3: a syncport event without"), std::string::npos) << events_summary["warnings"];

@@ -105,7 +105,7 @@ TEST(WalkingFigure, ItsFaceHeadAndBodyAreNodesOfTheirOwn) {
     std::map<std::string, const Part*> by_node;
     for (const Part& part : figure.parts) by_node[figure.nodes[static_cast<std::size_t>(part.node)].name] = &part;
     ASSERT_EQ(by_node.size(), 3u);
-    ASSERT_TRUE(by_node.count("face") && by_node.count("head") && by_node.count("body"));
+    ASSERT_TRUE(by_node.count("face") && by_node.count("head_and_neck") && by_node.count("body"));
     const Part& face = *by_node["face"];
     EXPECT_EQ(face.index_count, 12u) << "the head box's front side: two rows of two triangles";
     for (std::uint32_t v = 0; v < face.vertex_count; ++v) {

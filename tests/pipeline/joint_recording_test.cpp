@@ -70,6 +70,19 @@ TEST(WearerBody, TheFaceIsAtTheCameraAndTheBodyHangsUprightBelow) {
     EXPECT_NE(message.find("no joint named 'Head'"), std::string::npos) << message;
 }
 
+// A head alone (a model without a skin) is carried rigidly: its eyes at the camera, its +z along
+// the camera's axis, its +y the camera's up.
+TEST(WearerBody, AHeadAloneIsCarriedByTheCamera) {
+    const Eigen::Vector3d eye(0.5, 1.7, -1.0);
+    const Pose camera = look_at(eye, eye + Eigen::Vector3d(1, -0.3, 0.5), Eigen::Vector3d(0, -1, 0));
+    WearerFigure figure;
+    figure.eyes = Eigen::Vector3d(0, 0.1, 0.09);
+    const Eigen::Isometry3d head = wearer_head_pose(camera, figure);
+    EXPECT_LT((head * figure.eyes - eye).norm(), 1e-12);
+    EXPECT_NEAR((head.linear() * Eigen::Vector3d::UnitZ()).dot(camera.linear().col(2)), 1.0, 1e-12);
+    EXPECT_NEAR((head.linear() * Eigen::Vector3d::UnitY()).dot(-camera.linear().col(1)), 1.0, 1e-12);
+}
+
 // Samples at 100 Hz on a target over [from, to), nothing in between.
 void look(WearerGaze& wearer, double from, double to, const std::string& object, const std::string& aoi) {
     for (double t = from; t < to - 1e-9; t += 0.01) wearer.samples.push_back({t, true, object, aoi});

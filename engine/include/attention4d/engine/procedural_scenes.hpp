@@ -31,7 +31,8 @@ SceneData make_demo_room();
 // vertex colours (shirt, trousers, skin, shoes) over one UV atlas, knees, elbows, hips and
 // ankles blended half-and-half between their two joints, and one looping clip "Walk" (1.1 s;
 // rotations, and the hips' translation for their bob). The mesh is three parts, each its own
-// node: "face" (the head's front), "head" (the rest of the head and the neck) and "body".
+// node: "face" (the head's front), "head_and_neck" (the rest of them) and "body" (node names
+// stay unique: a joint stream addresses the joints by theirs).
 SceneData make_walking_figure();
 
 // Where a wearer's scene camera sits on the figure in its rest pose (model frame): between the

@@ -29,6 +29,9 @@ struct PoseStreamSample {
 // Throws a4d::Error naming the file and line of the first malformed line.
 std::vector<PoseStreamSample> read_pose_stream(const std::string& path);
 
+// One line of a pose stream (world frame, no newline), as read_pose_stream reads it back.
+std::string pose_stream_line(const std::string& object, double time, const Eigen::Isometry3d& world_from_object);
+
 // The camera's pose (camera → world) at a time, or nullopt where it is unknown.
 using CameraPoseAt = std::function<std::optional<Eigen::Isometry3d>(double)>;
 

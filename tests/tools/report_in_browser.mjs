@@ -1,7 +1,7 @@
 // Opens a report.html in Debian's Chromium, headless, or Firefox ESR (under xvfb-run: headless
 // Firefox makes no WebGL context without a display), through puppeteer-core (scripts/setup pins
 // it into .tools/), and checks what a researcher would see:
-//   node report_in_browser.mjs FOLDER [--screenshot FILE.png [--full-page]] [--browser chromium|firefox] [--executable PATH]
+//   node report_in_browser.mjs FOLDER [--screenshot FILE.png [--full-page] [--at SECONDS]] [--browser chromium|firefox] [--executable PATH]
 // FOLDER holds report.html and the outputs it was written from (an a4d process or a4d study
 // output folder). Checks, each printed as it passes; exit 1 at the first failure:
 //   - the page loads with no console error, no page error and no request outside FOLDER
@@ -281,7 +281,8 @@ try {
   }
   if (problems.length) fail(problems.join('; '));
   if (screenshot) {
-    await page.evaluate(() => window.a4dReport.seek(window.a4dReport.duration * 0.4));
+    const at = option('--at');  // seconds; default 40 % of the way
+    await page.evaluate((t) => window.a4dReport.seek(t === null ? window.a4dReport.duration * 0.4 : t), at === undefined ? null : Number(at));
     await new Promise((resolve) => setTimeout(resolve, 500));
     await page.screenshot({ path: screenshot, fullPage: args.includes('--full-page') });
     pass(`screenshot: ${screenshot}`);

@@ -115,6 +115,7 @@ JointEvaluation evaluate_joint_recording(const std::string& joint_folder, const 
     for (const char* kind : {"mutual_gaze", "joint_attention"}) {
         e.ours.push_back(score(kind, true_episodes, found));
         e.floor.push_back(score(kind, true_episodes, floor_episodes));
+        e.ours_to_floor.push_back(score(kind, floor_episodes, found));
     }
     return e;
 }
@@ -129,7 +130,8 @@ nlohmann::json to_json(const JointEvaluation& e) {
         out["clocks"].push_back({{"wearer", c.wearer}, {"offset_s", c.offset_s}, {"truth_s", c.truth_s}, {"error_s", c.error_s}, {"frame_period_s", c.frame_period_s}});
     }
     for (std::size_t k = 0; k < e.ours.size(); ++k) {
-        for (const auto& [who, s] : {std::pair<const char*, const EpisodeScore*>{"ours", &e.ours[k]}, {"floor", &e.floor[k]}}) {
+        for (const auto& [who, s] : {std::pair<const char*, const EpisodeScore*>{"ours", &e.ours[k]}, {"floor", &e.floor[k]},
+                                     {"ours_to_floor", &e.ours_to_floor[k]}}) {
             out["episodes"].push_back({{"of", who}, {"kind", s->kind}, {"truth", s->truth}, {"found", s->found}, {"matched", s->matched},
                                        {"precision", s->precision}, {"recall", s->recall}, {"onset_error_mean_s", s->onset_error_mean_s},
                                        {"onset_error_max_s", s->onset_error_max_s}});
@@ -152,8 +154,9 @@ std::string joint_evaluation_table(const JointEvaluation& e) {
         text += line;
     }
     for (std::size_t k = 0; k < e.ours.size(); ++k) {
-        for (const auto& [who, s] : {std::pair<const char*, const EpisodeScore*>{"ours", &e.ours[k]}, {"floor", &e.floor[k]}}) {
-            std::snprintf(line, sizeof line, "%-15s %-5s: %zu true, %zu found, precision %.3f, recall %.3f, onset error mean %.0f ms, max %.0f ms\n",
+        for (const auto& [who, s] : {std::pair<const char*, const EpisodeScore*>{"ours", &e.ours[k]}, {"floor", &e.floor[k]},
+                                     {"ours to the floor", &e.ours_to_floor[k]}}) {
+            std::snprintf(line, sizeof line, "%-15s %-17s: %zu true, %zu found, precision %.3f, recall %.3f, onset error mean %.0f ms, max %.0f ms\n",
                           s->kind.c_str(), who, s->truth, s->found, s->precision, s->recall, 1e3 * s->onset_error_mean_s, 1e3 * s->onset_error_max_s);
             text += line;
         }

@@ -2,7 +2,9 @@
 // `a4d synth --scenario two-wearers` wrote into DIR — per wearer, the samples on the other wearer
 // against the floor's (the written gaze looked up with every true pose), the clocks against the
 // true offsets, and the social episodes (social_metrics.hpp) against the truth's (the exact gaze),
-// the floor's episodes scored the same way beside ours.
+// the floor's episodes scored the same way beside ours, and ours against the floor's: the eye
+// tracker's noise alone makes and moves episodes where a look skirts an AOI's edge (the floor's
+// own score against the truth says how much), which no localization can undo.
 #pragma once
 
 #include <cstddef>
@@ -38,6 +40,7 @@ struct JointEvaluation {
     std::vector<WearerHitScore> hits;
     std::vector<ClockScore> clocks;
     std::vector<EpisodeScore> ours, floor;  // against the truth
+    std::vector<EpisodeScore> ours_to_floor;  // ours against the floor's episodes: what localization costs
 };
 
 // Throws a4d::Error naming the file that is missing or does not parse.

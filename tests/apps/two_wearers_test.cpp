@@ -26,7 +26,7 @@ protected:
     static void SetUpTestSuite() {
         root_ = new std::string(test::temporary_folder("two_wearers"));
         std::string output;
-        ASSERT_EQ(test::run_a4d("synth --scenario two-wearers --duration 14 --size 640x360 --quiet --out '" + *root_ + "/synth'", output), 0) << output;
+        ASSERT_EQ(test::run_a4d("synth --scenario two-wearers --duration 13 --size 480x270 --quiet --out '" + *root_ + "/synth'", output), 0) << output;
         ASSERT_EQ(test::run_a4d("study run '" + *root_ + "/synth/study.json' --out '" + *root_ + "/out'", output), 0) << output;
         EXPECT_NE(output.find("joint pair: finished"), std::string::npos) << output;
         EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;

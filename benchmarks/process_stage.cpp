@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -132,6 +133,28 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
     if (!options.quick) cases.push_back({640, "auto"});
     run_cases(walk, std::to_string(walk.width) + "x" + std::to_string(walk.height) + "_" + std::to_string(static_cast<int>(walk.duration_s)) + "s", false,
               cases);
+
+    // Long recordings: the same walk at 320×180 for 10 s and for 10 minutes. Peak memory must not
+    // grow with the length: the long case's peak over the short one's, measured straight after it.
+    if (!options.quick) {
+        const auto peak_of = [&](const std::string& c) -> std::optional<double> {
+            for (const BenchRecord& r : records)
+                if (r.case_name == c && r.metric == "peak_rss_mb") return r.value;
+            return std::nullopt;
+        };
+        std::vector<std::string> names;
+        for (double seconds : {10.0, 600.0}) {
+            SynthOptions small = walk;
+            small.out = (folder / ("walk_" + std::to_string(static_cast<int>(seconds)) + "s")).string();
+            small.duration_s = seconds;
+            small.width = 320, small.height = 180;
+            names.push_back("320x180_" + std::to_string(static_cast<int>(seconds)) + "s");
+            run_cases(small, names.back(), false, {{320, "auto"}});
+            fs::remove_all(small.out);  // 10 minutes of video
+        }
+        const auto short_peak = peak_of(names[0] + "_track320"), long_peak = peak_of(names[1] + "_track320");
+        if (short_peak && long_peak) records.push_back({"process", names[1] + "_track320", "peak_rss_vs_10s", *long_peak / *short_peak, "x"});
+    }
 
     // The field case: photographs on walls, floor and poster, a scanned map, the board carried,
     // a person walking, looks away at up to ~200°/s.

@@ -66,16 +66,17 @@ void ensure_parent(const std::string& path) {
 
 }  // namespace
 
-std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model) {
-    std::vector<AttentionPage> pages;
-    const auto object = attention.objects().find(object_id);
-    if (object == attention.objects().end()) return pages;
+namespace {
+
+// Pages filled from a visit of an object's texels (for_each_texel or take_each_texel).
+template <class Visit>
+std::vector<AttentionPage> pages_of(const SceneData& model, Visit&& visit) {
     std::map<std::uint32_t, AttentionPage> by_page;
-    for (const auto& [texel, seconds] : object->second) {
+    visit([&](std::uint32_t texel, double seconds) {
         // Pages are laid out in order of their bases.
         auto it = std::upper_bound(model.texel_pages.begin(), model.texel_pages.end(), texel,
                                    [](std::uint32_t t, const TexelPage& p) { return t < p.base; });
-        if (it == model.texel_pages.begin()) continue;
+        if (it == model.texel_pages.begin()) return;
         const TexelPage& p = *std::prev(it);
         const auto index = static_cast<std::uint32_t>(std::prev(it) - model.texel_pages.begin());
         if (texel - p.base >= std::uint64_t(p.width) * p.height) {
@@ -86,9 +87,20 @@ std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention
             page = {index, p.width, p.height, std::vector<float>(std::size_t(p.width) * p.height, 0.0f)};
         }
         page.seconds[texel - p.base] += static_cast<float>(seconds);
-    }
+    });
+    std::vector<AttentionPage> pages;
     for (auto& [index, page] : by_page) pages.push_back(std::move(page));
     return pages;
+}
+
+}  // namespace
+
+std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model) {
+    return pages_of(model, [&](auto&& f) { attention.for_each_texel(object_id, f); });
+}
+
+std::vector<AttentionPage> take_attention_pages(AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model) {
+    return pages_of(model, [&](auto&& f) { attention.take_each_texel(object_id, f); });
 }
 
 namespace {
@@ -108,21 +120,18 @@ double scale_of_shown(const std::vector<std::vector<float>>& shown, const Heatma
     return attended[rank];
 }
 
-// An object's pages with attention, as pictures show them (blurred once), and the scale.
-struct ShownPages {
-    std::vector<AttentionPage> pages;
-    std::vector<std::vector<float>> shown;  // a page each
-    double scale = 0;
-};
+}  // namespace
 
-ShownPages shown_pages(const AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model, const HeatmapStyle& style) {
-    ShownPages out;
-    out.pages = attention_pages(attention, object_id, model);
+ShownAttention shown_attention(std::vector<AttentionPage> pages, const HeatmapStyle& style) {
+    ShownAttention out;
+    out.pages = std::move(pages);
     out.shown.resize(out.pages.size());
     parallel_for(out.pages.size(), [&](std::size_t i) { out.shown[i] = displayed(out.pages[i], style); });
     out.scale = scale_of_shown(out.shown, style);
     return out;
 }
+
+namespace {
 
 std::vector<std::uint8_t> heatmap_of_shown(const std::vector<float>& shown, double scale, const HeatmapStyle& style) {
     std::vector<std::uint8_t> rgba(shown.size() * 4, 0);
@@ -219,7 +228,11 @@ void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapSty
 std::vector<std::string> write_attention_images(const AttentionAccumulator& attention, std::uint32_t object_id,
                                                 const SceneData& model, const std::string& folder, const std::string& name,
                                                 const HeatmapStyle& style) {
-    const ShownPages pages = shown_pages(attention, object_id, model, style);
+    return write_attention_images(shown_attention(attention_pages(attention, object_id, model), style), folder, name, style);
+}
+
+std::vector<std::string> write_attention_images(const ShownAttention& pages, const std::string& folder, const std::string& name,
+                                                const HeatmapStyle& style) {
     std::vector<std::string> files;
     for (const AttentionPage& page : pages.pages) {
         const std::string stem = folder + "/" + name + "_page" + std::to_string(page.page);
@@ -241,7 +254,10 @@ std::vector<std::string> write_attention_images(const AttentionAccumulator& atte
 
 SceneData bake_attention(const SceneData& model, const AttentionAccumulator& attention, std::uint32_t object_id,
                          const HeatmapStyle& style) {
-    const ShownPages pages = shown_pages(attention, object_id, model, style);
+    return bake_attention(model, shown_attention(attention_pages(attention, object_id, model), style), style);
+}
+
+SceneData bake_attention(const SceneData& model, const ShownAttention& pages, const HeatmapStyle& style) {
     const double scale = pages.scale;
     std::map<std::uint32_t, const std::vector<float>*> shown;
     for (std::size_t i = 0; i < pages.pages.size(); ++i) shown[pages.pages[i].page] = &pages.shown[i];

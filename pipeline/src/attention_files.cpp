@@ -17,11 +17,19 @@ void write_attention_files(const std::vector<AttentionModel>& models, const std:
     std::vector<std::vector<std::uint8_t>> merged_pngs;
     for (const AttentionModel& m : models) {
         std::optional<TraceScope> span(std::in_place, trace, "attention images");
-        write_attention_images(*m.attention, m.object_id, *m.model, folder, m.name, style);
-        span.emplace(trace, "bake attention");
-        baked.push_back(bake_attention(*m.model, *m.attention, m.object_id, style));
+        {
+            // Shown once for the pictures and the baked model; the raw pages dropped once
+            // written, the shown ones once baked: a map's pages are tens of millions of texels.
+            ShownAttention shown = shown_attention(take_attention_pages(*m.attention, m.object_id, *m.model), style);
+            write_attention_images(shown, folder, m.name, style);
+            for (AttentionPage& page : shown.pages) std::vector<float>().swap(page.seconds);
+            span.emplace(trace, "bake attention");
+            baked.push_back(bake_attention(*m.model, shown, style));
+        }
         span.emplace(trace, "write glb");
         std::vector<std::vector<std::uint8_t>> pngs = encode_textures(baked.back().textures);
+        // The glb files take the encoded textures: their pixels are not needed again.
+        for (TextureImage& texture : baked.back().textures) std::vector<std::uint8_t>().swap(texture.rgba);
         write_glb(baked.back(), folder + "/" + m.name + "_attention.glb", &pngs);
         if (!m.world_from_model) continue;
         placed.push_back({&baked.back(), *m.world_from_model, m.name});

@@ -83,6 +83,12 @@ GazeMapping map_gaze(const Recording& recording, RunScene& scene, const FrameTra
         read = recording.read_gaze(collect, on_malformed);
     }
     if (read.truncated_last_line) run.warn(o, gaze_file + ": the file ends inside a line (a recording cut short): that line is left out", 1);
+    // A record a sample for the outputs: reserved, so that growing them leaves nothing behind.
+    out.fixation_inputs.reserve(samples.size());
+    out.targets.reserve(samples.size());
+    out.points.reserve(samples.size());
+    out.durations.reserve(samples.size());
+    out.overlay.reserve(samples.size());
     const auto gaze_start = std::chrono::steady_clock::now();
     const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - gaze_start).count(); };
     std::uint64_t after_video_without_pose = 0;

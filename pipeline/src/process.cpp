@@ -19,7 +19,7 @@ ProcessSummary process(const ProcessOptions& o, RunState& run) {
     const std::unique_ptr<Recording> recording = open_recording(o.recording, {o.camera_file});
     RunScene scene(o.map, o.objects, &run.trace, o.wearers);
     const FrameTrack frames = track_frames(*recording, scene, o, run);
-    const GazeMapping gaze = map_gaze(*recording, scene, frames, o, run);
+    GazeMapping gaze = map_gaze(*recording, scene, frames, o, run);
     const std::uint64_t events = copy_events(*recording, o, run);
     write_outputs(*recording, scene, frames, gaze, events, o, run);
     return run.summary;

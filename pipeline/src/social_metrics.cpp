@@ -73,9 +73,6 @@ SocialMetrics social_metrics(const std::vector<WearerGaze>& wearers, const Socia
             if (look.object == wearers[other].name && look.aoi == settings.face_aoi) face.push_back(look);
         return face;
     };
-    const auto is_wearer = [&](const std::string& object) {
-        return std::any_of(wearers.begin(), wearers.end(), [&](const WearerGaze& w) { return w.name == object; });
-    };
     for (std::size_t a = 0; a < wearers.size(); ++a) {
         for (std::size_t b = a + 1; b < wearers.size(); ++b) {
             const double within = std::max(intervals[a], intervals[b]);  // onsets this close: nobody led

@@ -121,6 +121,13 @@ FrameTracker::FrameTracker(const Recording& recording, RunScene& scene, const Pr
             run.notes.push_back(recording.device() + "'s camera-IMU rotation is not known here: frames are tracked without the IMU");
         }
     }
+    // A pose a frame and one an IMU sample for the whole recording: reserved, so that growing
+    // them does not leave the freed halves behind (an hour at 200 Hz is 100 MB of IMU poses).
+    // (A damaged header's frame count is not trusted beyond 46 hours at 25 fps.)
+    const auto frames_expected = static_cast<std::size_t>(std::min<std::uint64_t>(frame_total_, std::uint64_t(1) << 22));
+    out_.frame_times.reserve(frames_expected);
+    out_.tracked.reserve(frames_expected);
+    out_.imu.reserve(imu_.size());
     FilterConfig filter_config;
     filter_config.imu_from_camera = imu_from_camera.value_or(Eigen::Isometry3d::Identity());
     filter_config.gravity_world = o.gravity_world;

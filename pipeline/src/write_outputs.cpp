@@ -72,7 +72,7 @@ std::size_t write_fixation_tables(const RunScene& scene, const GazeMapping& gaze
 // Attention: float pages, heatmaps and baked models, the map's and each object's; attention.glb
 // holds the map and every object baked, each object where it was at the last tracked frame (else
 // the first), people in their rest pose.
-void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionAccumulator& attention, const ProcessOptions& o, RunState& run) {
+void write_attention(RunScene& scene, const FrameTrack& frames, AttentionAccumulator& attention, const ProcessOptions& o, RunState& run) {
     const ObjectScene& objects = scene.objects();
     std::vector<AttentionModel> models{{"map", &scene.map(), &attention, 0, Eigen::Isometry3d::Identity()}};
     const DrawList last_scene = objects.draws_at(frames.tracked.empty() ? 0.0 : frames.tracked.back().time);
@@ -94,7 +94,7 @@ void write_attention(RunScene& scene, const FrameTrack& frames, const AttentionA
 
 }  // namespace
 
-void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack& frames, const GazeMapping& gaze, std::uint64_t events,
+void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack& frames, GazeMapping& gaze, std::uint64_t events,
                    const ProcessOptions& o, RunState& run) {
     ProcessSummary& summary = run.summary;
     run.at.stage = "fixations and metrics";

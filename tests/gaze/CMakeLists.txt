@@ -1,5 +1,6 @@
 a4d_test(gaze_hit_test LIBS attention4d::gaze a4d_oracles)
 a4d_test(foveal_attention_test LIBS attention4d::gaze)
+a4d_test(attention_texture_test LIBS attention4d::gaze)
 a4d_test(aoi_labels_test LIBS attention4d::gaze opencv_core opencv_imgcodecs)
 a4d_test(attention_export_test LIBS attention4d::gaze opencv_core opencv_imgcodecs)
 a4d_test(fixation_filter_test LIBS attention4d::gaze attention4d::recordings)

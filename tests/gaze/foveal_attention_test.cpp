@@ -31,11 +31,7 @@ Eigen::Vector3d texel_centre(const SceneData& quad, double half_size, const Eige
 }
 
 double total(const AttentionAccumulator& attention, std::uint32_t object) {
-    const auto found = attention.objects().find(object);
-    double sum = 0;
-    if (found != attention.objects().end())
-        for (const auto& [texel, seconds] : found->second) sum += seconds;
-    return sum;
+    return attention.object_seconds(object);
 }
 
 TEST_F(FovealAttention, FollowsAGaussianInVisualAngle) {
@@ -61,20 +57,21 @@ TEST_F(FovealAttention, FollowsAGaussianInVisualAngle) {
     // 6% off its area. The second moment is off by only Sheppard's 1/12 pixel².)
     double second_moment = 0, sum = 0, farthest = 0;
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& [texel, seconds] : attention.objects().at(4)) {
+    ASSERT_TRUE(attention.has_object(4));
+    attention.for_each_texel(4, [&](std::uint32_t texel, double seconds) {
         const Eigen::Vector3d p = texel_centre(*wall, half, draws[0].world_from_model, texel);
         const double angle = std::atan2(p.head<2>().norm(), p.z());
         sum += seconds;
         second_moment += seconds * angle * angle;
         farthest = std::max(farthest, angle);
         mean += seconds * p.head<2>();
-    }
+    });
     mean /= sum;
     second_moment /= sum * kDegree * kDegree;
     const double expected = 2 * (1 - 5.5 * std::exp(-4.5)) / (1 - std::exp(-4.5));
     std::printf("E[angle^2] = %.4f sigma^2 (expected %.4f), reach %.3f deg, centroid (%.2f, %.2f) mm\n", second_moment, expected,
                 farthest / kDegree, 1e3 * mean.x(), 1e3 * mean.y());
-    EXPECT_NEAR(sum, 0.25, 1e-12);
+    EXPECT_NEAR(sum, 0.25, 1e-6 * 0.25);  // the texels hold floats; the books are in double
     EXPECT_NEAR(attention.attributed(), 0.25, 1e-12);
     EXPECT_NEAR(second_moment, expected, 0.02 * expected);
     EXPECT_LT(farthest, 3.2 * kDegree);  // nothing beyond the window's reach (plus a pixel)
@@ -114,7 +111,7 @@ TEST_F(FovealAttention, AnOccluderTakesItsShareAndShadowsWhatIsBehind) {
     const double expected = std::pow(std::erf(face), 2) / (1 - std::exp(-4.5));
     std::printf("cube share %.4f (expected %.4f), wall %.4f\n", total(attention, 2), expected, total(attention, 1));
     EXPECT_NEAR(total(attention, 2), expected, 0.01);
-    EXPECT_NEAR(total(attention, 1) + total(attention, 2), 1.0, 1e-12);
+    EXPECT_NEAR(total(attention, 1) + total(attention, 2), 1.0, 1e-6);  // texels hold floats
 
     // Wall texels whose four corners are all hidden behind the cube (seen from the eye at the
     // origin) got nothing; some wall texels around it got something.
@@ -145,7 +142,7 @@ TEST_F(FovealAttention, AnOccluderTakesItsShareAndShadowsWhatIsBehind) {
         EXPECT_EQ(attention.texel(1, texel), 0.0) << "wall texel " << texel << " is behind the cube";
     }
     EXPECT_GT(shadowed, 100);
-    EXPECT_GT(attention.objects().at(1).size(), 500u);
+    EXPECT_GT(attention.texels_attended(1), 500u);
 }
 
 TEST_F(FovealAttention, BooksBalanceOverASession) {
@@ -177,7 +174,7 @@ TEST_F(FovealAttention, BooksBalanceOverASession) {
     }
     ASSERT_GT(hit_count, 100);
     ASSERT_LT(hit_count, 150);  // invalid gaze and gaze outside the image are in the mix
-    EXPECT_NEAR(total(attention, 7), hit_weight, 1e-12);
+    EXPECT_NEAR(total(attention, 7), hit_weight, 1e-6 * hit_weight);  // texels hold floats
     EXPECT_NEAR(attention.attributed(), hit_weight, 1e-12);
     EXPECT_NEAR(attention.attributed() + attention.unattributed(), all_weight, 1e-12);
 }

@@ -203,9 +203,8 @@ TEST_F(GazeHits, AttentionIsConservedPeaksAtTheFixationAndSkipsOccludedTexels) {
 
     // Mass: every sample's 10 ms is attributed or not, nothing lost or made up.
     double texture_sum = 0;
-    for (const auto& [object, texels] : attention.objects())
-        for (const auto& [texel, seconds] : texels) texture_sum += seconds;
-    EXPECT_NEAR(texture_sum, attention.attributed(), 1e-12);
+    for (std::uint32_t object : attention.object_ids()) texture_sum += attention.object_seconds(object);
+    EXPECT_NEAR(texture_sum, attention.attributed(), 1e-6 * attention.attributed());  // texels hold floats, the books double
     EXPECT_NEAR(attention.attributed() + attention.unattributed(), 0.01 * queries.size(), 1e-12);
 
     // The peak of the plane's page is where the fixation was: UV of (-0.4, -0.2) on a 2 m quad.
@@ -213,13 +212,13 @@ TEST_F(GazeHits, AttentionIsConservedPeaksAtTheFixationAndSkipsOccludedTexels) {
     const auto peak = std::max_element(page.begin(), page.end()) - page.begin();
     const double peak_u = (peak % 64 + 0.5) / 64, peak_v = (peak / 64 + 0.5) / 64;
     std::printf("attention peak at uv (%.3f, %.3f), expected (0.300, 0.400); box got %.2f s\n", peak_u, peak_v,
-                attention.objects().count(2) ? [&] { double s = 0; for (auto& [t, w] : attention.objects().at(2)) s += w; return s; }() : 0.0);
+                attention.object_seconds(2));
     EXPECT_NEAR(peak_u, 0.3, 0.03);
     EXPECT_NEAR(peak_v, 0.4, 0.03);
 
     // Occlusion: the plane texels straight behind the box (seen from the camera) got nothing,
     // although the scan crossed them; the box got the samples instead.
-    ASSERT_TRUE(attention.objects().count(2));
+    ASSERT_TRUE(attention.has_object(2));
     int behind_checked = 0;
     for (std::size_t i = 52; i + 2 < hits.size(); ++i) {
         // Well inside the box's shadow: the two scan samples on each side hit the box too (a

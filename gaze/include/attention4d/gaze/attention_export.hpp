@@ -33,6 +33,18 @@ struct AttentionPage {
 
 // The pages of an object's model that received any attention.
 std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model);
+// The same, the object's attention moved out of `attention` as the pages fill (a map's pages are
+// tens of millions of texels: held once, not twice).
+std::vector<AttentionPage> take_attention_pages(AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model);
+
+// An object's attention as pictures show it: its pages, each as the style shows it (blurred
+// once), and the value at the top of the colour map.
+struct ShownAttention {
+    std::vector<AttentionPage> pages;
+    std::vector<std::vector<float>> shown;  // a page each
+    double scale = 0;
+};
+ShownAttention shown_attention(std::vector<AttentionPage> pages, const HeatmapStyle& style);
 
 // The value mapped to the top of the colour map for these pages under `style`.
 double heatmap_scale(const std::vector<AttentionPage>& pages, const HeatmapStyle& style);
@@ -53,11 +65,15 @@ void write_heatmap_png(const AttentionPage& page, double scale, const HeatmapSty
 std::vector<std::string> write_attention_images(const AttentionAccumulator& attention, std::uint32_t object_id,
                                                 const SceneData& model, const std::string& folder, const std::string& name,
                                                 const HeatmapStyle& style = {});
+std::vector<std::string> write_attention_images(const ShownAttention& attention, const std::string& folder, const std::string& name,
+                                                const HeatmapStyle& style);
 
 // The model with the object's heatmap baked over its base colour: one texture per ID-texture
 // page (the base texture × factor, resampled to the page, heat blended over it), and parts
 // without UVs un-welded with a colour per triangle. Geometry, nodes and names are kept.
 SceneData bake_attention(const SceneData& model, const AttentionAccumulator& attention, std::uint32_t object_id,
                          const HeatmapStyle& style = {});
+// From the pages as shown (their `seconds` may have been released: only `shown` is read).
+SceneData bake_attention(const SceneData& model, const ShownAttention& attention, const HeatmapStyle& style);
 
 }  // namespace a4d

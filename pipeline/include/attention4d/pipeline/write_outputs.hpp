@@ -15,8 +15,9 @@ namespace a4d {
 std::uint64_t copy_events(const Recording& recording, const ProcessOptions& options, RunState& run);
 
 // Everything after the gaze rows, then summary.json and profile.json. Throws AccountingError when
-// the rows do not add up to the samples read (the outputs are written by then).
-void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack& frames, const GazeMapping& gaze, std::uint64_t events,
+// the rows do not add up to the samples read (the outputs are written by then). The gaze's
+// attention is taken out of it as its files are written (held once at the end of a long run).
+void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack& frames, GazeMapping& gaze, std::uint64_t events,
                    const ProcessOptions& options, RunState& run);
 
 }  // namespace a4d

@@ -1,12 +1,15 @@
 // A Chrome trace (Trace Event Format, JSON) of CPU and GPU stages; opens in Perfetto and
 // chrome://tracing. CPU events are wall-clock; GPU stages are placed at the CPU time their
-// submission started, on their own track.
+// submission started, on their own track. A run of hours has millions of events: each is held in
+// 24 bytes (names interned) and written out one by one, never as one JSON document in memory.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <iosfwd>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace a4d {
@@ -30,17 +33,21 @@ public:
     // GPU stages of one submission that began (on the CPU clock) at submit_us.
     void add_gpu(const std::vector<GpuStageTime>& stages, double submit_us);
 
-    std::string json() const;
+    void write(std::ostream& out) const;
     // Throws a4d::Error naming the file when it cannot be written.
     void write(const std::string& path) const;
 
 private:
     struct Event {
-        std::string name, track;
+        std::uint32_t name, track;  // indices into names_
         double start_us, duration_us;
     };
+    std::uint32_t intern(const std::string& name);
+
     std::chrono::steady_clock::time_point origin_;
     mutable std::mutex mutex_;
+    std::vector<std::string> names_;
+    std::unordered_map<std::string, std::uint32_t> name_ids_;
     std::vector<Event> events_;
 };
 

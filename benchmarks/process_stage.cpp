@@ -7,11 +7,15 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "attention4d/core/camera.hpp"
+#include "attention4d/core/error.hpp"
 #include "attention4d/core/json_file.hpp"
 #include "attention4d/engine/context.hpp"
 #include "attention4d/localization/nid_evaluator.hpp"
@@ -56,6 +60,32 @@ std::string field_photos(const BenchOptions& options) {
     return fs::is_directory(folder) ? folder.string() : std::string();
 }
 
+// `a4d process` with these options in a process of its own (this program again), and that
+// process's peak resident memory in MB: nothing an earlier case left in this one counts.
+std::optional<double> process_in_child(const ProcessOptions& o) {
+    std::vector<std::string> arguments{"a4d", "process", "--recording", o.recording, "--map", o.map, "--out", o.out, "--tracking-width",
+                                       std::to_string(o.tracking_width), "--nid-kernel", o.nid_kernel, "--quiet"};
+    if (!o.objects.empty()) arguments.insert(arguments.end(), {"--objects", o.objects});
+    if (o.initial_pose) {
+        const Eigen::Quaterniond q(o.initial_pose->rotation());
+        const Eigen::Vector3d t = o.initial_pose->translation();
+        char pose[256];
+        std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+        arguments.insert(arguments.end(), {"--initial-pose", pose});
+    }
+    std::vector<char*> argv;
+    for (std::string& a : arguments) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t child = 0;
+    if (posix_spawn(&child, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) throw Error("bench process: cannot start a4d process");
+    int status = 0;
+    struct rusage usage {};
+    if (wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        throw Error("bench process: a4d process on " + o.recording + " failed");
+    }
+    return usage.ru_maxrss * 1024 / 1e6;  // kB → MB (10^6 bytes), as peak_memory_mb()
+}
+
 }  // namespace
 
 std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
@@ -67,7 +97,9 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
         std::uint32_t width;
         std::string nid_kernel;
     };
-    const auto run_cases = [&](const SynthOptions& synth, const std::string& name, bool with_objects, const std::vector<Case>& cases) {
+    // own_process: each case in an `a4d process` of its own (its peak memory its alone).
+    const auto run_cases = [&](const SynthOptions& synth, const std::string& name, bool with_objects, const std::vector<Case>& cases,
+                               bool own_process = false) {
         const SynthSummary made = write_synthetic_recording(synth);
         const Trajectory truth = read_tum(synth.out + "/truth/camera.tum");
         for (const auto& [width, nid_kernel] : cases) {
@@ -80,9 +112,14 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
             process.tracking_width = width;
             process.nid_kernel = nid_kernel;
             process.quiet = true;
-            const bool measured_memory = reset_peak_memory();
-            run_process(process);
-            const std::optional<double> peak_mb = measured_memory ? peak_memory_mb() : std::nullopt;
+            std::optional<double> peak_mb;
+            if (own_process) {
+                peak_mb = process_in_child(process);
+            } else {
+                const bool measured_memory = reset_peak_memory();
+                run_process(process);
+                if (measured_memory) peak_mb = peak_memory_mb();
+            }
             const nlohmann::json summary = read_json_file(process.out + "/summary.json", "summary");
             const std::string c = name + "_track" + std::to_string(width) + (nid_kernel == "auto" ? "" : "_" + nid_kernel);
             const double frames = summary["frames"].get<double>();
@@ -135,7 +172,8 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
               cases);
 
     // Long recordings: the same walk at 320×180 for 10 s and for 10 minutes. Peak memory must not
-    // grow with the length: the long case's peak over the short one's, measured straight after it.
+    // grow with the length: the long case's peak over the short one's, each in a process of its
+    // own (in this one, what the cases before left behind would count, and more for the later).
     if (!options.quick) {
         const auto peak_of = [&](const std::string& c) -> std::optional<double> {
             for (const BenchRecord& r : records)
@@ -149,7 +187,7 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
             small.duration_s = seconds;
             small.width = 320, small.height = 180;
             names.push_back("320x180_" + std::to_string(static_cast<int>(seconds)) + "s");
-            run_cases(small, names.back(), false, {{320, "auto"}});
+            run_cases(small, names.back(), false, {{320, "auto"}}, true);
             fs::remove_all(small.out);  // 10 minutes of video
         }
         const auto short_peak = peak_of(names[0] + "_track320"), long_peak = peak_of(names[1] + "_track320");

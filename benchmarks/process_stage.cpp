@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <spawn.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -61,7 +61,9 @@ std::string field_photos(const BenchOptions& options) {
 }
 
 // `a4d process` with these options in a process of its own (this program again), and that
-// process's peak resident memory in MB: nothing an earlier case left in this one counts.
+// process's peak resident memory in MB: nothing an earlier case left in this one counts. The
+// peak is its VmHWM, read while it runs (a high-water mark: the last read before it exits is
+// its peak); not wait4's ru_maxrss, which Linux carries across exec from the parent's.
 std::optional<double> process_in_child(const ProcessOptions& o) {
     std::vector<std::string> arguments{"a4d", "process", "--recording", o.recording, "--map", o.map, "--out", o.out, "--tracking-width",
                                        std::to_string(o.tracking_width), "--nid-kernel", o.nid_kernel, "--quiet"};
@@ -78,12 +80,18 @@ std::optional<double> process_in_child(const ProcessOptions& o) {
     argv.push_back(nullptr);
     pid_t child = 0;
     if (posix_spawn(&child, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) throw Error("bench process: cannot start a4d process");
+    const std::string status_file = "/proc/" + std::to_string(child) + "/status";
+    std::optional<double> peak_mb;
     int status = 0;
-    struct rusage usage {};
-    if (wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        throw Error("bench process: a4d process on " + o.recording + " failed");
+    while (waitpid(child, &status, WNOHANG) == 0) {
+        std::ifstream in(status_file);
+        for (std::string line; std::getline(in, line);) {
+            if (line.rfind("VmHWM:", 0) == 0) peak_mb = std::stod(line.substr(6)) * 1024 / 1e6;  // kB → MB (10^6 bytes)
+        }
+        usleep(20'000);
     }
-    return usage.ru_maxrss * 1024 / 1e6;  // kB → MB (10^6 bytes), as peak_memory_mb()
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error("bench process: a4d process on " + o.recording + " failed");
+    return peak_mb;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "attention4d/core/chrome_trace.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -38,6 +39,7 @@ void ChromeTrace::write(std::ostream& out) const {
     std::vector<int> track_ids(names_.size(), 0);
     int tracks = 0;
     const auto number = [](double microseconds) {
+        if (!std::isfinite(microseconds)) return std::string("null");  // as JSON has it
         char text[32];
         std::snprintf(text, sizeof text, "%.3f", microseconds);
         return std::string(text);

@@ -16,8 +16,8 @@ bool reset_peak_memory() {
     return static_cast<bool>(clear);
 }
 
-std::optional<double> peak_memory_mb() {
-    std::ifstream status("/proc/self/status");
+std::optional<double> peak_memory_mb(const std::string& status_file) {
+    std::ifstream status(status_file);
     for (std::string line; std::getline(status, line);) {
         if (line.rfind("VmHWM:", 0) != 0) continue;
         std::istringstream fields(line.substr(6));

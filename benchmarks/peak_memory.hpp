@@ -5,13 +5,15 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 namespace a4d {
 
 // Starts a stretch; false when the mark cannot be reset here (then there is no stretch's peak).
 bool reset_peak_memory();
 
-// The stretch's peak resident memory in MB (10^6 bytes); none when /proc/self/status has no VmHWM.
-std::optional<double> peak_memory_mb();
+// The stretch's peak resident memory in MB (10^6 bytes); none when the status file has no VmHWM.
+// Another process's: its /proc/PID/status.
+std::optional<double> peak_memory_mb(const std::string& status_file = "/proc/self/status");
 
 }  // namespace a4d

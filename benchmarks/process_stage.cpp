@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <spawn.h>
@@ -60,21 +59,16 @@ std::string field_photos(const BenchOptions& options) {
     return fs::is_directory(folder) ? folder.string() : std::string();
 }
 
-// `a4d process` with these options in a process of its own (this program again), and that
-// process's peak resident memory in MB: nothing an earlier case left in this one counts. The
-// peak is its VmHWM, read while it runs (a high-water mark: the last read before it exits is
-// its peak); not wait4's ru_maxrss, which Linux carries across exec from the parent's.
-std::optional<double> process_in_child(const ProcessOptions& o) {
+// `a4d process` with these options (the initial pose as the synth wrote it) in a process of its
+// own (this program again), and that process's peak resident memory in MB: nothing an earlier
+// case left in this one counts. The peak is its VmHWM, read while it runs (a high-water mark:
+// the last read before it exits is its peak); not wait4's ru_maxrss, which Linux carries across
+// exec from the parent's.
+std::optional<double> process_in_child(const ProcessOptions& o, const std::string& initial_pose) {
     std::vector<std::string> arguments{"a4d", "process", "--recording", o.recording, "--map", o.map, "--out", o.out, "--tracking-width",
                                        std::to_string(o.tracking_width), "--nid-kernel", o.nid_kernel, "--quiet"};
     if (!o.objects.empty()) arguments.insert(arguments.end(), {"--objects", o.objects});
-    if (o.initial_pose) {
-        const Eigen::Quaterniond q(o.initial_pose->rotation());
-        const Eigen::Vector3d t = o.initial_pose->translation();
-        char pose[256];
-        std::snprintf(pose, sizeof pose, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f", t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-        arguments.insert(arguments.end(), {"--initial-pose", pose});
-    }
+    if (!initial_pose.empty()) arguments.insert(arguments.end(), {"--initial-pose", initial_pose});
     std::vector<char*> argv;
     for (std::string& a : arguments) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -84,10 +78,7 @@ std::optional<double> process_in_child(const ProcessOptions& o) {
     std::optional<double> peak_mb;
     int status = 0;
     while (waitpid(child, &status, WNOHANG) == 0) {
-        std::ifstream in(status_file);
-        for (std::string line; std::getline(in, line);) {
-            if (line.rfind("VmHWM:", 0) == 0) peak_mb = std::stod(line.substr(6)) * 1024 / 1e6;  // kB → MB (10^6 bytes)
-        }
+        if (const auto read = peak_memory_mb(status_file)) peak_mb = read;
         usleep(20'000);
     }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw Error("bench process: a4d process on " + o.recording + " failed");
@@ -122,7 +113,7 @@ std::vector<BenchRecord> run_process_stage(const BenchOptions& options) {
             process.quiet = true;
             std::optional<double> peak_mb;
             if (own_process) {
-                peak_mb = process_in_child(process);
+                peak_mb = process_in_child(process, made.initial_pose);
             } else {
                 const bool measured_memory = reset_peak_memory();
                 run_process(process);

@@ -33,8 +33,8 @@ struct AttentionPage {
 
 // The pages of an object's model that received any attention.
 std::vector<AttentionPage> attention_pages(const AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model);
-// The same, the object's attention moved out of `attention` as the pages fill (a map's pages are
-// tens of millions of texels: held once, not twice).
+// The same, then the object's attention gone from `attention` and its memory handed back (a map's
+// pages are tens of millions of texels: not held twice through the outputs).
 std::vector<AttentionPage> take_attention_pages(AttentionAccumulator& attention, std::uint32_t object_id, const SceneData& model);
 
 // An object's attention as pictures show it: its pages, each as the style shows it (blurred

@@ -57,24 +57,17 @@ public:
                 if ((*seconds)[i] != 0) f(block * kBlockTexels + i, double((*seconds)[i]));
         }
     }
-    // The same visit, each block released once visited: the object is gone from the store
-    // afterwards (for the outputs at the end of a run, which then never hold it twice).
+    // The same visit, then the object gone from the store and its blocks handed back (for the
+    // outputs at the end of a run, which then do not hold it beside the pages made from it).
     template <class F>
     void take_each_texel(std::uint32_t object_id, F&& f) {
-        flush();
-        const auto object = objects_.find(object_id);
-        if (object == objects_.end()) return;
-        for (auto& [block, seconds] : object->second) {
-            for (std::uint32_t i = 0; i < kBlockTexels; ++i)
-                if ((*seconds)[i] != 0) f(block * kBlockTexels + i, double((*seconds)[i]));
-            seconds.reset();
-        }
+        for_each_texel(object_id, f);
         erase(object_id);
     }
     // How many texels of the object have attention, and what they add up to.
     std::size_t texels_attended(std::uint32_t object_id) const;
     double object_seconds(std::uint32_t object_id) const;
-    // Bytes the store holds (blocks, their index, the shares not yet added), for memory records.
+    // Bytes the store holds (blocks, their index, the shares not yet added).
     std::size_t bytes() const;
 
     // One page of an object's ID texture as a row-major image (width × height of the page).

@@ -76,6 +76,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
         double exact_ms, bounded_ms;
         std::uint64_t exact_triangles, bounded_triangles;
         std::uint32_t bounded_draws;
+        std::uint32_t bounded_back_facing;  // clusters and nodes culled as facing away
     };
     const auto key_frame_cost = [&](std::uint32_t width, std::uint32_t height) {
         RenderView key;
@@ -84,6 +85,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
         key.colour = true;
         RenderView bounded = key;
         bounded.max_pixel_error = KeyFrameOptions{}.max_pixel_error;
+        bounded.cull_back_faces = true;  // as render_key_frame draws them
         const PixelRect all{0, 0, width, height};
         std::vector<double> exact_ms, bounded_ms;
         KeyFrameCost cost{};
@@ -96,6 +98,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
             cost.exact_triangles = e.stats.triangles_drawn;
             cost.bounded_triangles = b.stats.triangles_drawn;
             cost.bounded_draws = b.stats.draw_calls;
+            cost.bounded_back_facing = b.stats.back_facing_culled;
         }
         cost.exact_ms = median(exact_ms);
         cost.bounded_ms = median(bounded_ms);
@@ -114,6 +117,7 @@ void measure(Context& context, const RenderCase& c, const BenchOptions& options,
     add("keyframe_320x240_triangles", double(small.bounded_triangles), "triangles");
     add("keyframe_640x480_triangles", double(large.bounded_triangles), "triangles");
     add("keyframe_320x240_draw_calls", double(small.bounded_draws), "draws");
+    add("keyframe_320x240_back_facing_culled", double(small.bounded_back_facing), "clusters");
     if (!gpu.empty()) add("gpu_ms", median(gpu), "ms");
     add("wall_ms", median(wall), "ms");
     add("wall_full_readback_ms", median(wall_full), "ms");

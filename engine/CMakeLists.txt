@@ -21,6 +21,7 @@ a4d_module(engine
     src/lod_cache.cpp
     src/memory_allocator.cpp
     src/mesh_lod.cpp
+    src/normal_cones.cpp
     src/offscreen_renderer.cpp
     src/png_encoder.cpp
     src/procedural_figure.cpp

@@ -347,6 +347,7 @@ SceneData load_gltf(const std::string& path, const GltfLoadOptions& options) {
     for (const auto& material : model.materials) {
         Material m;
         m.name = material.name;
+        m.double_sided = material.doubleSided;
         const auto& factor = material.pbrMetallicRoughness.baseColorFactor;
         if (factor.size() == 4) m.base_color_factor = Eigen::Vector4f(float(factor[0]), float(factor[1]), float(factor[2]), float(factor[3]));
         const int image = base_color_image(material);

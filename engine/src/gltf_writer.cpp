@@ -189,7 +189,7 @@ void write_glb(const SceneData& scene, const std::string& path, const std::vecto
                                                   material.base_color_factor[2], material.base_color_factor[3]};
         m.pbrMetallicRoughness.baseColorTexture.index = material.base_color_texture;
         m.pbrMetallicRoughness.metallicFactor = 0.0;
-        m.doubleSided = true;
+        m.doubleSided = material.double_sided;
         model.materials.push_back(std::move(m));
     }
 

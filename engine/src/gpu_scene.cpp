@@ -79,6 +79,7 @@ ModelHandle GpuScene::add_model(std::shared_ptr<const SceneData> data, PartLods 
     model->indices = create_device_buffer(runner_, data->indices.data(), data->indices.size() * sizeof(std::uint32_t),
                                           VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     model->lods = std::move(lods);
+    model->cones = part_cones(*data, model->lods);
     if (!model->lods.indices.empty()) {
         model->lod_indices = create_device_buffer(runner_, model->lods.indices.data(), model->lods.indices.size() * sizeof(std::uint32_t),
                                                   VK_BUFFER_USAGE_INDEX_BUFFER_BIT);

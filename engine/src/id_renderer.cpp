@@ -11,6 +11,7 @@
 #include "attention4d/engine/error.hpp"
 #include "attention4d/engine/gpu_profiler.hpp"
 #include "attention4d/engine/gpu_scene.hpp"
+#include "attention4d/engine/normal_cones.hpp"
 #include "attention4d/engine/shader_module.hpp"
 #include "attention4d/engine/skinning.hpp"
 #include "id_pass.h"
@@ -68,17 +69,35 @@ struct ClusterRun {
     std::uint32_t first, end;
 };
 
+// What one instance's view culls a part's clusters by: the view's planes in part coordinates,
+// and where back faces are left out, the part's normal cones and the eye in part coordinates.
+struct ClusterView {
+    const PartPlanes& planes;
+    const PartCones* cones = nullptr;  // null: back faces are drawn
+    Eigen::Vector3d eye = Eigen::Vector3d::Zero();
+};
+
 // Appends the runs of clusters under node `index` of `level` (−1: the clusters themselves) that
-// the view may see, descending only into nodes partly in view. Depth first in index order, so
+// the view may see, descending only into nodes partly in view or, where back faces are left out,
+// partly facing away (`toward`: everything below faces the eye). Depth first in index order, so
 // runs come out sorted and touching runs are merged as they come.
-void collect_visible_clusters(const Part& part, const PartPlanes& view, int level, std::size_t index,
-                              std::vector<ClusterRun>& runs, std::uint32_t& tested) {
+void collect_visible_clusters(const Part& part, const ClusterView& view, int level, std::size_t index,
+                              std::vector<ClusterRun>& runs, RenderStats& stats, bool toward = false) {
     const Eigen::AlignedBox3d& box =
         level < 0 ? part.clusters[index].bounds : part.cluster_levels[static_cast<std::size_t>(level)][index];
-    ++tested;
-    const BoxInView in_view = classify(view, box);
+    ++stats.cluster_tests;
+    const BoxInView in_view = classify(view.planes, box);
     if (in_view == BoxInView::outside) return;
-    if (in_view == BoxInView::inside || level < 0) {
+    if (view.cones && !toward) {
+        const NormalCone& cone = level < 0 ? view.cones->clusters[index] : view.cones->levels[static_cast<std::size_t>(level)][index];
+        const Facing side = facing(cone, box, view.eye);
+        if (side == Facing::away) {
+            ++stats.back_facing_culled;
+            return;
+        }
+        toward = side == Facing::toward;
+    }
+    if (level < 0 || (in_view == BoxInView::inside && (!view.cones || toward))) {
         // The clusters a node covers: a contiguous range, fanout^(level + 1) wide.
         std::size_t span = 1;
         for (int l = 0; l <= level; ++l) span *= kClusterFanout;
@@ -93,7 +112,7 @@ void collect_visible_clusters(const Part& part, const PartPlanes& view, int leve
     }
     const std::size_t below = level == 0 ? part.clusters.size() : part.cluster_levels[static_cast<std::size_t>(level - 1)].size();
     for (std::size_t child = index * kClusterFanout; child < std::min(below, (index + 1) * kClusterFanout); ++child) {
-        collect_visible_clusters(part, view, level - 1, child, runs, tested);
+        collect_visible_clusters(part, view, level - 1, child, runs, stats, toward);
     }
 }
 
@@ -108,6 +127,7 @@ struct LodSelector {
     const Part& part;
     const PartLod& lod;
     const PartPlanes& view;
+    const PartCones* cones;  // null: back faces are drawn
     Eigen::Vector3d eye;  // the camera's centre in part coordinates
     double focal;         // pixels per unit of part coordinates at distance 1
     double max_error;
@@ -124,6 +144,11 @@ struct LodSelector {
         // The node's error seen from the nearest point of its bounds, in pixels.
         const double distance = std::max(near, box.exteriorDistance(eye));
         if (double(node.error) * focal <= max_error * distance) {
+            // Tested by the simplified node's own triangles, which are not the full mesh's.
+            if (cones && facing(cones->lod_levels[level - lod.first_level][index], box, eye) == Facing::away) {
+                ++stats.back_facing_culled;
+                return;
+            }
             ++stats.lod_nodes_drawn;
             stats.triangles_drawn += node.index_count / 3;
             if (!simplified.empty() && simplified.back().first_index + simplified.back().index_count == node.first_index) {
@@ -138,7 +163,7 @@ struct LodSelector {
             if (level - 1 >= lod.first_level) {
                 visit(level - 1, child);
             } else {
-                collect_visible_clusters(part, view, static_cast<int>(level) - 1, child, full, stats.cluster_tests);
+                collect_visible_clusters(part, ClusterView{view, cones, eye}, static_cast<int>(level) - 1, child, full, stats);
             }
         }
     }
@@ -169,6 +194,7 @@ struct Batch {
     std::uint32_t first_draw;
     std::uint32_t instance_count;
     std::uint32_t texture_index;
+    bool one_sided = false;   // drawn without back faces
     bool simplified = false;  // then first_cluster/cluster_count are unused and this run is drawn
     IndexRun simplified_run{0, 0};
 };
@@ -204,6 +230,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
     RenderStats& stats = frame.stats;
     std::vector<PartPlanes> visible_instances;  // the view's planes in each visible instance's part frame
     std::vector<Eigen::Matrix4d> visible_world_from_part;
+    std::vector<Eigen::Vector3d> visible_eyes;  // the camera's centre in each visible instance's part frame
     std::vector<ClusterRun> runs;               // visible clusters of the current part
     for (ModelHandle handle = 0; handle < scene.model_count(); ++handle) {
         const GpuModel& model = scene.model(handle);
@@ -217,9 +244,13 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
             const auto first_draw = static_cast<std::uint32_t>(draw_data.size());
             visible_instances.clear();
             visible_world_from_part.clear();
+            visible_eyes.clear();
             // A skinned part is drawn with its instances' poses; its rest-pose clusters say nothing
             // about where a pose puts them, so it is culled as a whole, by its posed bounds.
             const bool skinned = part.skin >= 0 && model.vertex_skins.valid();
+            // Without back faces where the view asks and the material is single-sided; not for a
+            // mirrored instance, whose triangles wind the other way on screen.
+            bool one_sided = view.cull_back_faces && !skinned && single_sided(data, part);
             for (const DrawInstance& instance : draws) {
                 if (instance.model != handle) continue;
                 const Eigen::Matrix4d world_from_part = instance.world_from_model.matrix() * part.model_from_part;
@@ -249,31 +280,34 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                 draw_data.push_back(d);
                 visible_instances.push_back(planes);
                 visible_world_from_part.push_back(world_from_part);
+                visible_eyes.push_back((world_from_part.inverse() * view.world_from_camera.translation().homogeneous()).head<3>());
+                one_sided = one_sided && world_from_part.topLeftCorner<3, 3>().determinant() > 0;
                 ++stats.parts_drawn;
             }
             if (visible_instances.empty()) continue;
             const auto instance_count = static_cast<std::uint32_t>(visible_instances.size());
             const auto clusters = static_cast<std::uint32_t>(part.clusters.size());
             const PartLod* lod = model.lods.parts.empty() ? nullptr : &model.lods.parts[p];
+            const PartCones* cones = one_sided && p < model.cones.size() && !model.cones[p].empty() ? &model.cones[p] : nullptr;
             if (view.max_pixel_error > 0 && view.cull && !skinned && lod && !lod->empty()) {
                 // Each instance its own selection (instances at other distances want other nodes).
                 const double focal = std::max(view.intrinsics.fx, view.intrinsics.fy);
                 std::uint32_t drawn = 0;
                 for (std::uint32_t i = 0; i < instance_count; ++i) {
-                    const Eigen::Vector3d eye =
-                        (visible_world_from_part[i].inverse() * view.world_from_camera.translation().homogeneous()).head<3>();
                     runs.clear();
                     std::vector<IndexRun> simplified;
-                    LodSelector{part, *lod, visible_instances[i], eye, focal, view.max_pixel_error, view.near, runs, simplified, stats}
+                    LodSelector{part, *lod, visible_instances[i], cones, visible_eyes[i], focal, view.max_pixel_error, view.near, runs, simplified, stats}
                         .visit(part.cluster_levels.size() - 1, 0);
                     for (const ClusterRun& run : runs) {
                         const Cluster& last = part.clusters[run.end - 1];
                         stats.triangles_drawn += last.first_triangle + last.triangle_count - part.clusters[run.first].first_triangle;
-                        frame.batches.push_back({handle, false, p, run.first, run.end - run.first, first_draw + i, 1, texture_index});
+                        frame.batches.push_back({handle, false, p, run.first, run.end - run.first, first_draw + i, 1, texture_index, one_sided});
                         drawn += run.end - run.first;
                     }
                     for (const IndexRun& run : simplified) {
-                        frame.batches.push_back({handle, false, p, 0, 0, first_draw + i, 1, texture_index, true, run});
+                        // With both faces: a simplified node may fold a sliver over (its cone
+                        // then says so, and it is culled only where all of it faces away).
+                        frame.batches.push_back({handle, false, p, 0, 0, first_draw + i, 1, texture_index, false, true, run});
                     }
                 }
                 stats.clusters_culled += clusters * instance_count - std::min(drawn, clusters * instance_count);
@@ -283,8 +317,8 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
             runs.clear();
             if (view.cull && clusters > 1 && !skinned) {
                 const int top = static_cast<int>(part.cluster_levels.size()) - 1;
-                for (const PartPlanes& planes : visible_instances) {
-                    collect_visible_clusters(part, planes, top, 0, runs, stats.cluster_tests);
+                for (std::size_t i = 0; i < visible_instances.size(); ++i) {
+                    collect_visible_clusters(part, ClusterView{visible_instances[i], cones, visible_eyes[i]}, top, 0, runs, stats);
                 }
                 if (visible_instances.size() > 1) merge_runs(runs);
             } else {
@@ -294,7 +328,7 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
             for (const ClusterRun& run : runs) {
                 const Cluster& last = part.clusters[run.end - 1];
                 const std::uint64_t triangles = last.first_triangle + last.triangle_count - part.clusters[run.first].first_triangle;
-                frame.batches.push_back({handle, skinned, p, run.first, run.end - run.first, first_draw, instance_count, texture_index});
+                frame.batches.push_back({handle, skinned, p, run.first, run.end - run.first, first_draw, instance_count, texture_index, one_sided});
                 stats.triangles_drawn += triangles * instance_count;
                 drawn += run.end - run.first;
             }
@@ -308,11 +342,20 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
 // What the command buffer has bound inside the pass, so views after the first re-bind nothing
 // they share: on a CPU driver each state change is work at execution time, per view.
 struct BoundState {
-    bool skinned = false;  // which pipeline is bound
+    VkPipeline pipeline = VK_NULL_HANDLE;
     ModelHandle model = ~0u;
     std::uint32_t texture_index = gpu::kNoTexture;
     std::uint32_t first_triangle = 0;
     bool simplified_indices = false;  // the model's simplified-node index buffer is bound
+};
+
+// The pass's pipelines: rigid parts with and without their back faces, skinned parts (all three
+// of one layout, so bound sets and push constants stay valid across them).
+struct PassPipelines {
+    VkPipeline rigid, one_sided, skinned;
+    VkPipelineLayout layout;
+
+    VkPipeline of(const Batch& batch) const { return batch.skinned ? skinned : batch.one_sided ? one_sided : rigid; }
 };
 
 constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -326,13 +369,14 @@ void begin_pass_state(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipeline
     const gpu::IdPassPush push{{}, gpu::kNoTexture, 0, 0, 0};
     vk.vkCmdPushConstants(cmd, layout, kPushStages, 0, sizeof(push), &push);
     bound = BoundState{};
+    bound.pipeline = pipeline;
 }
 
 // One view's draws inside an open rendering pass, into its window at (x, y).
-void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipeline rigid, VkPipeline skinned, VkPipelineLayout layout,
-                       const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
+void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, const PassPipelines& pipelines, const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
                        std::uint32_t first_draw_base, std::uint32_t x, std::uint32_t y, BoundState& bound, RenderStats& stats) {
     if (frame.batches.empty()) return;  // the window keeps its clear values
+    const VkPipelineLayout layout = pipelines.layout;
     VkViewport viewport{float(x), float(y), float(view.intrinsics.width), float(view.intrinsics.height), 0.0f, 1.0f};
     const VkRect2D scissor{{std::int32_t(x), std::int32_t(y)}, {view.intrinsics.width, view.intrinsics.height}};
     vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
@@ -342,11 +386,11 @@ void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipelin
 
     for (const Batch& batch : frame.batches) {
         const GpuModel& model = scene.model(batch.model);
-        if (batch.skinned != bound.skinned) {
-            // Both pipelines share the layout: bound sets and push constants stay valid.
-            vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, batch.skinned ? skinned : rigid);
-            bound.skinned = batch.skinned;
-            bound.model = ~0u;  // the skinned pipeline reads a second vertex buffer
+        const VkPipeline pipeline = pipelines.of(batch);
+        if (pipeline != bound.pipeline) {
+            if (batch.skinned || bound.pipeline == pipelines.skinned) bound.model = ~0u;  // the skinned pipeline reads a second vertex buffer
+            vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+            bound.pipeline = pipeline;
         }
         if (batch.model != bound.model) {
             const VkDeviceSize zero[2] = {0, 0};
@@ -411,19 +455,21 @@ IdRenderer::IdRenderer(Context& context, GpuScene& scene)
     pipeline_layout_info.pPushConstantRanges = &push;
     vk_check(vk.vkCreatePipelineLayout(context.device(), &pipeline_layout_info, nullptr, &pipeline_layout_),
              "vkCreatePipelineLayout (ID pass)");
-    pipeline_ = create_pipeline(false);
-    skinned_pipeline_ = create_pipeline(true);
+    pipeline_ = create_pipeline(false, false);
+    one_sided_pipeline_ = create_pipeline(false, true);
+    skinned_pipeline_ = create_pipeline(true, false);
 }
 
 IdRenderer::~IdRenderer() {
     const auto& vk = context_.vk();
     vk.vkDestroyPipeline(context_.device(), pipeline_, nullptr);
+    vk.vkDestroyPipeline(context_.device(), one_sided_pipeline_, nullptr);
     vk.vkDestroyPipeline(context_.device(), skinned_pipeline_, nullptr);
     vk.vkDestroyPipelineLayout(context_.device(), pipeline_layout_, nullptr);
     vk.vkDestroyDescriptorSetLayout(context_.device(), draw_layout_, nullptr);
 }
 
-VkPipeline IdRenderer::create_pipeline(bool skinned) {
+VkPipeline IdRenderer::create_pipeline(bool skinned, bool cull_back_faces) {
     ShaderModule vertex(context_, skinned ? std::span<const std::uint32_t>(id_pass_skinned_vert_spv) : std::span<const std::uint32_t>(id_pass_vert_spv));
     ShaderModule fragment(context_, id_pass_frag_spv);
     VkPipelineShaderStageCreateInfo stages[2]{};
@@ -452,8 +498,11 @@ VkPipeline IdRenderer::create_pipeline(bool skinned) {
     viewport.scissorCount = 1;
     VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.polygonMode = VK_POLYGON_MODE_FILL;
-    // No culling: a gaze ray that meets the back of a single-sided surface still hits it.
-    raster.cullMode = VK_CULL_MODE_NONE;
+    // Culling only for views that ask for it (RenderView::cull_back_faces): a gaze ray that meets
+    // the back of a single-sided surface still hits it. Counter-clockwise in framebuffer
+    // coordinates (y down) is glTF's counter-clockwise seen from the front: the camera's y axis
+    // points down too (camera.hpp).
+    raster.cullMode = cull_back_faces ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
     raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     raster.lineWidth = 1.0f;
     VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
@@ -686,9 +735,10 @@ RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, st
         begin_rendering(cmd, targets, colour, {{std::int32_t(x0), std::int32_t(y0)}, {x1 - x0, y1 - y0}});
         BoundState bound;
         begin_pass_state(context_.vk(), cmd, pipeline_, pipeline_layout_, scene_, draw_set, bound);
+        const PassPipelines pipelines{pipeline_, one_sided_pipeline_, skinned_pipeline_, pipeline_layout_};
         for (std::size_t v = 0; v < views.size(); ++v) {
             RenderStats stats = frames[v].stats;
-            record_view_draws(context_.vk(), cmd, pipeline_, skinned_pipeline_, pipeline_layout_, scene_, views[v].view,
+            record_view_draws(context_.vk(), cmd, pipelines, scene_, views[v].view,
                               clip_from_world[v], frames[v], first_draw_base[v], views[v].x, views[v].y, bound, stats);
             total.draw_calls += stats.draw_calls;
             total.parts_drawn += stats.parts_drawn;
@@ -697,6 +747,7 @@ RenderStats IdRenderer::record_batch(VkCommandBuffer cmd, IdTargets& targets, st
             total.cluster_tests += stats.cluster_tests;
             total.triangles_drawn += stats.triangles_drawn;
             total.lod_nodes_drawn += stats.lod_nodes_drawn;
+            total.back_facing_culled += stats.back_facing_culled;
         }
         context_.vk().vkCmdEndRendering(cmd);
     }

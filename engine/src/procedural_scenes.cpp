@@ -122,7 +122,8 @@ SceneData make_cube(double half_size, bool with_uv) {
 SceneData make_sphere_mesh(std::uint32_t triangle_count, double radius) {
     Builder b;
     b.scene.source = "procedural:sphere_" + std::to_string(triangle_count);
-    const int material = b.add_material("sphere", -1);
+    // Closed and wound counter-clockwise seen from outside: single-sided, as a scan's mesh is.
+    const int material = b.add_material("sphere", -1, Eigen::Vector4f::Ones(), false);
     const int node = b.add_node("sphere");
     // A latitude/longitude grid with 2·rings·segments triangles, segments = 2·rings.
     const auto rings = static_cast<std::uint32_t>(std::ceil(std::sqrt(triangle_count / 4.0)));

@@ -20,9 +20,12 @@ inline std::uint32_t rgba(std::uint8_t r, std::uint8_t g, std::uint8_t b) { retu
 struct Builder {
     SceneData scene;
 
-    int add_material(const std::string& name, int texture, Eigen::Vector4f factor = Eigen::Vector4f::Ones()) {
+    // Double-sided unless said otherwise: the generated rooms are seen from inside and outside,
+    // and their walls are not wound for either.
+    int add_material(const std::string& name, int texture, Eigen::Vector4f factor = Eigen::Vector4f::Ones(), bool double_sided = true) {
         Material m;
         m.name = name;
+        m.double_sided = double_sided;
         m.base_color_texture = texture;
         m.base_color_factor = factor;
         scene.materials.push_back(m);

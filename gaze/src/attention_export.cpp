@@ -336,6 +336,7 @@ SceneData bake_attention(const SceneData& model, const ShownAttention& pages, co
         Material m;
         m.name = material ? material->name : "untextured";
         m.base_color_texture = static_cast<int>(baked.textures.size() - 1);
+        m.double_sided = material && material->double_sided;
         baked.materials.push_back(m);
         material_of_page[p] = static_cast<int>(baked.materials.size() - 1);
     }
@@ -362,6 +363,7 @@ SceneData bake_attention(const SceneData& model, const ShownAttention& pages, co
         if (plain < 0) {
             Material m;
             m.name = "attention per triangle";
+            m.double_sided = true;  // shared by the parts of every material without UVs
             baked.materials.push_back(m);
             plain = static_cast<int>(baked.materials.size() - 1);
         }

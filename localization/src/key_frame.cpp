@@ -25,6 +25,7 @@ GreyImage grey_image(const IdPatch& patch) {
 GreyImage render_grey(OffscreenRenderer& renderer, const RenderView& view, const DrawList& draws) {
     RenderView v = view;
     v.colour = true;
+    v.cull_back_faces = true;
     return grey_image(renderer.render_full(v, draws));
 }
 
@@ -34,6 +35,7 @@ KeyFrame render_key_frame(OffscreenRenderer& renderer, const RenderView& view, c
     v.near = options.near;
     v.colour = true;
     v.max_pixel_error = options.max_pixel_error;
+    v.cull_back_faces = true;  // what a camera sees
     const IdPatch patch = renderer.render_full(v, draws);
     KeyFrame key;
     key.world_from_camera = view.world_from_camera;

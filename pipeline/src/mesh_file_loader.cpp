@@ -119,6 +119,11 @@ SceneData load_mesh_file(const std::string& path) {
         const aiMaterial& source = *scene->mMaterials[m];
         Material material;
         material.name = source.GetName().C_Str();
+        // OBJ and PLY say nothing of sides, and the tools that show them draw both: so do we,
+        // unless the file says otherwise.
+        int two_sided = 1;
+        source.Get(AI_MATKEY_TWOSIDED, two_sided);
+        material.double_sided = two_sided != 0;
         aiString reference;
         const bool textured = source.GetTexture(aiTextureType_DIFFUSE, 0, &reference) == AI_SUCCESS ||
                               source.GetTexture(aiTextureType_BASE_COLOR, 0, &reference) == AI_SUCCESS;

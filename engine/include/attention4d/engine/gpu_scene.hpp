@@ -14,6 +14,7 @@
 #include "attention4d/engine/descriptors.hpp"
 #include "attention4d/engine/image.hpp"
 #include "attention4d/engine/mesh_lod.hpp"
+#include "attention4d/engine/normal_cones.hpp"
 #include "attention4d/engine/scene_data.hpp"
 
 namespace a4d {
@@ -34,6 +35,9 @@ struct GpuModel {
     // when no part has any), for views that allow a pixel error.
     PartLods lods;
     Buffer lod_indices;
+    // Normal cones of the single-sided parts' clusters, nodes and simplified nodes, for views
+    // that leave back faces out (normal_cones.hpp).
+    std::vector<PartCones> cones;
     std::shared_ptr<const SkinPose> rest_pose;  // drawn for instances that carry no pose
     std::uint32_t first_texture = 0;  // scene-wide index of the model's texture 0
 };

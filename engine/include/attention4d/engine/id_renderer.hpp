@@ -43,6 +43,11 @@ struct RenderView {
     // only: where a simplified node is drawn the primitive id is kNoId (and so is the texel id of
     // parts without UVs). 0: the mesh as given, what gaze lookups need.
     double max_pixel_error = 0;
+    // Leave out the back faces of single-sided materials (glTF's default), as glTF shows them
+    // and a camera sees them: key frames. Off for gaze lookups and ID images, where a ray that
+    // meets the back of a surface still hits it. Clusters facing away are dropped before their
+    // vertices are shaded (normal_cones.hpp).
+    bool cull_back_faces = false;
 };
 
 // A view rendered into a window of the targets whose top-left pixel is (x, y) (batches of small
@@ -63,6 +68,7 @@ struct RenderStats {
     std::uint32_t cluster_tests = 0;    // bounding boxes tested while culling clusters
     std::uint64_t triangles_drawn = 0;
     std::uint32_t lod_nodes_drawn = 0;  // simplified nodes drawn in place of their clusters
+    std::uint32_t back_facing_culled = 0;  // clusters and nodes left out as facing away
 };
 
 class IdRenderer {
@@ -103,13 +109,14 @@ private:
     VkDeviceSize append_frame_data(const void* data, VkDeviceSize bytes);
     VkDeviceSize frame_alignment() const;
     void begin_rendering(VkCommandBuffer cmd, IdTargets& targets, bool colour, const VkRect2D& area);
-    VkPipeline create_pipeline(bool skinned);
+    VkPipeline create_pipeline(bool skinned, bool cull_back_faces);
 
     Context& context_;
     GpuScene& scene_;
     VkDescriptorSetLayout draw_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkPipeline one_sided_pipeline_ = VK_NULL_HANDLE;  // back faces culled
     VkPipeline skinned_pipeline_ = VK_NULL_HANDLE;
     DescriptorArena frame_sets_;  // draw-data sets of the current frame
     Buffer draw_data_;

@@ -34,6 +34,9 @@ struct Material {
     std::string name;
     Eigen::Vector4f base_color_factor = Eigen::Vector4f::Ones();
     int base_color_texture = -1;  // index into SceneData::textures
+    // glTF's doubleSided (false when a file leaves it out): a single-sided surface seen from
+    // behind is not drawn in the images a camera would see (RenderView::cull_back_faces).
+    bool double_sided = false;
 };
 
 // One page of a model's ID texture. Texel ids of the page are base + row * width + column; a

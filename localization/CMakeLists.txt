@@ -8,11 +8,13 @@ a4d_module(localization
     src/gyro_bridge.cpp
     src/key_frame.cpp
     src/live_frame.cpp
+    src/map_search.cpp
     src/nid.cpp
     src/nid_evaluator.cpp
     src/nid_gpu.cpp
     src/nid_native.cpp
     src/nid_tracker.cpp
+    src/search_candidates.cpp
     src/still_interval.cpp
     src/visual_measurement.cpp
   COMPONENTS engine

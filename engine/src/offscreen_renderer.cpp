@@ -45,13 +45,15 @@ RenderResult OffscreenRenderer::render(const RenderView& view, const DrawList& d
 RenderResult OffscreenRenderer::render_batch(std::span<const PlacedView> views, std::uint32_t width, std::uint32_t height,
                                             const DrawList& draws) {
     TraceScope span(trace_, "render batch of " + std::to_string(views.size()));
-    if (!batch_targets_ || batch_targets_->width() != width || batch_targets_->height() != height) {
-        batch_targets_ = std::make_unique<IdTargets>(context_, width, height, false);
+    const bool colour = !views.empty() && views.front().view.colour;
+    if (!batch_targets_ || batch_targets_->width() != width || batch_targets_->height() != height ||
+        (colour && !batch_targets_->has_colour())) {
+        batch_targets_ = std::make_unique<IdTargets>(context_, width, height, colour);
     }
     const PixelRect all{0, 0, width, height};
     RenderResult result = submit([&](VkCommandBuffer cmd) {
         const RenderStats stats = renderer_.record_batch(cmd, *batch_targets_, views, draws, &profiler_);
-        readback_.record(cmd, *batch_targets_, {&all, 1}, false);
+        readback_.record(cmd, *batch_targets_, {&all, 1}, colour);
         return stats;
     });
     // Depth is converted with each view's own near plane by the caller; the first one's here.

@@ -64,12 +64,18 @@ void add_process_options(CLI::App& command, ProcessArguments& a) {
     command.add_option("--map-aoi", o->map_aoi, "AOI file for the map (gaze/aoi_labels.hpp's format); without one, the map's named nodes are its AOIs");
     command.add_flag("!--no-map-node-aois", o->map_aoi_from_names, "without --map-aoi, give the map no AOIs (rather than one per named node)");
     command.add_option("--initial-pose", a.initial_pose,
-                       "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects)");
+                       "camera-to-world pose at the first frame, \"tx ty tz qx qy qz qw\" (default: from anchor tags in --objects, "
+                       "else searched for over the whole map)");
     command.add_option("--out", o->out, "output folder");
     command.add_option("--hint-radius", o->hint_radius_m, "treat --initial-pose as a hint: search the first frame's pose within this many metres")
         ->capture_default_str();
     command.add_option("--hint-angle", o->hint_angle_deg, "… and within this many degrees")->capture_default_str();
     command.add_option("--hint-candidates", o->hint_candidates, "poses tried by the search")->capture_default_str();
+    command.add_flag("!--no-map-search", o->map_search,
+                     "never search the whole map for the camera (neither the first pose without --initial-pose or anchor tags, nor after a loss)");
+    command.add_option("--map-search-after-loss", o->map_search_after_loss_s,
+                       "search the whole map for a camera lost this many seconds (0: never)")
+        ->capture_default_str();
     command.add_option("--clock-offset", o->clock_offset_s, "seconds added to gaze times to put them on the video's clock")->capture_default_str();
     command.add_option("--tracking-width", o->tracking_width, "frames are tracked at this width in pixels (default: 320 for nid, 960 for features)");
     command

@@ -19,7 +19,8 @@ namespace {
 // (The rest — AOIs, foveal sigma, I-VT, clock offset, overlay — shape only the later stages,
 // which a resumed run does again whole, so they may change.)
 const char* const kFrameSettings[] = {"recording", "camera_file", "map", "objects", "localizer", "tracking_width", "use_imu", "initial_pose",
-                                      "hint_radius_m", "hint_angle_deg", "hint_candidates", "gravity"};
+                                      "hint_radius_m", "hint_angle_deg", "hint_candidates", "gravity",
+                                      "map_search", "map_search_after_loss_s"};
 
 // The rows of a table on disk (lines after the header); 0 when it is not there.
 std::uint64_t rows_on_disk(const std::string& path) {
@@ -46,6 +47,8 @@ nlohmann::json run_settings(const ProcessOptions& o) {
     settings["hint_radius_m"] = o.hint_radius_m;
     settings["hint_angle_deg"] = o.hint_angle_deg;
     settings["hint_candidates"] = o.hint_candidates;
+    settings["map_search"] = o.map_search;
+    settings["map_search_after_loss_s"] = o.map_search_after_loss_s;
     settings["gravity"] = {o.gravity_world.x(), o.gravity_world.y(), o.gravity_world.z()};
     settings["map_aoi"] = o.map_aoi;
     settings["map_aoi_from_names"] = o.map_aoi_from_names;

@@ -16,6 +16,7 @@
 #include "attention4d/localization/blank_frame.hpp"
 #include "attention4d/localization/feature_localizer.hpp"
 #include "attention4d/localization/live_frame.hpp"
+#include "attention4d/localization/map_search.hpp"
 #include "attention4d/localization/nid_tracker.hpp"
 #include "attention4d/pipeline/relocalization.hpp"
 #include "attention4d/pipeline/tracking_log.hpp"
@@ -72,6 +73,12 @@ private:
     const cv::Mat& grey8();
     // The filter's camera poses at the IMU samples it has taken since the last call.
     void sample_filter();
+    // A map-wide search for this frame's pose (map_search.hpp), recorded in out_.map_searches;
+    // none again before a second of video has passed.
+    MapSearchResult search_map_for(const GreyImage& grey, std::uint64_t index, double time, const char* reason);
+    // The map's up in camera coordinates from the accelerometer while the head is still around
+    // `time`, or none (no IMU, or moving).
+    std::optional<Eigen::Vector3d> camera_up_at(double time) const;
 
     const Recording& recording_;
     RunScene& scene_;
@@ -91,6 +98,10 @@ private:
     std::optional<Pose> logged_key_frame_;  // the key frame pose tracking.csv last has
     Pose before_ = Pose::Identity(), previous_ = Pose::Identity();
     bool located_ = false, have_previous_ = false, have_two_ = false, tag_tracked_ = false;
+    bool first_pose_by_search_ = false;  // neither a given pose nor anchor tags: the map-wide search finds it
+    double next_search_time_ = -1e300;   // no map-wide search before this video time
+    std::optional<double> lost_since_;    // the time of the first frame of the current lost stretch
+    std::optional<NidKernel> nid_kernel_;
     std::uint64_t undecodable_ = 0, blank_frames_ = 0, frame_total_ = 0;
     cv::VideoCapture video_;
     cv::Mat frame_, grey_frame_;
@@ -106,6 +117,7 @@ FrameTracker::FrameTracker(const Recording& recording, RunScene& scene, const Pr
     undistorter_ = std::make_unique<LiveFrameUndistorter>(camera, out_.tracking);
     const NidKernel nid_kernel = nid_kernel_named(o.nid_kernel).value_or(default_nid_kernel(scene.context()));
     tracker_ = make_localizer(o.localizer, scene.context(), scene.renderer(), map_, out_.tracking, nid_kernel);
+    nid_kernel_ = nid_kernel;
     if (o.localizer == "nid") out_.nid_kernel = nid_kernel_name(nid_kernel);
     if (!video_.open(recording.files().video, cv::CAP_FFMPEG)) throw Error(recording.files().video + ": cannot open the scene video (FFmpeg)");
     listed_times_ = listed_frame_times(recording, &run.notes);
@@ -140,12 +152,18 @@ FrameTracker::FrameTracker(const Recording& recording, RunScene& scene, const Pr
         tracking_log_.emplace(o.out + "/tracking.csv");
     }
     // The first pose: the given one, or the first frame in which anchor tags (fixed objects with
-    // tags) are seen; frames before that are lost.
+    // tags) are seen, or else the first frame the map-wide search finds; frames before that are
+    // not located.
     if (!o.initial_pose && !scene.objects().has_anchors()) {
-        throw Error("neither --initial-pose nor anchor tags (a fixed object with \"tags\" in --objects): the first pose is unknown");
+        if (!o.map_search) {
+            throw Error("neither --initial-pose nor anchor tags (a fixed object with \"tags\" in --objects), and the map-wide search is off "
+                        "(--no-map-search): the first pose is unknown");
+        }
+        first_pose_by_search_ = true;
     }
     before_ = previous_ = o.initial_pose.value_or(Pose::Identity());
     located_ = o.initial_pose.has_value();
+    if (o.initial_pose) out_.first_pose = {{"source", o.hint_radius_m > 0 ? "hint search" : "given"}, {"frame", 0}};
     for (const auto& object : scene.objects().objects()) tag_tracked_ |= object.spec.pose.source == ObjectPoseSource::apriltag;
 }
 
@@ -160,6 +178,58 @@ void FrameTracker::sample_filter() {
         const PoseEstimate e = filter_->pose_at(imu_[imu_sampled_].time);
         if (e.valid()) out_.imu.push_back({imu_[imu_sampled_].time, e.world_from_camera});
     }
+}
+
+std::optional<Eigen::Vector3d> FrameTracker::camera_up_at(double time) const {
+    // Still: the accelerometer within 0.5 m/s² of its mean over ±0.25 s, the mean within 0.5 m/s²
+    // of gravity. Specific force reads up at rest.
+    constexpr double kWindow = 0.25, kSteady = 0.5;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::vector<const ImuSample*> near;
+    for (const ImuSample& s : imu_) {
+        if (std::abs(s.time - time) > kWindow) continue;
+        near.push_back(&s);
+        sum += s.accel;
+    }
+    if (near.size() < 5) return std::nullopt;
+    const Eigen::Vector3d mean = sum / double(near.size());
+    if (std::abs(mean.norm() - o_.gravity_world.norm()) > kSteady) return std::nullopt;
+    for (const ImuSample* s : near)
+        if ((s->accel - mean).norm() > kSteady) return std::nullopt;
+    // X_imu = T · X_cam: a direction in the IMU frame is Tᵀ's rotation of it in the camera's.
+    return filter_->config().imu_from_camera.linear().transpose() * mean.normalized();
+}
+
+MapSearchResult FrameTracker::search_map_for(const GreyImage& grey, std::uint64_t index, double time, const char* reason) {
+    TraceScope span(&run_.trace, "map search");
+    MapSearchOptions options;
+    options.grid.up = -o_.gravity_world.normalized();
+    options.grid.camera_up = camera_up_at(time);
+    options.kernel = nid_kernel_;
+    const MapSearchResult found = search_map(scene_.context(), scene_.renderer(), map_, out_.tracking, grey, time, options);
+    nlohmann::json entry = {{"frame", index},
+                            {"time", time},
+                            {"reason", reason},
+                            {"found", found.found},
+                            {"final_nid", found.nid},
+                            {"positions", found.positions},
+                            {"candidates", found.candidates},
+                            {"tracked_at_full_size", found.refined},
+                            {"up_from_imu", options.grid.camera_up.has_value()},
+                            {"seconds", found.seconds}};
+    if (found.runner_up_nid) {
+        entry["runner_up_nid"] = *found.runner_up_nid;
+        entry["runner_up_distance_m"] = found.runner_up_distance_m;
+        entry["runner_up_angle_deg"] = found.runner_up_angle_deg;
+    }
+    if (!found.why.empty()) entry["why"] = found.why;
+    out_.map_searches.push_back(entry);
+    next_search_time_ = time + 1.0;
+    if (!o_.quiet) {
+        std::printf("map-wide search (%s) at frame %llu: %s in %.1f s\n", reason, static_cast<unsigned long long>(index),
+                    found.found ? "found" : found.why.c_str(), found.seconds);
+    }
+    return found;
 }
 
 void FrameTracker::accept(double time, const Pose& world_from_camera, const TrackingQuality& quality) {
@@ -255,6 +325,24 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
         previous_ = before_ = found.world_from_camera;
         if (!found.doubt.empty()) run_.warn(o_, found.doubt, 1);
     }
+    if (!located_ && first_pose_by_search_) {
+        // One search a second of video until a frame is found (a blank or bland start waits).
+        std::optional<MapSearchResult> found;
+        if (time >= next_search_time_ && !is_blank_frame(grey)) found = search_map_for(grey, index, time, "first pose");
+        if (!found || !found->found) {
+            if (found && out_.map_searches.size() == 1) {
+                run_.warn(o_, "frame " + std::to_string(index) + ": the map-wide search found no clear pose (" + found->why +
+                                  "): frames are searched again every second until one is (--initial-pose gives one)", 1);
+            }
+            row.status = FrameStatus::not_located;
+            log_row(row);
+            return;
+        }
+        before_ = previous_ = found->world_from_camera;
+        located_ = true;
+        out_.first_pose = out_.map_searches.back();
+        out_.first_pose["source"] = "map search";
+    }
     if (!located_) {
         const auto anchor = scene_.objects().locate_camera(grey8(), recording_.camera());
         if (!anchor) {
@@ -264,6 +352,7 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
         }
         before_ = previous_ = *anchor;
         located_ = true;
+        out_.first_pose = {{"source", "anchor tags"}, {"frame", index}, {"time", time}};
     }
     if (is_blank_frame(grey)) {
         // Nothing to see (the lens covered): not tracked, the localizer left as it was (its key
@@ -303,6 +392,25 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
         if (retry.status == TrackingStatus::tracked || retry.quality.final_nid < result.quality.final_nid) result = retry;
     }
     track_span.reset();
+    if (result.status == TrackingStatus::tracked) {
+        lost_since_.reset();
+    } else {
+        // Lost for longer than the local recovery reaches: the whole map is searched again.
+        if (!lost_since_) lost_since_ = time;
+        if (o_.map_search && o_.map_search_after_loss_s > 0 && time - *lost_since_ >= o_.map_search_after_loss_s &&
+            time >= next_search_time_) {
+            const MapSearchResult found = search_map_for(grey, index, time, "after loss");
+            if (found.found) {
+                TrackingResult again = tracker_->track(grey, time, found.world_from_camera);
+                again.evaluations += result.evaluations;
+                if (again.status == TrackingStatus::tracked) {
+                    result = again;
+                    result.recovered = true;
+                    lost_since_.reset();
+                }
+            }
+        }
+    }
     const bool good = result.status == TrackingStatus::tracked;
     row.status = good ? FrameStatus::tracked : FrameStatus::lost;
     row.recovered = result.recovered;
@@ -356,6 +464,10 @@ FrameTrack FrameTracker::run() {
         run_.notes.push_back(std::to_string(blank_frames_) + " frames were blank (black, white or flat: a covered lens?): not tracked");
     }
     summary.blank_frames = blank_frames_;
+    if (first_pose_by_search_ && !located_ && !o_.stop_requested()) {
+        run_.notes.push_back("the map-wide search found no frame's pose in " + std::to_string(out_.map_searches.size()) +
+                             " searches: no frame is located (give --initial-pose, or anchor tags in --objects)");
+    }
     if (undecodable_ > 0) run_.notes.push_back(std::to_string(undecodable_) + " frames of " + recording_.files().video + " could not be decoded");
     if (unlisted_frames_ > 0) {
         run_.notes.push_back(recording_.files().video + ": FFmpeg decoded " + std::to_string(unlisted_frames_) +

@@ -157,6 +157,8 @@ void write_outputs(const Recording& recording, RunScene& scene, const FrameTrack
     out["map_simplified_from_cache"] = scene.map_lods_from_cache();
     out["frames"] = summary.frames;
     out["tracked_frames"] = summary.tracked_frames;
+    out["first_pose"] = frames.first_pose;
+    out["map_searches"] = frames.map_searches;
     out["blank_frames"] = summary.blank_frames;
     out["tracking_success_rate"] = summary.frames ? double(summary.tracked_frames) / double(summary.frames) : 0.0;
     out["gaze_samples"] = summary.gaze_samples;

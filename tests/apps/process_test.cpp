@@ -220,7 +220,7 @@ TEST_F(ProcessCommand, ARoughHintIsRefinedByASearch) {
 
 // No --initial-pose: the board, declared as a fixed object with its tags, anchors the map and
 // gives the first frame's pose.
-TEST_F(ProcessCommand, AnchorTagsGiveTheFirstPose) {
+TEST_F(ProcessCommand, AnchorTagsOrTheMapWideSearchGiveTheFirstPose) {
     const std::string recording = make_recording();
     const std::string out = test::temporary_folder("process_anchored");
     std::string output;
@@ -235,9 +235,25 @@ TEST_F(ProcessCommand, AnchorTagsGiveTheFirstPose) {
                 trajectory.front().time, 1e3 * worst);
     EXPECT_EQ(trajectory.size(), std::size_t(frames_));  // located in the first frame
     EXPECT_LT(worst, 0.01);
-    // Neither a pose nor anchors: refused with the reason.
+    // Neither a pose nor anchors: the whole map is searched for the first frame's pose.
+    const std::string searched = test::temporary_folder("process_searched");
     output.clear();
-    EXPECT_NE(run_process("--recording '" + recording + "' --map demo --out '" + out + "'", output), 0);
+    ASSERT_EQ(run_process("--recording '" + recording + "' --map demo --tracking-width 320 --no-overlay --no-report --out '" + searched + "'", output), 0)
+        << output;
+    const nlohmann::json summary = read_json_file(searched + "/summary.json", "summary");
+    EXPECT_EQ(summary["first_pose"]["source"], "map search") << summary.dump(1);
+    EXPECT_EQ(summary["first_pose"]["frame"], 0);
+    const Trajectory found = read_tum(searched + "/trajectory.tum");
+    ASSERT_FALSE(found.empty());
+    EXPECT_EQ(found.front().time, trajectory.front().time);
+    const Pose& start = found.front().pose;
+    const double off_deg = Eigen::AngleAxisd(start.linear().transpose() * truth_at(found.front().time).linear()).angle() * 180 / 3.14159265358979;
+    std::printf("searched start: %.2f mm and %.3f deg from the truth\n", 1e3 * (start.translation() - truth_at(found.front().time).translation()).norm(), off_deg);
+    EXPECT_LT((start.translation() - truth_at(found.front().time).translation()).norm(), 0.02);
+    EXPECT_LT(off_deg, 1.0);
+    // ... and with the search off, refused with the reason.
+    output.clear();
+    EXPECT_NE(run_process("--recording '" + recording + "' --map demo --no-map-search --out '" + out + "'", output), 0);
     EXPECT_NE(output.find("neither --initial-pose nor anchor tags"), std::string::npos) << output;
 }
 

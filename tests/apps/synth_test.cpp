@@ -227,6 +227,67 @@ TEST(SynthEndToEnd, StaticWalkTracksAgainstAScannedMap) {
     EXPECT_LT(e["camera_ate"]["rmse_m"].get<double>(), 0.02);
 }
 
+TEST(SynthEndToEnd, WithoutAFirstPoseOrAfterALossTheMapWideSearchFindsTheCamera) {
+    // Camera-like video against the scan (the map gap), no --initial-pose, no anchor tags: the
+    // first frame's pose is searched over the whole room, pitch and roll from the IMU's gravity.
+    const std::string folder = synthesize("dynamic-still-1.5", 2.0, "640x360", "--map-gap");
+    const std::string out = test::temporary_folder("synth_out_searched");
+    std::string output;
+    ASSERT_EQ(test::run_a4d("process --recording '" + folder + "' --map '" + folder + "/map.glb' --objects '" + folder +
+                                "/objects.json' --no-overlay --no-report --out '" + out + "'",
+                            output),
+              0)
+        << output;
+    const nlohmann::json summary = read_json_file(out + "/summary.json", "summary");
+    const nlohmann::json& first = summary["first_pose"];
+    ASSERT_EQ(first["source"], "map search") << summary.dump(1);
+    EXPECT_EQ(first["frame"], 0);
+    EXPECT_TRUE(first["up_from_imu"].get<bool>());
+    EXPECT_GE(first["runner_up_nid"].get<double>() - first["final_nid"].get<double>(), 0.01);
+    EXPECT_EQ(summary["tracked_frames"], summary["frames"]);
+    const Trajectory truth = read_tum(folder + "/truth/camera.tum"), tracked = read_tum(out + "/trajectory.tum");
+    ASSERT_FALSE(tracked.empty());
+    const Eigen::Isometry3d start = tracked.front().pose, true_start = pose_at(truth, tracked.front().time);
+    const double off_m = (start.translation() - true_start.translation()).norm();
+    const double off_deg = Eigen::AngleAxisd(start.linear().transpose() * true_start.linear()).angle() * 180 / 3.14159265358979;
+    std::printf("map-wide search: %.1f mm and %.2f deg from the truth, final NID %.3f (runner-up %.3f), %s s\n", 1e3 * off_m, off_deg,
+                first["final_nid"].get<double>(), first["runner_up_nid"].get<double>(), first["seconds"].dump().c_str());
+    EXPECT_LT(off_m, 0.02);
+    EXPECT_LT(off_deg, 1.0);
+
+    // A first pose given 2.3 m off and upside down: the tracker's own recovery looks only near
+    // it, so the camera stays lost until the map-wide search after half a second finds it.
+    const std::string wrong = test::temporary_folder("synth_out_wrong_start");
+    output.clear();
+    ASSERT_EQ(test::run_a4d("process --recording '" + folder + "' --map '" + folder + "/map.glb' --objects '" + folder +
+                                "/objects.json' --initial-pose \"0.8 1.6 4.5 0 0 0 1\" --no-overlay --no-report --out '" + wrong + "'",
+                            output),
+              0)
+        << output;
+    const nlohmann::json again = read_json_file(wrong + "/summary.json", "summary");
+    ASSERT_GE(again["map_searches"].size(), 1u) << again.dump(1);
+    const nlohmann::json& search = again["map_searches"][0];
+    EXPECT_EQ(search["reason"], "after loss");
+    EXPECT_TRUE(search["found"].get<bool>()) << search.dump();
+    EXPECT_LE(search["time"].get<double>(), 0.6);
+    CsvRows rows(wrong + "/tracking.csv");
+    std::vector<std::string> f;
+    double last_lost = -1;
+    std::size_t after = 0, tracked_after = 0;
+    while (rows.next(f)) {
+        const double time = std::stod(f[rows.column("time_s")]);
+        if (f[rows.column("status")] == "lost") last_lost = time;
+        if (time > search["time"].get<double>()) ++after, tracked_after += f[rows.column("status")] == "tracked";
+    }
+    EXPECT_LT(last_lost, 0.6) << "lost for longer than the search takes to start";
+    EXPECT_EQ(tracked_after, after);
+    double worst = 0;
+    for (const StampedPose& p : read_tum(wrong + "/trajectory.tum")) worst = std::max(worst, (p.pose.translation() - pose_at(truth, p.time).translation()).norm());
+    std::printf("after a wrong start: lost until %.2f s, found by the map-wide search at %.2f s; tracked frames within %.1f mm of the truth\n",
+                last_lost, search["time"].get<double>(), 1e3 * worst);
+    EXPECT_LT(worst, 0.03);
+}
+
 TEST(SynthEndToEnd, DynamicStillTracksTheCarriedBoardByItsTags) {
     std::string out;
     const nlohmann::json e = synth_process_eval("dynamic-still-1.5", 4.0, "", &out);

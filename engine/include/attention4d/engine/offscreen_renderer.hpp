@@ -39,7 +39,8 @@ public:
     // with view.colour, the colour image too.
     RenderResult render(const RenderView& view, const DrawList& draws, std::span<const PixelRect> rects = {});
     // Renders many small views side by side into targets of width × height in one submission
-    // and reads back the whole of them (gaze lookups: one 1×1 view per sample).
+    // and reads back the whole of them (gaze lookups: one 1×1 view per sample); with the first
+    // view's colour, the colour image too (every view of a batch draws colour or none does).
     RenderResult render_batch(std::span<const PlacedView> views, std::uint32_t width, std::uint32_t height, const DrawList& draws);
 
     // Renders and reads back the whole image (for pictures and tests); colour with view.colour.

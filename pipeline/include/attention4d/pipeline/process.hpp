@@ -40,6 +40,11 @@ struct ProcessOptions {
     double hint_radius_m = 0;
     double hint_angle_deg = 0;
     int hint_candidates = 32;
+    // Without initial_pose and without anchor tags the first frame's pose is searched for over the
+    // whole map (localization/map_search.hpp), and so is a camera the tracker has lost for
+    // map_search_after_loss_s (0: never after a loss). Off: a run needs one or the other.
+    bool map_search = true;
+    double map_search_after_loss_s = 0.5;
     double clock_offset_s = 0;                      // added to gaze times to put them on the video's clock
     // Frames are tracked at this width (aspect kept). `a4d bench process`, 1920×1080 walk: 320 px
     // tracks 2.5× faster than 640 (75 vs 255 ms a frame) within 3.0 mm mean / 6.8 mm worst of the

@@ -10,6 +10,8 @@
 #include <optional>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "attention4d/core/camera.hpp"
 #include "attention4d/localization/error_state_filter.hpp"
 #include "attention4d/localization/gyro_bridge.hpp"
@@ -31,6 +33,11 @@ struct FrameTrack {
     std::size_t imu_samples = 0;      // IMU samples the filter took
     std::optional<GyroBridge> gyro;   // the gyro over the recording (with an IMU): bridges stretches of untracked frames
     FilterStatistics filter;
+    // Where the first pose came from (summary.json's first_pose: source "given", "hint search",
+    // "anchor tags" or "map search", the frame, and the search's figures), and every map-wide
+    // search made (for the first pose and after losses).
+    nlohmann::json first_pose = nlohmann::json::object();
+    nlohmann::json map_searches = nlohmann::json::array();
 };
 
 // Counts go to run.summary (frames, tracked_frames, blank_frames), warnings to run.notes; each

@@ -9,6 +9,8 @@
 #include <memory>
 #include <random>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "attention4d/core/camera.hpp"

@@ -315,7 +315,12 @@ TEST(Cli, BenchRenderReportsItsRecords) {
     for (const auto& record : records) {
         for (const char* key : {"stage", "case", "metric", "value", "unit"}) ASSERT_TRUE(record.contains(key)) << record.dump();
         EXPECT_EQ(record["stage"], "render");
-        EXPECT_GT(record["value"].get<double>(), 0.0) << record.dump();
+        // Every figure positive, but a count of clusters culled, which a room seen from inside has none of.
+        if (record["unit"] == "clusters") {
+            EXPECT_GE(record["value"].get<double>(), 0.0) << record.dump();
+        } else {
+            EXPECT_GT(record["value"].get<double>(), 0.0) << record.dump();
+        }
         seen.insert(record["case"].get<std::string>() + "/" + record["metric"].get<std::string>());
     }
     for (const char* expected : {"bundled_640x480/gpu_ms", "bundled_640x480/wall_ms", "bundled_640x480/speedup_vs_embree",

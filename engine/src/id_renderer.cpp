@@ -296,7 +296,8 @@ FrameDraws collect_draws(const GpuScene& scene, const RenderView& view, const Ei
                 for (std::uint32_t i = 0; i < instance_count; ++i) {
                     runs.clear();
                     std::vector<IndexRun> simplified;
-                    LodSelector{part, *lod, visible_instances[i], cones, visible_eyes[i], focal, view.max_pixel_error, view.near, runs, simplified, stats}
+                    LodSelector{part, *lod, visible_instances[i], cones, visible_eyes[i], focal, view.max_pixel_error, view.near, runs, simplified,
+                                stats}
                         .visit(part.cluster_levels.size() - 1, 0);
                     for (const ClusterRun& run : runs) {
                         const Cluster& last = part.clusters[run.end - 1];
@@ -373,7 +374,8 @@ void begin_pass_state(const VulkanFunctions& vk, VkCommandBuffer cmd, VkPipeline
 }
 
 // One view's draws inside an open rendering pass, into its window at (x, y).
-void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, const PassPipelines& pipelines, const GpuScene& scene, const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
+void record_view_draws(const VulkanFunctions& vk, VkCommandBuffer cmd, const PassPipelines& pipelines, const GpuScene& scene,
+                       const RenderView& view, const Eigen::Matrix4d& clip_from_world, const FrameDraws& frame,
                        std::uint32_t first_draw_base, std::uint32_t x, std::uint32_t y, BoundState& bound, RenderStats& stats) {
     if (frame.batches.empty()) return;  // the window keeps its clear values
     const VkPipelineLayout layout = pipelines.layout;

@@ -148,9 +148,12 @@ std::vector<Scored> best_distinct(std::vector<Scored> scored, std::size_t count,
 
 }  // namespace
 
-MapSearchResult search_map(Context& context, OffscreenRenderer& renderer, const DrawList& map, const PinholeIntrinsics& tracking,
-                           const GreyImage& live, double time, const MapSearchOptions& o) {
+MapSearchResult search_map(Context& context, OffscreenRenderer& renderer, const DrawList& map, const PinholeIntrinsics& tracking_size,
+                           const GreyImage& live_at_tracking_size, double time, const MapSearchOptions& o) {
     const auto start = std::chrono::steady_clock::now();
+    const bool narrower = tracking_size.width > o.max_track_width;
+    const PinholeIntrinsics tracking = narrower ? scaled(tracking_size, o.max_track_width) : tracking_size;
+    const GreyImage live = narrower ? shrunk(live_at_tracking_size, tracking.width, tracking.height) : live_at_tracking_size;
     MapSearchResult result;
     const SearchGrid& grid = o.grid;
     const Eigen::Vector3d up = grid.up.normalized();
@@ -187,8 +190,7 @@ MapSearchResult search_map(Context& context, OffscreenRenderer& renderer, const 
     // The neighbourhoods of the best: a finer grid of positions across `up`, heading and pitch.
     const PinholeIntrinsics fine = scaled(tracking, std::min(o.fine_width, tracking.width));
     CandidateScorer fine_scorer(renderer, map, fine, live, sigma_at(fine.width));
-    const Eigen::Vector3d helper = std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d e1 = (helper - helper.dot(up) * up).normalized(), e2 = up.cross(e1);
+    const auto [e1, e2] = horizontal_basis(up);
     const double turn = o.neighbourhood_turn_deg * kPi / 180.0;
     std::vector<Pose> around;
     for (const Scored& k : kept) {

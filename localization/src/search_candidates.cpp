@@ -49,13 +49,6 @@ Eigen::AlignedBox3d map_bounds(const GpuScene& scene, const DrawList& map) {
     return box;
 }
 
-// Two unit vectors across `up`.
-std::pair<Eigen::Vector3d, Eigen::Vector3d> horizontal_basis(const Eigen::Vector3d& up) {
-    const Eigen::Vector3d helper = std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d e1 = (helper - helper.dot(up) * up).normalized();
-    return {e1, up.cross(e1)};
-}
-
 bool inside_triangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     const auto side = [](const Eigen::Vector2d& o, const Eigen::Vector2d& x, const Eigen::Vector2d& y) {
         return (x - o).x() * (y - o).y() - (x - o).y() * (y - o).x();
@@ -65,6 +58,12 @@ bool inside_triangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const E
 }
 
 }  // namespace
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> horizontal_basis(const Eigen::Vector3d& up) {
+    const Eigen::Vector3d helper = std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d e1 = (helper - helper.dot(up) * up).normalized();
+    return {e1, up.cross(e1)};
+}
 
 std::optional<double> floor_height(const GpuScene& scene, const DrawList& map, const Eigen::Vector3d& up_in) {
     const Eigen::Vector3d up = up_in.normalized();

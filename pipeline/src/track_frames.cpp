@@ -74,7 +74,7 @@ private:
     // The filter's camera poses at the IMU samples it has taken since the last call.
     void sample_filter();
     // A map-wide search for this frame's pose (map_search.hpp), recorded in out_.map_searches;
-    // none again before a second of video has passed.
+    // none again before a second of video has passed (after failures 2, 4, … 32 s).
     MapSearchResult search_map_for(const GreyImage& grey, std::uint64_t index, double time, const char* reason);
     // The map's up in camera coordinates from the accelerometer while the head is still around
     // `time`, or none (no IMU, or moving).
@@ -100,6 +100,7 @@ private:
     bool located_ = false, have_previous_ = false, have_two_ = false, tag_tracked_ = false;
     bool first_pose_by_search_ = false;  // neither a given pose nor anchor tags: the map-wide search finds it
     double next_search_time_ = -1e300;   // no map-wide search before this video time
+    double search_wait_ = 1.0;           // seconds of video after a failed search: doubles to 32, 1 again after a success
     std::optional<double> lost_since_;    // the time of the first frame of the current lost stretch
     std::optional<NidKernel> nid_kernel_;
     std::uint64_t undecodable_ = 0, blank_frames_ = 0, frame_total_ = 0;
@@ -224,7 +225,10 @@ MapSearchResult FrameTracker::search_map_for(const GreyImage& grey, std::uint64_
     }
     if (!found.why.empty()) entry["why"] = found.why;
     out_.map_searches.push_back(entry);
-    next_search_time_ = time + 1.0;
+    // A map that does not match the footage (the wrong map, a camera outside it) fails every
+    // search: the waits double so that it costs a few searches, not one a second.
+    next_search_time_ = time + (found.found ? 1.0 : search_wait_);
+    search_wait_ = found.found ? 1.0 : std::min(32.0, 2 * search_wait_);
     if (!o_.quiet) {
         std::printf("map-wide search (%s) at frame %llu: %s in %.1f s\n", reason, static_cast<unsigned long long>(index),
                     found.found ? "found" : found.why.c_str(), found.seconds);
@@ -326,13 +330,13 @@ void FrameTracker::frame(std::uint64_t index, double time, bool decoded) {
         if (!found.doubt.empty()) run_.warn(o_, found.doubt, 1);
     }
     if (!located_ && first_pose_by_search_) {
-        // One search a second of video until a frame is found (a blank or bland start waits).
+        // Searched until a frame is found (a blank or bland start waits), 1, 2, 4 … 32 s of video apart.
         std::optional<MapSearchResult> found;
         if (time >= next_search_time_ && !is_blank_frame(grey)) found = search_map_for(grey, index, time, "first pose");
         if (!found || !found->found) {
             if (found && out_.map_searches.size() == 1) {
                 run_.warn(o_, "frame " + std::to_string(index) + ": the map-wide search found no clear pose (" + found->why +
-                                  "): frames are searched again every second until one is (--initial-pose gives one)", 1);
+                                  "): later frames are searched until one is found (--initial-pose gives one)", 1);
             }
             row.status = FrameStatus::not_located;
             log_row(row);

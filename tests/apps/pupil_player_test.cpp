@@ -40,9 +40,11 @@ TEST(PupilPlayerProcess, TheRealExportRunsThroughWithEveryRowAndFrameTime) {
     std::string output;
     // The demo room is not the place this was filmed in: every frame is lost. The feature
     // baseline says so in a few milliseconds a frame, where C*'s recovery search would spend
-    // seconds on each; what is checked here is the reading, not the tracking.
+    // seconds on each, and so would the map-wide search after the loss; what is checked here is
+    // the reading, not the tracking.
     const int status = test::run_a4d("process --recording '" + folder +
-                                         "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --localizer features --quiet --out '" + out + "'",
+                                         "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --localizer features --no-map-search --quiet --out '" +
+                                         out + "'",
                                      output);
     ASSERT_EQ(status, 0) << output;
     EXPECT_NE(output.find("[validation] 0 errors, 0 warnings"), std::string::npos) << output;
@@ -90,7 +92,7 @@ TEST(PupilPlayerProcess, DamagedExportsEndInAClearError) {
     cut.close();
     // The feature baseline: the 30 frames before the damage are lost quickly (see above).
     const std::string arguments =
-        "process --recording '" + copy + "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --localizer features --quiet --no-overlay";
+        "process --recording '" + copy + "' --map demo --initial-pose \"0 1.6 0 0 0 0 1\" --no-imu --localizer features --no-map-search --quiet --no-overlay";
     std::string output;
     EXPECT_EQ(test::run_a4d(arguments + " --out '" + copy + "/out'", output), 1) << output;
     EXPECT_NE(output.find(copy + "/world_timestamps.csv: fewer rows than the video has frames"), std::string::npos) << output;

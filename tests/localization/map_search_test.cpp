@@ -150,7 +150,10 @@ TEST_F(MapSearch, ARoomThatLooksTheSameTurnedIsAmbiguous) {
     view.intrinsics = intrinsics_;
     view.world_from_camera = look_at({0.25, 1.6, 0.25}, {0.25, 1.2, 2.0}, {0, -1, 0});
     const GreyImage live = test::relight(render_grey(*renderer_, view, map), 1.2, 3);
-    const MapSearchResult found = search_map(context(), *renderer_, map, intrinsics_, live, 0.0);
+    // With the camera's up known (12 headings a position, not 60): the twins keep it.
+    MapSearchOptions options;
+    options.grid.camera_up = view.world_from_camera.linear().transpose() * Eigen::Vector3d::UnitY();
+    const MapSearchResult found = search_map(context(), *renderer_, map, intrinsics_, live, 0.0, options);
     std::printf("%s (best final NID %.3f, runner-up %.3f %.2f m and %.0f deg away)\n", found.found ? "found" : found.why.c_str(), found.nid,
                 found.runner_up_nid.value_or(-1), found.runner_up_distance_m, found.runner_up_angle_deg);
     EXPECT_FALSE(found.found);

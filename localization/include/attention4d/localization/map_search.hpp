@@ -41,6 +41,9 @@ struct MapSearchOptions {
     double distinct_angle_deg = 5;
     // The best's final NID must be below the best other pose's by at least this.
     double margin = 0.01;
+    // The tracked stage at this width at most: a wider tracking size (the feature baseline's
+    // 960 px) is the run's own tracker's to refine, from the pose found here.
+    std::uint32_t max_track_width = 320;
     std::optional<NidKernel> kernel;  // the tracker's (none: the device's default)
 };
 

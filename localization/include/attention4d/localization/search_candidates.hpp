@@ -7,6 +7,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "attention4d/core/camera.hpp"
@@ -35,6 +36,9 @@ std::optional<double> floor_height(const GpuScene& scene, const DrawList& map, c
 
 // Candidate camera positions (world) for `map`.
 std::vector<Eigen::Vector3d> search_positions(const GpuScene& scene, const DrawList& map, const SearchGrid& grid);
+
+// Two unit vectors across `up` (unit), the plane the positions' grid and the headings lie in.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> horizontal_basis(const Eigen::Vector3d& up);
 
 // Camera orientations (world_from_camera rotations) tried at every position.
 std::vector<Eigen::Matrix3d> search_orientations(const SearchGrid& grid);

@@ -183,8 +183,9 @@ void FrameTracker::sample_filter() {
 
 std::optional<Eigen::Vector3d> FrameTracker::camera_up_at(double time) const {
     // Still: the accelerometer within 0.5 m/s² of its mean over ±0.25 s, the mean within 0.5 m/s²
-    // of gravity. Specific force reads up at rest.
-    constexpr double kWindow = 0.25, kSteady = 0.5;
+    // of standard gravity (--gravity gives only the map's down; its length may be anything).
+    // Specific force reads up at rest.
+    constexpr double kWindow = 0.25, kSteady = 0.5, kGravity = 9.80665;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     std::vector<const ImuSample*> near;
     for (const ImuSample& s : imu_) {
@@ -194,7 +195,7 @@ std::optional<Eigen::Vector3d> FrameTracker::camera_up_at(double time) const {
     }
     if (near.size() < 5) return std::nullopt;
     const Eigen::Vector3d mean = sum / double(near.size());
-    if (std::abs(mean.norm() - o_.gravity_world.norm()) > kSteady) return std::nullopt;
+    if (std::abs(mean.norm() - kGravity) > kSteady) return std::nullopt;
     for (const ImuSample* s : near)
         if ((s->accel - mean).norm() > kSteady) return std::nullopt;
     // X_imu = T · X_cam: a direction in the IMU frame is Tᵀ's rotation of it in the camera's.

@@ -44,12 +44,7 @@ SceneData scanned_wall(std::uint32_t side, double noise) {
             scene.vertices.push_back(v);
         }
     }
-    for (std::uint32_t j = 0; j < side; ++j) {
-        for (std::uint32_t i = 0; i < side; ++i) {
-            const std::uint32_t a = j * (side + 1) + i, c = a + side + 1;
-            scene.indices.insert(scene.indices.end(), {a, a + 1, c, a + 1, c + 1, c});
-        }
-    }
+    scene.indices = test::grid_triangles(side);
     Part part;
     part.index_count = static_cast<std::uint32_t>(scene.indices.size());
     part.vertex_count = static_cast<std::uint32_t>(scene.vertices.size());

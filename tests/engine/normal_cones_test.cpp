@@ -39,12 +39,7 @@ SceneData square(std::uint32_t side, bool double_sided) {
             scene.vertices.push_back(v);
         }
     }
-    for (std::uint32_t j = 0; j < side; ++j) {
-        for (std::uint32_t i = 0; i < side; ++i) {
-            const std::uint32_t a = j * (side + 1) + i, c = a + side + 1;
-            scene.indices.insert(scene.indices.end(), {a, a + 1, c, a + 1, c + 1, c});
-        }
-    }
+    scene.indices = test::grid_triangles(side);
     Material material;
     material.name = "square";
     material.double_sided = double_sided;

@@ -49,6 +49,18 @@ void expect_no_validation_errors(const ValidationLog& log) {
     EXPECT_EQ(log.warning_count(), 0u) << "the Khronos validation layer reported warnings (above)";
 }
 
+std::vector<std::uint32_t> grid_triangles(std::uint32_t side) {
+    std::vector<std::uint32_t> indices;
+    indices.reserve(std::size_t(side) * side * 6);
+    for (std::uint32_t j = 0; j < side; ++j) {
+        for (std::uint32_t i = 0; i < side; ++i) {
+            const std::uint32_t a = j * (side + 1) + i, c = a + side + 1;
+            indices.insert(indices.end(), {a, a + 1, c, a + 1, c + 1, c});
+        }
+    }
+    return indices;
+}
+
 std::optional<std::string> data_dir() {
     if (const char* env = std::getenv("A4D_DATA_DIR")) return std::string(env);
     const std::filesystem::path beside = std::filesystem::path(A4D_SOURCE_DIR).parent_path() / "shared" / "data";

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <cstdint>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,10 @@ void expect_no_validation_errors(const ValidationLog& log);
 
 // The real data folder (A4D_DATA_DIR, else ../shared/data beside the source tree), or nullopt.
 std::optional<std::string> data_dir();
+
+// The triangles of a side × side grid of quads whose (side + 1)² vertices are stored row by row,
+// two a quad, counter-clockwise seen from where u × v points (u along a row, v across rows).
+std::vector<std::uint32_t> grid_triangles(std::uint32_t side);
 // Whether a missing data folder fails the tests that need it instead of skipping them: in CI
 // (CI=true), where ../shared/data is always laid beside the checkout.
 bool data_required();
